@@ -1,0 +1,69 @@
+cmake_minimum_required(VERSION 3.21)
+
+# The version lives in one header; CMake reads it from there.
+file(READ "${CMAKE_CURRENT_SOURCE_DIR}/include/paintsph/version.hpp" _paintsph_version_hpp)
+foreach(_part MAJOR MINOR PATCH)
+  string(REGEX MATCH "#define PAINTSPH_VERSION_${_part} ([0-9]+)" _ "${_paintsph_version_hpp}")
+  set(_paintsph_${_part} "${CMAKE_MATCH_1}")
+endforeach()
+
+project(paintsph
+  VERSION ${_paintsph_MAJOR}.${_paintsph_MINOR}.${_paintsph_PATCH}
+  DESCRIPTION "SPH physics of real paint: fluidity, pigment diffusion, paper absorption"
+  LANGUAGES CXX)
+
+option(PAINTSPH_BUILD_TESTS "Build the test suite" ${PROJECT_IS_TOP_LEVEL})
+option(PAINTSPH_BUILD_EXAMPLES "Build the example programs" ${PROJECT_IS_TOP_LEVEL})
+option(PAINTSPH_BUILD_BENCH "Build the benchmarks and sweeps" ${PROJECT_IS_TOP_LEVEL})
+option(PAINTSPH_WERROR "Treat compiler warnings as errors" OFF)
+option(PAINTSPH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(PAINTSPH_DOUBLE "Use double instead of float as the scalar type" OFF)
+option(PAINTSPH_NATIVE "Compile for the build machine's CPU (-march=native)" OFF)
+option(PAINTSPH_INSTALL "Generate the install target" ${PROJECT_IS_TOP_LEVEL})
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+include(GNUInstallDirs)
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(paintsph_warnings)
+include(paintsph_sanitizers)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(TBB REQUIRED)
+find_package(fmt REQUIRED)
+find_package(PNG REQUIRED)
+
+# Sources are globbed so that each module folder owns its files without a shared list to edit.
+file(GLOB_RECURSE _paintsph_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp")
+add_library(paintsph ${_paintsph_sources})
+add_library(paintsph::paintsph ALIAS paintsph)
+target_compile_features(paintsph PUBLIC cxx_std_20)
+target_include_directories(paintsph PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(paintsph PUBLIC Eigen3::Eigen TBB::tbb fmt::fmt PRIVATE PNG::PNG)
+# The precision is part of the public interface: it selects the scalar type and the inline namespace,
+# so a program built with the other precision fails to link against this library.
+target_compile_definitions(paintsph PUBLIC PAINTSPH_DOUBLE=$<BOOL:${PAINTSPH_DOUBLE}>)
+set_target_properties(paintsph PROPERTIES
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
+  POSITION_INDEPENDENT_CODE ON EXPORT_NAME paintsph)
+paintsph_set_library_warnings(paintsph)
+paintsph_set_fast_math_flags(paintsph)
+paintsph_enable_sanitizers(paintsph)
+
+if(PAINTSPH_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(PAINTSPH_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+if(PAINTSPH_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+if(PAINTSPH_INSTALL)
+  include(paintsph_install)
+endif()

@@ -1,0 +1,112 @@
+#pragma once
+/// @file
+/// SPH smoothing kernels in 3D with compact support radius h (W = 0 for r >= h).
+///
+/// Both kernels are normalised so that the integral of W over space is 1 (units 1/m^3).
+/// The cubic spline is the Monaghan M4 kernel written over its full support h (often h = 2 * spacing);
+/// Wendland C2 has no pairing instability and is smoother in its gradient.
+
+#include <cmath>
+#include <concepts>
+#include <numbers>
+
+#include "paintsph/core/vec.hpp"
+
+PAINTSPH_NAMESPACE_BEGIN
+
+/// What a kernel policy provides. r is a distance in m, d a difference vector x_i - x_j in m.
+template <class K>
+concept sph_kernel = requires(const K k, real r, const vec3& d) {
+  { k.support() } -> std::convertible_to<real>;        // h, m
+  { k.value(r) } -> std::convertible_to<real>;         // W(r), 1/m^3
+  { k.derivative(r) } -> std::convertible_to<real>;    // dW/dr, 1/m^4
+  { k.gradient(d) } -> std::convertible_to<vec3>;      // grad_i W(x_i - x_j), 1/m^4
+};
+
+namespace kernels {
+
+/// Cubic B-spline (M4), support radius h.
+class cubic_spline {
+ public:
+  /// @param h support radius, m (> 0)
+  explicit cubic_spline(real h) noexcept
+      : h_(h), inv_h_(real(1) / h), sigma_(real(8) / (std::numbers::pi_v<real> * h * h * h)) {}
+
+  /// Support radius h, m.
+  [[nodiscard]] real support() const noexcept { return h_; }
+
+  /// W(r), 1/m^3.
+  [[nodiscard]] real value(real r) const noexcept {
+    const real q = r * inv_h_;
+    if (q >= real(1)) return real(0);
+    if (q <= real(0.5)) return sigma_ * (real(6) * (q * q * q - q * q) + real(1));
+    const real t = real(1) - q;
+    return sigma_ * real(2) * t * t * t;
+  }
+
+  /// dW/dr, 1/m^4 (<= 0).
+  [[nodiscard]] real derivative(real r) const noexcept {
+    const real q = r * inv_h_;
+    if (q >= real(1)) return real(0);
+    if (q <= real(0.5)) return sigma_ * inv_h_ * (real(18) * q * q - real(12) * q);
+    const real t = real(1) - q;
+    return -sigma_ * inv_h_ * real(6) * t * t;
+  }
+
+  /// Gradient with respect to x_i of W(|x_i - x_j|), given d = x_i - x_j; 1/m^4. Zero at d = 0.
+  [[nodiscard]] vec3 gradient(const vec3& d) const noexcept {
+    const real r2 = d.squaredNorm();
+    if (r2 <= real(0) || r2 >= h_ * h_) return vec3::Zero();
+    const real r = std::sqrt(r2);
+    return d * (derivative(r) / r);
+  }
+
+ private:
+  real h_, inv_h_, sigma_;
+};
+
+/// Wendland C2 kernel in 3D, support radius h.
+class wendland_c2 {
+ public:
+  /// @param h support radius, m (> 0)
+  explicit wendland_c2(real h) noexcept
+      : h_(h), inv_h_(real(1) / h), sigma_(real(21) / (real(2) * std::numbers::pi_v<real> * h * h * h)) {}
+
+  /// Support radius h, m.
+  [[nodiscard]] real support() const noexcept { return h_; }
+
+  /// W(r), 1/m^3.
+  [[nodiscard]] real value(real r) const noexcept {
+    const real q = r * inv_h_;
+    if (q >= real(1)) return real(0);
+    const real t = real(1) - q;
+    const real t2 = t * t;
+    return sigma_ * t2 * t2 * (real(1) + real(4) * q);
+  }
+
+  /// dW/dr, 1/m^4 (<= 0).
+  [[nodiscard]] real derivative(real r) const noexcept {
+    const real q = r * inv_h_;
+    if (q >= real(1)) return real(0);
+    const real t = real(1) - q;
+    return -sigma_ * inv_h_ * real(20) * q * t * t * t;
+  }
+
+  /// Gradient with respect to x_i of W(|x_i - x_j|), given d = x_i - x_j; 1/m^4. Zero at d = 0.
+  [[nodiscard]] vec3 gradient(const vec3& d) const noexcept {
+    const real r2 = d.squaredNorm();
+    if (r2 <= real(0) || r2 >= h_ * h_) return vec3::Zero();
+    const real r = std::sqrt(r2);
+    return d * (derivative(r) / r);
+  }
+
+ private:
+  real h_, inv_h_, sigma_;
+};
+
+static_assert(sph_kernel<cubic_spline>);
+static_assert(sph_kernel<wendland_c2>);
+
+}  // namespace kernels
+
+PAINTSPH_NAMESPACE_END

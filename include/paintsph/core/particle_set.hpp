@@ -1,0 +1,136 @@
+#pragma once
+/// @file
+/// particle_set: the per-particle state as a structure of arrays.
+///
+/// Every field is listed once, in for_each_field(). Reordering (cell or Morton sort), removal and
+/// appending go through that list, so a field added there can never be forgotten by any of them.
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <string_view>
+#include <vector>
+
+#include "paintsph/core/vec.hpp"
+
+PAINTSPH_NAMESPACE_BEGIN
+
+/// Symmetric 3x3 tensor stored as (xx, yy, zz, xy, xz, yz). Used for the elastic strain (dimensionless).
+struct sym3 {
+  real xx = 0, yy = 0, zz = 0, xy = 0, xz = 0, yz = 0;  ///< components
+
+  /// The full matrix.
+  [[nodiscard]] mat3 matrix() const noexcept {
+    mat3 m;
+    m << xx, xy, xz, xy, yy, yz, xz, yz, zz;
+    return m;
+  }
+  /// The symmetric part of m, (m + m^T) / 2.
+  [[nodiscard]] static sym3 symmetric_part(const mat3& m) noexcept {
+    return {m(0, 0), m(1, 1), m(2, 2), real(0.5) * (m(0, 1) + m(1, 0)), real(0.5) * (m(0, 2) + m(2, 0)),
+            real(0.5) * (m(1, 2) + m(2, 1))};
+  }
+};
+
+/// Stable particle identifier: survives reordering and removal, never reused within one set.
+using particle_id = std::uint32_t;
+
+/// Structure-of-arrays particle storage.
+///
+/// Sizes: every field holds size() entries, except concentration(), which holds size() * pigment_count()
+/// (particle-major: the K pigments of particle i are at [i*K, i*K+K)).
+/// Spans returned by the accessors are valid until the next call that changes size() or reorders.
+class particle_set {
+ public:
+  /// Creates an empty set whose particles carry `pigments` concentrations each.
+  explicit particle_set(std::size_t pigments = 0) : pigments_(pigments) {}
+
+  /// Number of particles.
+  [[nodiscard]] std::size_t size() const noexcept { return position_.size(); }
+  /// True when there are no particles.
+  [[nodiscard]] bool empty() const noexcept { return position_.empty(); }
+  /// Number of pigment concentrations per particle (K).
+  [[nodiscard]] std::size_t pigment_count() const noexcept { return pigments_; }
+
+  /// Appends one particle with zero velocity, density, pressure, strain and concentrations; returns its index.
+  std::size_t add(const vec3& position, real mass, std::uint16_t material);
+  /// Reserves capacity for n particles in every field.
+  void reserve(std::size_t n);
+
+  /// Applies a permutation: new particle k is old particle order[k]. `order` must be a permutation of
+  /// [0, size()); every field moves.
+  void reorder(std::span<const std::uint32_t> order);
+  /// Removes the particles whose flag is non-zero (keeps the survivors' relative order); returns how many.
+  std::size_t remove_if(std::span<const std::uint8_t> remove);
+  /// Index of the particle with the given id, or size() when it is not present. O(N).
+  [[nodiscard]] std::size_t find(particle_id id) const noexcept;
+
+  /// Positions, m.
+  [[nodiscard]] std::span<vec3> positions() noexcept { return position_; }
+  [[nodiscard]] std::span<const vec3> positions() const noexcept { return position_; }  ///< read-only view
+  /// Velocities, m/s.
+  [[nodiscard]] std::span<vec3> velocities() noexcept { return velocity_; }
+  [[nodiscard]] std::span<const vec3> velocities() const noexcept { return velocity_; }  ///< read-only view
+  /// Masses, kg.
+  [[nodiscard]] std::span<real> masses() noexcept { return mass_; }
+  [[nodiscard]] std::span<const real> masses() const noexcept { return mass_; }  ///< read-only view
+  /// Densities, kg/m^3 (computed each sub-step).
+  [[nodiscard]] std::span<real> densities() noexcept { return density_; }
+  [[nodiscard]] std::span<const real> densities() const noexcept { return density_; }  ///< read-only view
+  /// Pressures, Pa (computed each sub-step; >= 0).
+  [[nodiscard]] std::span<real> pressures() noexcept { return pressure_; }
+  [[nodiscard]] std::span<const real> pressures() const noexcept { return pressure_; }  ///< read-only view
+  /// Material index into the simulation's fluid materials.
+  [[nodiscard]] std::span<std::uint16_t> materials() noexcept { return material_; }
+  [[nodiscard]] std::span<const std::uint16_t> materials() const noexcept { return material_; }  ///< read-only view
+  /// Stable ids.
+  [[nodiscard]] std::span<const particle_id> ids() const noexcept { return id_; }
+  /// Pigment concentrations, dimensionless mass fractions in [0, 1], K per particle (particle-major).
+  [[nodiscard]] std::span<real> concentrations() noexcept { return concentration_; }
+  [[nodiscard]] std::span<const real> concentrations() const noexcept { return concentration_; }  ///< read-only view
+  /// The K concentrations of particle i.
+  [[nodiscard]] std::span<real> concentration(std::size_t i) noexcept {
+    return std::span<real>(concentration_).subspan(i * pigments_, pigments_);
+  }
+  [[nodiscard]] std::span<const real> concentration(std::size_t i) const noexcept {  ///< read-only view
+    return std::span<const real>(concentration_).subspan(i * pigments_, pigments_);
+  }
+  /// Elastic strain tensors, dimensionless.
+  [[nodiscard]] std::span<sym3> strains() noexcept { return strain_; }
+  [[nodiscard]] std::span<const sym3> strains() const noexcept { return strain_; }  ///< read-only view
+  /// Penetration length of the liquid into paper (Lucas-Washburn l), m. 0 when not in contact.
+  [[nodiscard]] std::span<real> penetrations() noexcept { return penetration_; }
+  [[nodiscard]] std::span<const real> penetrations() const noexcept { return penetration_; }  ///< read-only view
+  /// Liquid volume already absorbed into paper from this particle, m^3.
+  [[nodiscard]] std::span<real> absorbed_volumes() noexcept { return absorbed_; }
+  [[nodiscard]] std::span<const real> absorbed_volumes() const noexcept { return absorbed_; }  ///< read-only view
+
+  /// Calls f(name, vector, components_per_particle) for every per-particle field: the one registry.
+  template <class F>
+  void for_each_field(F&& f) {
+    f(std::string_view("position"), position_, std::size_t{1});
+    f(std::string_view("velocity"), velocity_, std::size_t{1});
+    f(std::string_view("mass"), mass_, std::size_t{1});
+    f(std::string_view("density"), density_, std::size_t{1});
+    f(std::string_view("pressure"), pressure_, std::size_t{1});
+    f(std::string_view("material"), material_, std::size_t{1});
+    f(std::string_view("id"), id_, std::size_t{1});
+    f(std::string_view("concentration"), concentration_, pigments_);
+    f(std::string_view("strain"), strain_, std::size_t{1});
+    f(std::string_view("penetration"), penetration_, std::size_t{1});
+    f(std::string_view("absorbed_volume"), absorbed_, std::size_t{1});
+  }
+
+ private:
+  std::size_t pigments_ = 0;
+  particle_id next_id_ = 0;
+  std::vector<vec3> position_, velocity_;
+  std::vector<real> mass_, density_, pressure_;
+  std::vector<std::uint16_t> material_;
+  std::vector<particle_id> id_;
+  std::vector<real> concentration_;
+  std::vector<sym3> strain_;
+  std::vector<real> penetration_, absorbed_;
+};
+
+PAINTSPH_NAMESPACE_END

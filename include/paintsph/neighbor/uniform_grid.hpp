@@ -1,0 +1,153 @@
+#pragma once
+/// @file
+/// Uniform-grid neighbour search: counting sort of points into cubic cells plus cached CSR neighbour lists.
+///
+/// Domain: a bounded box. Points outside it are not lost: they are clamped into the border cells, which
+/// keeps every neighbour pair correct (clamping never separates two cells that were adjacent) and only
+/// costs speed when many points are outside; index_stats::outside counts them. Points with a NaN or
+/// infinite coordinate go into no cell, have no neighbours, and are counted in index_stats::non_finite.
+///
+/// Results are identical for any thread count: every parallel loop writes only its own slots, over a
+/// fixed partition of the work.
+
+#include <concepts>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "paintsph/core/vec.hpp"
+
+PAINTSPH_NAMESPACE_BEGIN
+
+namespace neighbor {
+
+/// Compressed sparse rows: the neighbours of query i are indices[offsets[i] .. offsets[i+1]).
+struct neighbor_lists {
+  std::vector<std::uint32_t> offsets;  ///< size queries + 1
+  std::vector<std::uint32_t> indices;  ///< indices into the indexed point set
+
+  /// Neighbours of query i.
+  [[nodiscard]] std::span<const std::uint32_t> of(std::size_t i) const noexcept {
+    return {indices.data() + offsets[i], indices.data() + offsets[i + 1]};
+  }
+  /// Number of queries the lists were built for.
+  [[nodiscard]] std::size_t queries() const noexcept { return offsets.empty() ? 0 : offsets.size() - 1; }
+  /// Total number of (query, neighbour) pairs.
+  [[nodiscard]] std::size_t pairs() const noexcept { return indices.size(); }
+};
+
+/// What index() found about its input.
+struct index_stats {
+  std::size_t outside = 0;     ///< finite points outside the domain (clamped into border cells)
+  std::size_t non_finite = 0;  ///< points with a NaN or infinite coordinate (left out of every cell)
+};
+
+/// Largest number of cells a grid may have (the domain divided by the cell size).
+inline constexpr std::size_t max_cells = std::size_t{1} << 26;
+
+/// Uniform grid over a bounded domain; cell size = search radius.
+class uniform_grid {
+ public:
+  /// Number of cells the grid would need for this domain and cell size (to validate settings up front).
+  [[nodiscard]] static std::size_t cells_needed(const aabb& domain, real cell_size) noexcept;
+
+  /// Sorts the points into cells (counting sort). The points are copied in cell order, so the span
+  /// need not outlive the call. Throws config_error if the domain is invalid, cell_size <= 0, or the
+  /// grid would need more than max_cells cells.
+  index_stats index(std::span<const vec3> points, real cell_size, const aabb& domain);
+
+  /// Builds the neighbour lists of the indexed points among themselves (self excluded), radius = cell size.
+  void build_self_lists(neighbor_lists& out) const;
+  /// Builds, for each query point, the list of indexed points within the cell size of it.
+  void build_query_lists(std::span<const vec3> queries, neighbor_lists& out) const;
+
+  /// Calls f(j) for every indexed point j with |x_j - p| < radius (radius <= cell size), in a fixed order.
+  template <class F>
+  void for_each_near(const vec3& p, real radius, F&& f) const;
+
+  /// The permutation that puts the points in cell order: new k = old cell_order()[k].
+  [[nodiscard]] std::span<const std::uint32_t> cell_order() const noexcept { return sorted_; }
+  /// Start of each cell's run in cell_order(); size cell_count() + 2 (the last run holds non-finite points).
+  [[nodiscard]] std::span<const std::uint32_t> cell_starts() const noexcept { return cell_start_; }
+  /// Number of cells per axis.
+  [[nodiscard]] const ivec3& dims() const noexcept { return dims_; }
+  /// Total number of cells.
+  [[nodiscard]] std::size_t cell_count() const noexcept {
+    return static_cast<std::size_t>(dims_.x()) * static_cast<std::size_t>(dims_.y()) * static_cast<std::size_t>(dims_.z());
+  }
+  /// Cell size, m.
+  [[nodiscard]] real cell_size() const noexcept { return cell_; }
+  /// The domain, m.
+  [[nodiscard]] const aabb& domain() const noexcept { return domain_; }
+  /// Number of indexed points.
+  [[nodiscard]] std::size_t size() const noexcept { return sorted_.size(); }
+  /// Cell coordinates of p, clamped into the grid (p must be finite).
+  [[nodiscard]] ivec3 cell_of(const vec3& p) const noexcept;
+
+ private:
+  template <class F>
+  void visit_rows(const ivec3& c, F&& f) const;
+  void fill_lists(std::span<const vec3> queries, bool exclude_self, neighbor_lists& out) const;
+
+  aabb domain_;
+  real cell_ = 0, inv_cell_ = 0;
+  ivec3 dims_ = ivec3::Zero();
+  std::vector<std::uint32_t> cell_start_;  // size cells + 2
+  std::vector<std::uint32_t> sorted_;      // original index of the k-th point in cell order
+  std::vector<real> sx_, sy_, sz_;         // coordinates in cell order (SoA for vectorised distance tests)
+};
+
+/// The neighbour-search policy slot.
+template <class N>
+concept neighbor_search = requires(N n, const N cn, std::span<const vec3> x, real h, const aabb& d, neighbor_lists& l) {
+  { n.index(x, h, d) } -> std::same_as<index_stats>;
+  cn.build_self_lists(l);
+  cn.build_query_lists(x, l);
+  { cn.cell_order() } -> std::convertible_to<std::span<const std::uint32_t>>;
+};
+
+static_assert(neighbor_search<uniform_grid>);
+
+// ---- implementation of the templates ----
+
+inline ivec3 uniform_grid::cell_of(const vec3& p) const noexcept {
+  ivec3 c;
+  for (int a = 0; a < 3; ++a) {
+    const real t = (p[a] - domain_.lo[a]) * inv_cell_;
+    const real clamped = t < real(0) ? real(0) : (t >= static_cast<real>(dims_[a]) ? static_cast<real>(dims_[a] - 1) : t);
+    c[a] = static_cast<int>(clamped);
+  }
+  return c;
+}
+
+template <class F>
+void uniform_grid::visit_rows(const ivec3& c, F&& f) const {
+  const int x0 = c.x() > 0 ? c.x() - 1 : 0;
+  const int x1 = c.x() + 1 < dims_.x() ? c.x() + 1 : dims_.x() - 1;
+  for (int z = c.z() - 1; z <= c.z() + 1; ++z) {
+    if (z < 0 || z >= dims_.z()) continue;
+    for (int y = c.y() - 1; y <= c.y() + 1; ++y) {
+      if (y < 0 || y >= dims_.y()) continue;
+      const std::size_t row = (static_cast<std::size_t>(z) * static_cast<std::size_t>(dims_.y()) + static_cast<std::size_t>(y)) *
+                              static_cast<std::size_t>(dims_.x());
+      f(cell_start_[row + static_cast<std::size_t>(x0)], cell_start_[row + static_cast<std::size_t>(x1) + 1]);
+    }
+  }
+}
+
+template <class F>
+void uniform_grid::for_each_near(const vec3& p, real radius, F&& f) const {
+  if (!all_finite(p) || sorted_.empty()) return;
+  const real r2 = radius * radius;
+  visit_rows(cell_of(p), [&](std::uint32_t b, std::uint32_t e) {
+    for (std::uint32_t k = b; k < e; ++k) {
+      const real dx = sx_[k] - p.x(), dy = sy_[k] - p.y(), dz = sz_[k] - p.z();
+      if (dx * dx + dy * dy + dz * dz < r2) f(sorted_[k]);
+    }
+  });
+}
+
+}  // namespace neighbor
+
+PAINTSPH_NAMESPACE_END

@@ -1,0 +1,56 @@
+#include "paintsph/core/particle_set.hpp"
+
+#include <algorithm>
+
+PAINTSPH_NAMESPACE_BEGIN
+
+std::size_t particle_set::add(const vec3& position, real mass, std::uint16_t material) {
+  const std::size_t i = size();
+  for_each_field([](std::string_view, auto& v, std::size_t stride) { v.resize(v.size() + stride); });
+  position_[i] = position;
+  velocity_[i] = vec3::Zero();
+  mass_[i] = mass;
+  material_[i] = material;
+  id_[i] = next_id_++;
+  return i;
+}
+
+void particle_set::reserve(std::size_t n) {
+  for_each_field([n](std::string_view, auto& v, std::size_t stride) { v.reserve(n * stride); });
+}
+
+void particle_set::reorder(std::span<const std::uint32_t> order) {
+  PAINTSPH_ASSERT(order.size() == size());
+  for_each_field([order](std::string_view, auto& v, std::size_t stride) {
+    std::remove_reference_t<decltype(v)> out(v.size());
+    for (std::size_t k = 0; k < order.size(); ++k) {
+      std::copy_n(v.begin() + static_cast<std::ptrdiff_t>(order[k] * stride), stride,
+                  out.begin() + static_cast<std::ptrdiff_t>(k * stride));
+    }
+    v.swap(out);
+  });
+}
+
+std::size_t particle_set::remove_if(std::span<const std::uint8_t> remove) {
+  PAINTSPH_ASSERT(remove.size() == size());
+  const std::size_t n = size();
+  std::size_t removed = 0;
+  for_each_field([&](std::string_view, auto& v, std::size_t stride) {
+    std::size_t w = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (remove[i] != 0) continue;
+      if (w != i) std::copy_n(v.begin() + static_cast<std::ptrdiff_t>(i * stride), stride, v.begin() + static_cast<std::ptrdiff_t>(w * stride));
+      ++w;
+    }
+    v.resize(w * stride);
+    removed = n - w;
+  });
+  return removed;
+}
+
+std::size_t particle_set::find(particle_id id) const noexcept {
+  const auto it = std::find(id_.begin(), id_.end(), id);
+  return static_cast<std::size_t>(it - id_.begin());
+}
+
+PAINTSPH_NAMESPACE_END

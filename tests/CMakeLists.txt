@@ -1,0 +1,28 @@
+# One test program per module folder (tests/<folder>/*.cpp), sharing one precompiled Catch2 main.
+# Test cases are registered with ctest one by one, so `ctest -j` runs them in parallel.
+find_package(Catch2 2 REQUIRED)
+include(Catch)
+
+add_library(paintsph_test_main OBJECT main.cpp)
+target_link_libraries(paintsph_test_main PUBLIC Catch2::Catch2 paintsph::paintsph)
+paintsph_configure_program(paintsph_test_main)
+
+file(GLOB _test_dirs LIST_DIRECTORIES true RELATIVE "${CMAKE_CURRENT_SOURCE_DIR}" CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*")
+foreach(_dir IN LISTS _test_dirs)
+  if(NOT IS_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}/${_dir}" OR _dir STREQUAL "consumer")
+    continue()
+  endif()
+  file(GLOB_RECURSE _srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${_dir}/*.cpp")
+  if(NOT _srcs)
+    continue()
+  endif()
+  set(_exe test_${_dir})
+  add_executable(${_exe} ${_srcs})
+  target_link_libraries(${_exe} PRIVATE paintsph_test_main paintsph::paintsph Catch2::Catch2)
+  target_include_directories(${_exe} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+  paintsph_configure_program(${_exe})
+  catch_discover_tests(${_exe} TEST_PREFIX "${_dir}: " DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "PAINTSPH_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endforeach()
+
+add_subdirectory(consumer)

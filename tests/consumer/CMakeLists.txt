@@ -1,0 +1,1 @@
+# Consumer projects are added by the packaging work (find_package and add_subdirectory).
