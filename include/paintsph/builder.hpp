@@ -1,0 +1,238 @@
+#pragma once
+/// @file
+/// simulation_builder: describes a scene, validates all of it, and builds a basic_simulation.
+///
+///   auto sim = paintsph::simulation_builder<>{}.spacing(0.01f).add_wall(...).add_fluid(...).build();
+///
+/// build() throws config_error naming the field, the value and the valid range for any bad input:
+/// NaN or out-of-range settings and materials, shapes thinner than the spacing, shapes that produce no
+/// particles, fluid outside the domain, or more concentrations than pigments.
+
+#include <string>
+#include <vector>
+
+#include "paintsph/core/shapes.hpp"
+#include "paintsph/simulation.hpp"
+
+PAINTSPH_NAMESPACE_BEGIN
+
+namespace detail {
+template <class T>
+concept has_validate = requires(const T t) { t.validate(); };
+template <class T>
+void validate_settings(const T& s) {
+  if constexpr (has_validate<T>) s.validate();
+}
+}  // namespace detail
+
+/// Particle mass that makes a resting lattice of this spacing read exactly rho0 with this kernel, kg.
+/// (The plain rho0 * s^3 reads about 0.3% high with the cubic spline at h = 2 s.)
+template <class Kernel>
+[[nodiscard]] real calibrated_mass(const Kernel& k, real spacing, real rest_density) {
+  const int n = static_cast<int>(std::ceil(k.support() / spacing)) + 1;
+  double sum = 0;
+  for (int z = -n; z <= n; ++z)
+    for (int y = -n; y <= n; ++y)
+      for (int x = -n; x <= n; ++x) sum += static_cast<double>(k.value((vec3(real(x), real(y), real(z)) * spacing).norm()));
+  return static_cast<real>(static_cast<double>(rest_density) / sum);
+}
+
+/// Builder of basic_simulation<P>.
+template <class P = policies<>>
+class simulation_builder {
+ public:
+  using simulation_type = basic_simulation<P>;  ///< what build() returns
+
+  /// Particle spacing, m.
+  simulation_builder& spacing(real s) { settings_.spacing = s; return *this; }
+  /// Kernel support over spacing, dimensionless.
+  simulation_builder& smoothing_ratio(real r) { settings_.smoothing_ratio = r; return *this; }
+  /// Gravity, m/s^2.
+  simulation_builder& gravity(const vec3& g) { settings_.gravity = g; return *this; }
+  /// Simulation box, m (default: fitted around all shapes with a margin).
+  simulation_builder& domain(const aabb& d) { settings_.domain = d; domain_set_ = true; return *this; }
+  /// Replaces all scene settings (spacing, dt limits, ...). A domain in `s` with hi > lo is used as given.
+  simulation_builder& settings(const simulation_settings& s) {
+    settings_ = s;
+    domain_set_ = (s.domain.hi.array() > s.domain.lo.array()).all();
+    return *this;
+  }
+  /// Number of pigments K carried by every fluid particle (default: the longest material concentration list).
+  simulation_builder& pigments(std::size_t k) { pigments_ = k; pigments_set_ = true; return *this; }
+  /// Lattice jitter as a fraction of the spacing, in [0, 0.5), and its random seed.
+  simulation_builder& jitter(real j, std::uint32_t seed = 1) { jitter_ = j; seed_ = seed; return *this; }
+  /// Adds fluid of material m filling shape s, moving at velocity v (m/s).
+  simulation_builder& add_fluid(fluid_material m, shape s, const vec3& v = vec3::Zero()) {
+    fluids_.push_back({std::move(m), std::move(s), v});
+    return *this;
+  }
+  /// Adds a static wall filling shape s (use shapes::container for a tank). Give walls two or more
+  /// spacings of thickness so that the fluid near them sees a full kernel support.
+  simulation_builder& add_wall(shape s) { walls_.push_back(std::move(s)); return *this; }
+  /// Adds an absorbing sheet of paper material m filling shape s (it is also a wall).
+  simulation_builder& add_paper(paper_material m, shape s) {
+    papers_.push_back({std::move(m), std::move(s)});
+    return *this;
+  }
+  /// Settings of the pressure policy.
+  simulation_builder& pressure(const typename P::pressure_type::settings_type& s) { pressure_.settings = s; return *this; }
+  /// Settings of the viscosity policy.
+  simulation_builder& viscosity(const typename P::viscosity_type::settings_type& s) { viscosity_.settings = s; return *this; }
+  /// Settings of the elasticity policy.
+  simulation_builder& elasticity(const typename P::elasticity_type::settings_type& s) { elasticity_.settings = s; return *this; }
+  /// Settings of the diffusion policy.
+  simulation_builder& diffusion(const typename P::diffusion_type::settings_type& s) { diffusion_.settings = s; return *this; }
+  /// Settings of the absorption policy.
+  simulation_builder& absorption(const typename P::absorption_type::settings_type& s) { absorption_.settings = s; return *this; }
+
+  /// Validates everything and builds the simulation. Throws config_error.
+  [[nodiscard]] simulation_type build() const {
+    simulation_settings s = settings_;
+    s.validate();
+    detail::validate_settings(pressure_.settings);
+    detail::validate_settings(viscosity_.settings);
+    detail::validate_settings(elasticity_.settings);
+    detail::validate_settings(diffusion_.settings);
+    detail::validate_settings(absorption_.settings);
+    validate::in_range("builder.jitter", jitter_, real(0), real(0.49));
+    if (fluids_.empty()) throw config_error("builder.fluids", "none", "at least one add_fluid() call");
+
+    std::size_t k = pigments_;
+    if (!pigments_set_)
+      for (const auto& f : fluids_) k = std::max(k, f.material.concentrations.size());
+    validate::in_range("builder.pigments", k, std::size_t{0}, std::size_t{64});
+
+    std::vector<fluid_material> materials;
+    for (std::size_t i = 0; i < fluids_.size(); ++i) {
+      const std::string where = "fluid[" + std::to_string(i) + "]";
+      fluids_[i].material.validate(where);
+      validate::finite(where + ".velocity", fluids_[i].velocity);
+      if (fluids_[i].material.concentrations.size() > k)
+        throw config_error(where + ".concentrations", fmt::format("{} values", fluids_[i].material.concentrations.size()),
+                           fmt::format("at most pigments = {} values", k));
+      materials.push_back(fluids_[i].material);
+    }
+    if (materials.size() > 65535) throw config_error("builder.fluids", std::to_string(materials.size()), "at most 65535 materials");
+    std::vector<paper_material> papers;
+    for (std::size_t i = 0; i < papers_.size(); ++i) {
+      papers_[i].material.validate("paper[" + std::to_string(i) + "]");
+      papers.push_back(papers_[i].material);
+    }
+
+    // Sample every shape.
+    std::vector<std::vector<vec3>> fluid_pts(fluids_.size());
+    aabb all = fluids_.front().shape.bounds;
+    for (std::size_t i = 0; i < fluids_.size(); ++i) {
+      fluid_pts[i] = sample_checked("fluid[" + std::to_string(i) + "]", fluids_[i].shape, s.spacing, jitter_, seed_ + static_cast<std::uint32_t>(i));
+      all = all.merged(fluids_[i].shape.bounds);
+    }
+    std::vector<std::vector<vec3>> wall_pts(walls_.size()), paper_pts(papers_.size());
+    for (std::size_t i = 0; i < walls_.size(); ++i) {
+      wall_pts[i] = sample_checked("wall[" + std::to_string(i) + "]", walls_[i], s.spacing, 0, 0);
+      all = all.merged(walls_[i].bounds);
+    }
+    for (std::size_t i = 0; i < papers_.size(); ++i) {
+      paper_pts[i] = sample_checked("paper[" + std::to_string(i) + "].shape", papers_[i].shape, s.spacing, 0, 0);
+      all = all.merged(papers_[i].shape.bounds);
+    }
+    if (!domain_set_) {
+      const real margin = std::max(real(4) * s.support(), real(0.25) * all.size().maxCoeff());
+      s.domain = all.inflated(margin);
+    }
+    validate::finite("settings.domain.lo", s.domain.lo);
+    validate::finite("settings.domain.hi", s.domain.hi);
+    if (!(s.domain.hi.array() > s.domain.lo.array()).all())
+      throw config_error("settings.domain", "a box with hi <= lo on some axis", "hi > lo on every axis");
+    if (neighbor::uniform_grid::cells_needed(s.domain, s.support()) > neighbor::max_cells)
+      throw config_error("settings.domain", fmt::format("extent ({}, {}, {}) m", s.domain.size().x(), s.domain.size().y(), s.domain.size().z()),
+                         fmt::format("at most {} grid cells of the support {} m", neighbor::max_cells, s.support()));
+
+    const typename P::kernel_type kernel(s.support());
+    particle_set fluid(k);
+    for (std::size_t i = 0; i < fluids_.size(); ++i) {
+      const auto& f = fluids_[i];
+      const real mass = calibrated_mass(kernel, s.spacing, f.material.rest_density);
+      for (const vec3& p : fluid_pts[i]) {
+        if (!s.domain.contains(p))
+          throw config_error("fluid[" + std::to_string(i) + "].shape", fmt::format("a particle at ({}, {}, {}) m", p.x(), p.y(), p.z()),
+                             "every fluid particle inside settings.domain");
+        const std::size_t idx = fluid.add(p, mass, static_cast<std::uint16_t>(i));
+        fluid.velocities()[idx] = f.velocity;
+        const auto c = fluid.concentration(idx);
+        for (std::size_t q = 0; q < f.material.concentrations.size(); ++q) c[q] = f.material.concentrations[q];
+      }
+    }
+    boundary_set boundary;
+    boundary.pigment_count = k;
+    for (const auto& w : wall_pts)
+      for (const vec3& p : w) boundary.add(p, boundary_kind::wall);
+    for (std::size_t i = 0; i < paper_pts.size(); ++i)
+      for (const vec3& p : paper_pts[i]) boundary.add(p, boundary_kind::paper, static_cast<std::uint16_t>(i));
+    compute_boundary_volumes(boundary, kernel, s.domain);
+
+    simulation_type sim(s, std::move(materials), std::move(papers), std::move(fluid), std::move(boundary));
+    sim.pressure_ = pressure_;
+    sim.viscosity_ = viscosity_;
+    sim.elasticity_ = elasticity_;
+    sim.diffusion_ = diffusion_;
+    sim.absorption_ = absorption_;
+    sim.refresh();
+    return sim;
+  }
+
+ private:
+  struct fluid_entry {
+    fluid_material material;
+    shape shape;
+    vec3 velocity;
+  };
+  struct paper_entry {
+    paper_material material;
+    shape shape;
+  };
+
+  static std::vector<vec3> sample_checked(const std::string& where, const shape& sh, real spacing, real jitter, std::uint32_t seed) {
+    validate::finite(where + ".bounds.lo", sh.bounds.lo);
+    validate::finite(where + ".bounds.hi", sh.bounds.hi);
+    if (sh.points.empty()) {
+      const vec3 e = sh.bounds.size();
+      if (e.minCoeff() < spacing)
+        throw config_error(where + " (" + sh.name + ")", fmt::format("smallest extent {} m", e.minCoeff()),
+                           fmt::format("at least the spacing {} m on every axis", spacing));
+    }
+    auto pts = shapes::sample(sh, spacing, jitter, seed);
+    if (pts.empty()) throw config_error(where + " (" + sh.name + ")", "0 particles", "a shape that holds at least one lattice point");
+    for (const auto& p : pts) validate::finite(where + ".points", p);
+    return pts;
+  }
+
+  template <class Kernel>
+  static void compute_boundary_volumes(boundary_set& b, const Kernel& kernel, const aabb& domain) {
+    if (b.size() == 0) return;
+    neighbor::uniform_grid g;
+    g.index(b.positions, kernel.support(), domain);
+    neighbor::neighbor_lists l;
+    g.build_self_lists(l);
+    parallel_for_each(b.size(), [&](std::size_t i) {
+      real sum = kernel.value(0);
+      for (const std::uint32_t j : l.of(i)) sum += kernel.value((b.positions[i] - b.positions[j]).norm());
+      b.volumes[i] = real(1) / sum;
+    });
+  }
+
+  simulation_settings settings_;
+  bool domain_set_ = false, pigments_set_ = false;
+  std::size_t pigments_ = 0;
+  real jitter_ = 0;
+  std::uint32_t seed_ = 1;
+  std::vector<fluid_entry> fluids_;
+  std::vector<shape> walls_;
+  std::vector<paper_entry> papers_;
+  typename P::pressure_type pressure_;
+  typename P::viscosity_type viscosity_;
+  typename P::elasticity_type elasticity_;
+  typename P::diffusion_type diffusion_;
+  typename P::absorption_type absorption_;
+};
+
+PAINTSPH_NAMESPACE_END

@@ -1,0 +1,68 @@
+#pragma once
+/// @file
+/// Material descriptions with SI units. Every field has a documented unit and valid range; validate()
+/// throws config_error naming the field, the value and the range.
+
+#include <string>
+#include <vector>
+
+#include "paintsph/core/validate.hpp"
+
+PAINTSPH_NAMESPACE_BEGIN
+
+/// A liquid: paint binder (pigment carrier) or solvent.
+///
+/// Viscosity appears twice on purpose. `kinematic_viscosity` (nu, m^2/s) drives the SPH momentum
+/// equation (the paper's mu_v, Eq. 2 and 4, is a kinematic quantity since it multiplies grad^2 u
+/// directly). `dynamic_viscosity` (mu, Pa s) drives paper absorption (Lucas-Washburn, Eq. 9). For a
+/// Newtonian liquid mu = rho0 * nu; they are kept separate so a scene can exaggerate the flow viscosity
+/// (as the paper does) without changing how fast the liquid soaks into paper.
+struct fluid_material {
+  std::string name = "water";            ///< label for reports and file output
+  real rest_density = 1000;              ///< rho0, kg/m^3, in [1, 1e5]
+  real kinematic_viscosity = real(1e-6); ///< nu, m^2/s, in [0, 1e3]
+  real elasticity = 0;                   ///< mu_e of Eq. 5, m^2/s^2 (a shear-wave speed squared), in [0, 1e7]; > 0 marks binder
+  real yield_strain = real(0.1);         ///< von Mises yield point gamma (Eq. A.6), dimensionless, in [0, 1e3]
+  real elastic_decay = 1;                ///< plastic flow rate alpha (Eq. A.6), 1/s, in [0, 1e6]
+  real diffusivity = real(1e-9);         ///< Fick D for constant-diffusivity policies, m^2/s, in [0, 1]
+  real diffusivity_weight = 0;           ///< omega_D of Eq. 8 (curvature-based D), m, in [0, 1]
+  real surface_tension = real(0.0728);   ///< gamma, N/m, in [0, 1]
+  real dynamic_viscosity = real(1e-3);   ///< mu for absorption, Pa s, in [1e-6, 1e6]
+  std::vector<real> concentrations;      ///< initial pigment concentrations, one per pigment, each in [0, 1]
+
+  /// Throws config_error for any field out of range; `where` prefixes field names (e.g. "fluid[0]").
+  void validate(const std::string& where) const {
+    validate::in_range(where + ".rest_density", rest_density, real(1), real(1e5));
+    validate::in_range(where + ".kinematic_viscosity", kinematic_viscosity, real(0), real(1e3));
+    validate::in_range(where + ".elasticity", elasticity, real(0), real(1e7));
+    validate::in_range(where + ".yield_strain", yield_strain, real(0), real(1e3));
+    validate::in_range(where + ".elastic_decay", elastic_decay, real(0), real(1e6));
+    validate::in_range(where + ".diffusivity", diffusivity, real(0), real(1));
+    validate::in_range(where + ".diffusivity_weight", diffusivity_weight, real(0), real(1));
+    validate::in_range(where + ".surface_tension", surface_tension, real(0), real(1));
+    validate::in_range(where + ".dynamic_viscosity", dynamic_viscosity, real(1e-6), real(1e6));
+    for (std::size_t k = 0; k < concentrations.size(); ++k)
+      validate::in_range(where + ".concentrations[" + std::to_string(k) + "]", concentrations[k], real(0), real(1));
+  }
+};
+
+/// An absorbing sheet: paper or canvas (Lucas-Washburn, Eq. 9-10).
+struct paper_material {
+  std::string name = "paper";        ///< label
+  real capillary_radius = real(1e-6);///< r_c, m, in [0, 1e-3]; 0 means the sheet absorbs nothing (canvas, sealed)
+  real slip = 0;                     ///< slip length epsilon of Eq. 9, m, in [0, 1e-3]
+  real contact_angle = 0;            ///< theta, rad, in [0, pi/2]
+  real thickness = real(2e-4);       ///< sheet thickness, m, in (0, 0.1]
+  real porosity = real(0.5);         ///< void fraction, dimensionless, in (0, 1]
+
+  /// Throws config_error for any field out of range.
+  void validate(const std::string& where) const {
+    validate::in_range(where + ".capillary_radius", capillary_radius, real(0), real(1e-3));
+    validate::in_range(where + ".slip", slip, real(0), real(1e-3));
+    validate::in_range(where + ".contact_angle", contact_angle, real(0), real(1.5707964));
+    validate::in_range(where + ".thickness", thickness, real(1e-7), real(0.1));
+    validate::in_range(where + ".porosity", porosity, real(1e-3), real(1));
+  }
+};
+
+PAINTSPH_NAMESPACE_END

@@ -1,0 +1,45 @@
+#pragma once
+/// @file
+/// Shapes that the builder samples into particles: box, sphere, cylinder, their union, hollow containers,
+/// and explicit point lists (used by image masks). Sampling puts particles on a cubic lattice of the
+/// simulation spacing, optionally jittered.
+
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "paintsph/core/vec.hpp"
+
+PAINTSPH_NAMESPACE_BEGIN
+
+/// A region of space: an inside test over a bounding box, or an explicit list of points.
+struct shape {
+  std::string name = "shape";                     ///< label used in error messages
+  aabb bounds;                                    ///< bounding box, m
+  std::function<bool(const vec3&)> inside;        ///< inside test (unused when points is non-empty)
+  std::vector<vec3> points;                       ///< explicit particle positions, m (sampling skipped when non-empty)
+};
+
+namespace shapes {
+
+/// Solid box [lo, hi], m.
+shape box(const vec3& lo, const vec3& hi);
+/// Solid sphere, m.
+shape sphere(const vec3& centre, real radius);
+/// Solid cylinder along +y from base centre, m.
+shape cylinder(const vec3& base_centre, real radius, real height);
+/// Union of shapes (a point is inside if it is inside any).
+shape union_of(std::vector<shape> parts);
+/// A container: the walls of thickness `wall` around the inner box [lo, hi], m; open at the top (+y)
+/// when open_top is true. Fluid goes inside [lo, hi]; use it with add_wall.
+shape container(const vec3& lo, const vec3& hi, real wall, bool open_top = true);
+/// Explicit points, m.
+shape points(std::vector<vec3> pts, std::string name = "points");
+
+/// Lattice sampling: points lo + (i + 1/2) * spacing inside the shape, each moved by a uniform random
+/// offset of up to jitter * spacing per axis (jitter in [0, 0.5)), reproducible from `seed`.
+std::vector<vec3> sample(const shape& s, real spacing, real jitter = 0, std::uint32_t seed = 1);
+
+}  // namespace shapes
+
+PAINTSPH_NAMESPACE_END

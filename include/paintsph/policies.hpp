@@ -1,0 +1,79 @@
+#pragma once
+/// @file
+/// The policy slots of a simulation, their concepts, the `none` policies, and the policies<> bundle.
+///
+/// A slot's concept is checked when basic_simulation is instantiated, so a wrong policy fails with a
+/// readable "constraints not satisfied" error naming the slot. A policy with `enabled == false` is never
+/// called: the simulation skips it with `if constexpr`, so it costs nothing.
+
+#include <concepts>
+
+#include "paintsph/core/kernels.hpp"
+#include "paintsph/step_context.hpp"
+
+PAINTSPH_NAMESPACE_BEGIN
+
+/// What a pressure solver returns for one sub-step.
+struct pressure_result {
+  std::size_t iterations = 0;  ///< solver iterations
+  real max_error = 0;          ///< largest relative compression max(0, rho - rho0)/rho0
+  real mean_error = 0;         ///< mean relative compression over all fluid particles
+  bool converged = true;       ///< error under the tolerance within the iteration cap
+};
+
+/// The canonical context the concepts are checked against.
+using canonical_context = step_context<kernels::cubic_spline>;
+
+/// Pressure slot: adds the pressure acceleration to ctx.acceleration, given the other accelerations.
+template <class P, class Ctx = canonical_context>
+concept pressure_policy = std::default_initializable<P> && requires(P p, const P cp, Ctx& ctx) {
+  { P::enabled } -> std::convertible_to<bool>;
+  { p.solve(ctx) } -> std::same_as<pressure_result>;
+  { cp.max_dt(ctx) } -> std::convertible_to<real>;
+};
+
+/// Force slots (viscosity, elasticity) and post-integration slots (diffusion, absorption): apply() acts
+/// on the context, max_dt() is the policy's stability limit on the sub-step (no_dt_limit if none).
+template <class P, class Ctx = canonical_context>
+concept step_policy = std::default_initializable<P> && requires(P p, const P cp, Ctx& ctx) {
+  { P::enabled } -> std::convertible_to<bool>;
+  p.apply(ctx);
+  { cp.max_dt(ctx) } -> std::convertible_to<real>;
+};
+
+/// A slot filler that does nothing and costs nothing.
+struct none_policy {
+  static constexpr bool enabled = false;  ///< never called by the simulation
+  /// Settings of a policy without settings.
+  struct settings_type {};
+  settings_type settings;  ///< unused
+  /// Does nothing.
+  template <class Ctx>
+  void apply(Ctx&) noexcept {}
+  /// No limit.
+  template <class Ctx>
+  [[nodiscard]] real max_dt(const Ctx&) const noexcept {
+    return no_dt_limit;
+  }
+};
+
+namespace viscosity {
+/// No viscosity.
+struct none : none_policy {};
+}  // namespace viscosity
+namespace elasticity {
+/// No elasticity.
+struct none : none_policy {};
+}  // namespace elasticity
+namespace diffusion {
+/// No pigment diffusion.
+struct none : none_policy {};
+}  // namespace diffusion
+namespace absorption {
+/// No absorption into paper.
+struct none : none_policy {};
+}  // namespace absorption
+
+static_assert(step_policy<viscosity::none>);
+
+PAINTSPH_NAMESPACE_END

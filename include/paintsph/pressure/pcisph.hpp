@@ -1,0 +1,157 @@
+#pragma once
+/// @file
+/// pressure::pcisph: predictive-corrective incompressible SPH (Solenthaler & Pajarola 2009).
+///
+/// Each iteration predicts v* = v + dt (a + a_p) and x* = x + dt v*, evaluates the density at x*, raises
+/// the pressure by delta * (rho* - rho0) (clamped at >= 0 so the free surface never pulls), and recomputes
+/// the pressure acceleration a_p at the current positions. delta comes from a full prototype neighbourhood
+/// on the lattice of the particle spacing.
+///
+/// Convergence is measured on compression only (each particle's error clamped at >= 0), because the
+/// signed mean is pulled down by under-dense free-surface particles and stops the solver too early.
+/// The loop stops when the MEAN compression is at or under `tolerance` after at least `min_iterations`;
+/// the max is reported as well. Pressure is warm-started from the previous sub-step.
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "paintsph/core/parallel.hpp"
+#include "paintsph/policies.hpp"
+
+PAINTSPH_NAMESPACE_BEGIN
+
+namespace pressure {
+
+/// Sum over a full prototype neighbourhood (cubic lattice of `spacing`, origin excluded) of
+/// |sum grad W|^2 + sum |grad W|^2, in 1/m^8: the denominator of PCISPH's delta.
+template <class Kernel>
+[[nodiscard]] real prototype_gradient_sum(const Kernel& k, real spacing) {
+  const int n = static_cast<int>(std::ceil(k.support() / spacing)) + 1;
+  vec3 sum = vec3::Zero();
+  real sq = 0;
+  for (int z = -n; z <= n; ++z)
+    for (int y = -n; y <= n; ++y)
+      for (int x = -n; x <= n; ++x) {
+        const vec3 g = k.gradient(vec3(real(x), real(y), real(z)) * spacing);
+        sum += g;
+        sq += g.squaredNorm();
+      }
+  return sum.squaredNorm() + sq;
+}
+
+/// PCISPH pressure solver.
+class pcisph {
+ public:
+  static constexpr bool enabled = true;  ///< always runs
+  /// Settings.
+  struct settings_type {
+    real tolerance = real(0.01);       ///< eta: stop when the mean relative compression is <= this, in (0, 1)
+    std::size_t min_iterations = 3;    ///< at least this many corrections, in [1, max_iterations]
+    std::size_t max_iterations = 100;  ///< cap; the step flags pressure_not_converged when reached, in [1, 10000]
+    bool warm_start = true;            ///< start from the previous sub-step's pressure
+    /// Throws config_error when out of range.
+    void validate() const {
+      validate::in_range("pcisph.tolerance", tolerance, real(1e-6), real(0.999));
+      validate::in_range("pcisph.max_iterations", max_iterations, std::size_t{1}, std::size_t{10000});
+      validate::in_range("pcisph.min_iterations", min_iterations, std::size_t{1}, max_iterations);
+    }
+  };
+  settings_type settings;  ///< settings
+
+  /// Iterates to the tolerance and adds the pressure acceleration to ctx.acceleration.
+  template <class Ctx>
+  pressure_result solve(Ctx& ctx) {
+    auto& f = ctx.fluid;
+    const std::size_t n = f.size();
+    pressure_result res;
+    if (n == 0) return res;
+    if (grad_sum_ <= 0 || spacing_ != ctx.spacing || support_ != ctx.kernel.support()) {
+      grad_sum_ = prototype_gradient_sum(ctx.kernel, ctx.spacing);
+      spacing_ = ctx.spacing;
+      support_ = ctx.kernel.support();
+    }
+    const real dt = ctx.dt;
+    const auto x = f.positions();
+    const auto v = f.velocities();
+    const auto m = f.masses();
+    const auto p = f.pressures();
+    const auto& b = ctx.boundary;
+    xp_.resize(n);
+    ap_.resize(n);
+    err_.resize(n);
+    if (!settings.warm_start) std::fill(p.begin(), p.end(), real(0));
+
+    auto pressure_accel = [&] {
+      parallel_for_each(n, [&](std::size_t i) {
+        const real r0i = ctx.rest_density(i);
+        const real pi = p[i] / (r0i * r0i);
+        vec3 a = vec3::Zero();
+        for (const std::uint32_t j : ctx.fluid_neighbors.of(i)) {
+          const real r0j = ctx.rest_density(j);
+          a -= m[j] * (pi + p[j] / (r0j * r0j)) * ctx.kernel.gradient(x[i] - x[j]);
+        }
+        for (const std::uint32_t k : ctx.boundary_neighbors.of(i)) a -= r0i * b.volumes[k] * pi * ctx.kernel.gradient(x[i] - b.positions[k]);
+        ap_[i] = a;
+      });
+    };
+    pressure_accel();
+
+    const real w0 = ctx.kernel.value(0);
+    for (;;) {
+      // Predict positions and their density error.
+      parallel_for_each(n, [&](std::size_t i) { xp_[i] = x[i] + dt * (v[i] + dt * (ctx.acceleration[i] + ap_[i])); });
+      parallel_for_each(n, [&](std::size_t i) {
+        const real r0i = ctx.rest_density(i);
+        real rho = m[i] * w0;
+        for (const std::uint32_t j : ctx.fluid_neighbors.of(i)) rho += m[j] * ctx.kernel.value((xp_[i] - xp_[j]).norm());
+        for (const std::uint32_t k : ctx.boundary_neighbors.of(i)) rho += r0i * b.volumes[k] * ctx.kernel.value((xp_[i] - b.positions[k]).norm());
+        err_[i] = rho - r0i;
+      });
+      const auto stats = parallel_reduce_each(
+          n, error_stats{},
+          [&](std::size_t i) {
+            const real e = std::max(real(0), err_[i]) / ctx.rest_density(i);
+            return error_stats{e, e};
+          },
+          [](error_stats a, error_stats c) { return error_stats{std::max(a.max, c.max), a.sum + c.sum}; });
+      res.max_error = stats.max;
+      res.mean_error = stats.sum / static_cast<real>(n);
+      if (res.iterations >= settings.min_iterations && res.mean_error <= settings.tolerance) break;
+      if (res.iterations >= settings.max_iterations) {
+        res.converged = false;
+        break;
+      }
+      // Correct the pressure and recompute its acceleration.
+      parallel_for_each(n, [&](std::size_t i) {
+        const real r0i = ctx.rest_density(i);
+        const real delta = r0i * r0i / (real(2) * dt * dt * m[i] * m[i] * grad_sum_);
+        p[i] = std::max(real(0), p[i] + delta * err_[i]);
+      });
+      pressure_accel();
+      ++res.iterations;
+    }
+    parallel_for_each(n, [&](std::size_t i) { ctx.acceleration[i] += ap_[i]; });
+    return res;
+  }
+
+  /// PCISPH adds no limit of its own (the CFL and force limits apply).
+  template <class Ctx>
+  [[nodiscard]] real max_dt(const Ctx&) const noexcept {
+    return no_dt_limit;
+  }
+
+ private:
+  struct error_stats {
+    real max = 0, sum = 0;
+  };
+  real grad_sum_ = 0, spacing_ = 0, support_ = 0;
+  std::vector<vec3> xp_, ap_;
+  std::vector<real> err_;
+};
+
+static_assert(pressure_policy<pcisph>);
+
+}  // namespace pressure
+
+PAINTSPH_NAMESPACE_END

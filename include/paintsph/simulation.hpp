@@ -1,0 +1,306 @@
+#pragma once
+/// @file
+/// basic_simulation: one scene of fluid particles among wall and paper particles, advanced by the
+/// policies it is composed of. Build it with simulation_builder (builder.hpp).
+
+#include <algorithm>
+#include <cmath>
+#include <span>
+#include <vector>
+
+#include "paintsph/core/boundary_set.hpp"
+#include "paintsph/core/kernels.hpp"
+#include "paintsph/core/materials.hpp"
+#include "paintsph/core/parallel.hpp"
+#include "paintsph/core/particle_set.hpp"
+#include "paintsph/forces/viscosity.hpp"
+#include "paintsph/neighbor/uniform_grid.hpp"
+#include "paintsph/policies.hpp"
+#include "paintsph/pressure/pcisph.hpp"
+#include "paintsph/step_context.hpp"
+#include "paintsph/step_report.hpp"
+
+PAINTSPH_NAMESPACE_BEGIN
+
+/// The policy bundle: one type per slot. The defaults are what simulation (the alias) uses.
+template <class Neighbor = neighbor::uniform_grid, class Pressure = pressure::pcisph, class Viscosity = viscosity::explicit_laplacian,
+          class Elasticity = elasticity::none, class Diffusion = diffusion::none, class Absorption = absorption::none,
+          class Kernel = kernels::cubic_spline>
+struct policies {
+  using neighbor_type = Neighbor;      ///< neighbour search
+  using pressure_type = Pressure;      ///< pressure solver
+  using viscosity_type = Viscosity;    ///< viscosity
+  using elasticity_type = Elasticity;  ///< elastic strain and plasticity
+  using diffusion_type = Diffusion;    ///< pigment diffusion
+  using absorption_type = Absorption;  ///< paper absorption
+  using kernel_type = Kernel;          ///< smoothing kernel
+};
+
+/// Scene-wide settings (units in each comment). The builder fills and validates them.
+struct simulation_settings {
+  real spacing = real(0.01);                   ///< particle spacing s, m, in [1e-6, 10]
+  real smoothing_ratio = 2;                    ///< kernel support h / s, in [1.2, 4]
+  vec3 gravity = vec3(0, real(-9.81), 0);      ///< m/s^2, each component finite
+  aabb domain;                                 ///< simulation box, m; left empty, the builder fits it around the shapes
+  real cfl = real(0.2);                        ///< CFL limit dt <= cfl * h / v_max (h = support), in (0, 1]
+  real force_factor = real(0.25);              ///< force limit dt <= force_factor * sqrt(h / |a|_max), in (0, 1]
+  real min_dt = real(1e-6);                    ///< smallest sub-step, s, in (0, max_dt]
+  real max_dt = real(0.005);                   ///< largest sub-step, s, in [min_dt, 1]
+  real fixed_dt = 0;                           ///< if > 0, every sub-step is this long (no adaptivity), s, in [0, 1]
+  std::size_t max_substeps = 20000;            ///< per advance() call; reaching it sets frame_incomplete, in [1, 1e7]
+  std::size_t reorder_interval = 25;           ///< sort particles into cell order every this many sub-steps (0 = never)
+
+  /// Kernel support h, m.
+  [[nodiscard]] real support() const noexcept { return smoothing_ratio * spacing; }
+  /// Throws config_error for any field out of range.
+  void validate() const {
+    validate::in_range("settings.spacing", spacing, real(1e-6), real(10));
+    validate::in_range("settings.smoothing_ratio", smoothing_ratio, real(1.2), real(4));
+    validate::finite("settings.gravity", gravity);
+    validate::in_range("settings.cfl", cfl, real(1e-4), real(1));
+    validate::in_range("settings.force_factor", force_factor, real(1e-4), real(1));
+    validate::in_range("settings.max_dt", max_dt, real(1e-9), real(1));
+    validate::in_range("settings.min_dt", min_dt, real(1e-12), max_dt);
+    validate::in_range("settings.fixed_dt", fixed_dt, real(0), real(1));
+    validate::in_range("settings.max_substeps", max_substeps, std::size_t{1}, std::size_t{10000000});
+  }
+};
+
+/// A simulation composed of the policies in P (a policies<...> bundle).
+template <class P = policies<>>
+  requires neighbor::neighbor_search<typename P::neighbor_type> && sph_kernel<typename P::kernel_type> &&
+           pressure_policy<typename P::pressure_type, step_context<typename P::kernel_type>> &&
+           step_policy<typename P::viscosity_type, step_context<typename P::kernel_type>> &&
+           step_policy<typename P::elasticity_type, step_context<typename P::kernel_type>> &&
+           step_policy<typename P::diffusion_type, step_context<typename P::kernel_type>> &&
+           step_policy<typename P::absorption_type, step_context<typename P::kernel_type>>
+class basic_simulation {
+ public:
+  using policies_type = P;                                     ///< the bundle
+  using kernel_type = typename P::kernel_type;                 ///< smoothing kernel
+  using context_type = step_context<kernel_type>;              ///< what policies see
+  using pressure_type = typename P::pressure_type;             ///< pressure slot
+  using viscosity_type = typename P::viscosity_type;           ///< viscosity slot
+  using elasticity_type = typename P::elasticity_type;         ///< elasticity slot
+  using diffusion_type = typename P::diffusion_type;           ///< diffusion slot
+  using absorption_type = typename P::absorption_type;         ///< absorption slot
+
+  /// Use simulation_builder; this constructor takes already validated parts.
+  basic_simulation(simulation_settings s, std::vector<fluid_material> materials, std::vector<paper_material> papers, particle_set fluid,
+                   boundary_set boundary)
+      : settings_(s),
+        materials_(std::move(materials)),
+        papers_(std::move(papers)),
+        fluid_(std::move(fluid)),
+        boundary_(std::move(boundary)),
+        kernel_(s.support()) {
+    if (boundary_.size() > 0) {
+      boundary_grid_.index(boundary_.positions, kernel_.support(), settings_.domain);
+    }
+  }
+
+  /// Advances the simulation by frame_dt seconds in adaptive sub-steps (or settings.fixed_dt ones).
+  /// Never throws on physics trouble: the report carries flags. If the state becomes non-finite, it is
+  /// rolled back to where it was at the start of this call and non_finite_state is set.
+  step_report advance(real frame_dt) {
+    step_report r;
+    if (!(std::isfinite(frame_dt) && frame_dt > 0)) return r;
+    snapshot_ = fluid_;
+    snapshot_boundary_ = boundary_;
+    const real t_end = time_ + frame_dt;
+    real t = time_;
+    while (t < t_end - real(1e-7) * frame_dt) {
+      if (r.substeps >= settings_.max_substeps) {
+        r.frame_incomplete = true;
+        break;
+      }
+      real dt = settings_.fixed_dt > 0 ? settings_.fixed_dt : choose_dt(r);
+      if (t + dt > t_end) dt = t_end - t;
+      else if (t + real(1.5) * dt > t_end) dt = (t_end - t) / 2;  // avoid a sliver of a last step
+      substep(dt, t, r);
+      if (!state_finite()) {
+        fluid_ = snapshot_;
+        boundary_ = snapshot_boundary_;
+        r.non_finite_state = true;
+        r.simulated = 0;
+        return r;
+      }
+      t += dt;
+      r.simulated += dt;
+    }
+    time_ = t;
+    r.particles_left_domain = r.particles_outside > 0;
+    return r;
+  }
+
+  /// Simulated time, s.
+  [[nodiscard]] real time() const noexcept { return time_; }
+  /// Fluid particles (read every frame, zero copy; spans valid until the next advance()).
+  [[nodiscard]] const particle_set& particles() const noexcept { return fluid_; }
+  /// Fluid particles, writable between advance() calls (e.g. to set velocities).
+  [[nodiscard]] particle_set& particles() noexcept { return fluid_; }
+  /// Wall and paper particles.
+  [[nodiscard]] const boundary_set& boundary() const noexcept { return boundary_; }
+  /// Wall and paper particles, writable (e.g. to move a plate: set velocities).
+  [[nodiscard]] boundary_set& boundary() noexcept { return boundary_; }
+  /// Fluid materials, indexed by particle_set::materials().
+  [[nodiscard]] std::span<const fluid_material> materials() const noexcept { return materials_; }
+  /// Paper materials, indexed by boundary_set::papers.
+  [[nodiscard]] std::span<const paper_material> papers() const noexcept { return papers_; }
+  /// Settings in force.
+  [[nodiscard]] const simulation_settings& settings() const noexcept { return settings_; }
+  /// The kernel (support h = settings().support()).
+  [[nodiscard]] const kernel_type& kernel() const noexcept { return kernel_; }
+  /// Fluid -> fluid neighbour lists of the last sub-step.
+  [[nodiscard]] const neighbor::neighbor_lists& fluid_neighbors() const noexcept { return ff_; }
+  /// Policy objects, to read their state or change their settings between advance() calls.
+  [[nodiscard]] pressure_type& pressure_policy() noexcept { return pressure_; }
+  [[nodiscard]] viscosity_type& viscosity_policy() noexcept { return viscosity_; }    ///< viscosity slot
+  [[nodiscard]] elasticity_type& elasticity_policy() noexcept { return elasticity_; } ///< elasticity slot
+  [[nodiscard]] diffusion_type& diffusion_policy() noexcept { return diffusion_; }    ///< diffusion slot
+  [[nodiscard]] absorption_type& absorption_policy() noexcept { return absorption_; } ///< absorption slot
+  [[nodiscard]] const absorption_type& absorption_policy() const noexcept { return absorption_; } ///< read-only
+  [[nodiscard]] const diffusion_type& diffusion_policy() const noexcept { return diffusion_; }    ///< read-only
+
+  /// Recomputes neighbour lists and densities for the current positions (done by every sub-step; call it
+  /// to read consistent densities after editing particles).
+  void refresh() {
+    update_neighbors();
+    compute_density();
+  }
+
+ private:
+  // A context for the current state (dt set by the caller).
+  context_type make_context(real dt, real t, step_report& r) {
+    return context_type{fluid_, boundary_, ff_, fb_, materials_, papers_, kernel_, accel_, remove_, dt, settings_.spacing, t, settings_.gravity, r};
+  }
+
+  real choose_dt(step_report& r) {
+    const real h = kernel_.support();
+    const auto v = fluid_.velocities();
+    const real v2 = parallel_reduce_each(v.size(), real(0), [&](std::size_t i) { return v[i].squaredNorm(); },
+                                         [](real a, real b) { return std::max(a, b); });
+    real a2 = parallel_reduce_each(accel_.size(), real(0), [&](std::size_t i) { return accel_[i].squaredNorm(); },
+                                   [](real a, real b) { return std::max(a, b); });
+    a2 = std::max(a2, settings_.gravity.squaredNorm());
+    real dt = settings_.max_dt;
+    if (v2 > 0) dt = std::min(dt, settings_.cfl * h / std::sqrt(v2));
+    if (a2 > 0) dt = std::min(dt, settings_.force_factor * std::sqrt(h / std::sqrt(a2)));
+    step_report scratch;
+    const context_type ctx = make_context(dt, time_, scratch);
+    dt = std::min(dt, pressure_.max_dt(ctx));
+    if constexpr (viscosity_type::enabled) dt = std::min(dt, viscosity_.max_dt(ctx));
+    if constexpr (elasticity_type::enabled) dt = std::min(dt, elasticity_.max_dt(ctx));
+    if constexpr (diffusion_type::enabled) dt = std::min(dt, diffusion_.max_dt(ctx));
+    if constexpr (absorption_type::enabled) dt = std::min(dt, absorption_.max_dt(ctx));
+    if (dt < settings_.min_dt) {
+      r.dt_at_minimum = true;
+      dt = settings_.min_dt;
+    }
+    return dt;
+  }
+
+  void update_neighbors() {
+    auto& grid = grid_;
+    if (settings_.reorder_interval > 0 && (steps_ % settings_.reorder_interval) == 0 && fluid_.size() > 0) {
+      grid.index(fluid_.positions(), kernel_.support(), settings_.domain);
+      fluid_.reorder(grid.cell_order());
+    }
+    const auto stats = grid.index(fluid_.positions(), kernel_.support(), settings_.domain);
+    outside_ = stats.outside;
+    grid.build_self_lists(ff_);
+    if (boundary_.size() > 0) {
+      boundary_grid_.build_query_lists(fluid_.positions(), fb_);
+    } else {
+      fb_.offsets.assign(fluid_.size() + 1, 0);
+      fb_.indices.clear();
+    }
+  }
+
+  void compute_density() {
+    const auto x = fluid_.positions();
+    const auto m = fluid_.masses();
+    const auto rho = fluid_.densities();
+    const auto mat = fluid_.materials();
+    const real w0 = kernel_.value(0);
+    parallel_for_each(fluid_.size(), [&](std::size_t i) {
+      real d = m[i] * w0;
+      for (const std::uint32_t j : ff_.of(i)) d += m[j] * kernel_.value((x[i] - x[j]).norm());
+      const real r0 = materials_[mat[i]].rest_density;
+      for (const std::uint32_t k : fb_.of(i)) d += r0 * boundary_.volumes[k] * kernel_.value((x[i] - boundary_.positions[k]).norm());
+      rho[i] = d;
+    });
+  }
+
+  void substep(real dt, real t, step_report& r) {
+    update_neighbors();
+    compute_density();
+    const std::size_t n = fluid_.size();
+    accel_.assign(n, settings_.gravity);
+    remove_.assign(n, 0);
+    context_type ctx = make_context(dt, t, r);
+    if constexpr (viscosity_type::enabled) viscosity_.apply(ctx);
+    if constexpr (elasticity_type::enabled) elasticity_.apply(ctx);
+    if constexpr (pressure_type::enabled) {
+      const pressure_result pr = pressure_.solve(ctx);
+      r.pressure_iterations += pr.iterations;
+      r.max_pressure_iterations = std::max(r.max_pressure_iterations, pr.iterations);
+      r.max_density_error = std::max(r.max_density_error, pr.max_error);
+      r.mean_density_error = std::max(r.mean_density_error, pr.mean_error);
+      if (!pr.converged) r.pressure_not_converged = true;
+    }
+    const auto x = fluid_.positions();
+    const auto v = fluid_.velocities();
+    parallel_for_each(n, [&](std::size_t i) {
+      v[i] += dt * accel_[i];
+      x[i] += dt * v[i];
+    });
+    if constexpr (diffusion_type::enabled) diffusion_.apply(ctx);
+    if constexpr (absorption_type::enabled) absorption_.apply(ctx);
+    if (std::find(remove_.begin(), remove_.end(), std::uint8_t{1}) != remove_.end()) {
+      r.absorbed += fluid_.remove_if(remove_);
+    }
+    r.particles_outside = outside_;
+    ++r.substeps;
+    ++steps_;
+    r.dt = dt;
+    r.dt_min = std::min(r.dt_min, dt);
+    r.dt_max = std::max(r.dt_max, dt);
+  }
+
+  bool state_finite() const {
+    const auto x = fluid_.positions();
+    const auto v = fluid_.velocities();
+    return parallel_reduce_each(x.size(), true, [&](std::size_t i) { return all_finite(x[i]) && all_finite(v[i]); },
+                                [](bool a, bool b) { return a && b; });
+  }
+
+  simulation_settings settings_;
+  std::vector<fluid_material> materials_;
+  std::vector<paper_material> papers_;
+  particle_set fluid_, snapshot_;
+  boundary_set boundary_, snapshot_boundary_;
+  kernel_type kernel_;
+  typename P::neighbor_type grid_, boundary_grid_;
+  neighbor::neighbor_lists ff_, fb_;
+  std::vector<vec3> accel_;
+  std::vector<std::uint8_t> remove_;
+  pressure_type pressure_;
+  viscosity_type viscosity_;
+  elasticity_type elasticity_;
+  diffusion_type diffusion_;
+  absorption_type absorption_;
+  real time_ = 0;
+  std::size_t steps_ = 0, outside_ = 0;
+
+  template <class>
+  friend class simulation_builder;
+};
+
+/// The default simulation: uniform grid, PCISPH, explicit viscosity, nothing else.
+using simulation = basic_simulation<>;
+
+/// The default simulation is compiled once inside the library.
+extern template class basic_simulation<>;
+
+PAINTSPH_NAMESPACE_END
