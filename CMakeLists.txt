@@ -21,7 +21,8 @@ option(PAINTSPH_DOUBLE "Use double instead of float as the scalar type" OFF)
 option(PAINTSPH_NATIVE "Compile for the build machine's CPU (-march=native)" OFF)
 option(PAINTSPH_INSTALL "Generate the install target" ${PROJECT_IS_TOP_LEVEL})
 
-if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+# Only a top-level build picks a default build type; a parent project keeps its own choice.
+if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 

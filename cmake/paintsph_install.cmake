@@ -1,20 +1,31 @@
+# Install rules and the config package (find_package(paintsph) with find_dependency for its public deps).
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
+
+set(PAINTSPH_CONFIG_DIR "${CMAKE_INSTALL_LIBDIR}/cmake/paintsph" CACHE STRING
+  "Install folder of paintsphConfig.cmake, relative to the prefix")
 
 install(TARGETS paintsph EXPORT paintsph-targets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(DIRECTORY include/paintsph DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(EXPORT paintsph-targets NAMESPACE paintsph::
-  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/paintsph)
+install(DIRECTORY "${PROJECT_SOURCE_DIR}/include/paintsph" DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT paintsph-targets NAMESPACE paintsph:: DESTINATION "${PAINTSPH_CONFIG_DIR}")
+install(FILES "${PROJECT_SOURCE_DIR}/LICENSE" DESTINATION "${CMAKE_INSTALL_DATADIR}/doc/paintsph")
 
-configure_package_config_file(cmake/paintsphConfig.cmake.in
-  "${CMAKE_CURRENT_BINARY_DIR}/paintsphConfig.cmake"
-  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/paintsph)
-write_basic_package_version_file("${CMAKE_CURRENT_BINARY_DIR}/paintsphConfigVersion.cmake"
+# A static library's private dependencies (PNG) become link dependencies of its users.
+get_target_property(_paintsph_type paintsph TYPE)
+if(_paintsph_type STREQUAL "STATIC_LIBRARY")
+  set(PAINTSPH_CONFIG_STATIC TRUE)
+else()
+  set(PAINTSPH_CONFIG_STATIC FALSE)
+endif()
+configure_package_config_file("${PROJECT_SOURCE_DIR}/cmake/paintsphConfig.cmake.in"
+  "${PROJECT_BINARY_DIR}/paintsphConfig.cmake"
+  INSTALL_DESTINATION "${PAINTSPH_CONFIG_DIR}")
+# 0.x: a minor version may break the API (docs/api_changes.md), so only the same minor is compatible.
+write_basic_package_version_file("${PROJECT_BINARY_DIR}/paintsphConfigVersion.cmake"
   COMPATIBILITY SameMinorVersion)
-install(FILES "${CMAKE_CURRENT_BINARY_DIR}/paintsphConfig.cmake"
-  "${CMAKE_CURRENT_BINARY_DIR}/paintsphConfigVersion.cmake"
-  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/paintsph)
+install(FILES "${PROJECT_BINARY_DIR}/paintsphConfig.cmake" "${PROJECT_BINARY_DIR}/paintsphConfigVersion.cmake"
+  DESTINATION "${PAINTSPH_CONFIG_DIR}")

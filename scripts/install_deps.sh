@@ -1,11 +1,18 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages paintsph needs to build, test and run its demo, when they are missing.
-# Run as root (or with sudo available). Usage: scripts/install_deps.sh [--plots]
+# Run as root (or as a user who can sudo). Usage: scripts/install_deps.sh [--plots]
 #   --plots  also install python3-matplotlib, used by the sweep charts
 set -euo pipefail
 
-packages=(g++ make cmake ninja-build pkg-config libeigen3-dev libtbb-dev catch2 libbenchmark-dev libfmt-dev libpng-dev clang-format)
+# git: scripts/test.sh checks the formatting of the files git tracks.
+packages=(g++ make cmake ninja-build pkg-config git libeigen3-dev libtbb-dev catch2 libbenchmark-dev libfmt-dev libpng-dev
+  clang-format)
 if [[ "${1:-}" == "--plots" ]]; then packages+=(python3 python3-matplotlib); fi
+
+if ! command -v dpkg-query >/dev/null 2>&1 || ! command -v apt-get >/dev/null 2>&1; then
+  echo "paintsph: this is not a Debian-like system; install by hand: ${packages[*]}" >&2
+  exit 1
+fi
 
 missing=()
 for p in "${packages[@]}"; do
@@ -15,7 +22,13 @@ if [[ ${#missing[@]} -eq 0 ]]; then exit 0; fi
 
 echo "paintsph: installing missing packages: ${missing[*]}"
 sudo=()
-if [[ $(id -u) -ne 0 ]]; then sudo=(sudo); fi
+if [[ $(id -u) -ne 0 ]]; then
+  if ! command -v sudo >/dev/null 2>&1; then
+    echo "paintsph: not root and sudo is not installed; as root run: apt-get install ${missing[*]}" >&2
+    exit 1
+  fi
+  sudo=(sudo)
+fi
 export DEBIAN_FRONTEND=noninteractive
 "${sudo[@]}" apt-get update -qq
 "${sudo[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null

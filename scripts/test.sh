@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The README's test command: installs what is missing, then
-#   1. checks formatting with clang-format,
+#   1. checks the formatting of every tracked C++ file with clang-format,
 #   2. builds everything in Release with warnings as errors and runs the whole test suite,
 #   3. builds again under ASan + UBSan and runs the whole test suite again.
 # Usage: scripts/test.sh [--no-sanitize]
@@ -8,23 +8,59 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install_deps.sh
 jobs=$(nproc)
+start=$SECONDS
+stage_start=$SECONDS
+stage() {  # prints how long the previous stage took, then the next stage's name
+  if [[ $SECONDS -gt $stage_start ]]; then echo "   ($((SECONDS - stage_start)) s)"; fi
+  stage_start=$SECONDS
+  echo "== $1"
+}
 
-echo "== clang-format check"
-git ls-files '*.hpp' '*.cpp' | xargs clang-format --dry-run -Werror
+stage "clang-format check ($(clang-format --version | grep -o 'version [0-9.]*'))"
+# Tracked files only (git ls-files), every C++ extension; safe.directory lets root check a tree owned by another user.
+# A failure is reported at the end, so one CI run also shows whether everything builds and passes.
+failed=()
+git_=(git -c safe.directory="$PWD")
+if "${git_[@]}" rev-parse --is-inside-work-tree >/dev/null 2>&1; then
+  mapfile -d '' files < <("${git_[@]}" ls-files -z -- '*.hpp' '*.cpp' '*.h' '*.hh' '*.cc' '*.cxx' '*.hxx' '*.ipp' '*.inl' '*.tpp')
+  unformatted=()
+  for f in "${files[@]}"; do
+    if [[ -f "$f" ]] && ! clang-format --dry-run -Werror "$f" >/dev/null 2>&1; then unformatted+=("$f"); fi
+  done
+  echo "checked ${#files[@]} tracked files"
+  # A nested style file (DisableFormat, another style) would quietly exempt a folder from the repo's style.
+  nested=$("${git_[@]}" ls-files -- '*.clang-format' '*_clang-format' '*.clang-format-ignore' | grep -vx '.clang-format' || true)
+  if [[ -n "$nested" ]]; then
+    echo "paintsph: only the top-level .clang-format may set the style; remove: $nested" >&2
+    failed+=("clang-format (nested style files)")
+  fi
+  if [[ ${#unformatted[@]} -gt 0 ]]; then
+    clang-format --dry-run "${unformatted[@]}" 2>&1 | head -n 30 || true
+    echo "paintsph: ${#unformatted[@]} files are not clang-formatted; fix with: clang-format -i ${unformatted[*]}" >&2
+    failed+=("clang-format")
+  fi
+else
+  echo "paintsph: not a git work tree, so there are no tracked files to check; skipping the format check" >&2
+fi
 
-echo "== Release build (warnings are errors)"
+stage "Release build (warnings are errors)"
 cmake -S . -B build/ci-release -G Ninja -DCMAKE_BUILD_TYPE=Release -DPAINTSPH_WERROR=ON >/dev/null
 cmake --build build/ci-release -j "$jobs"
-echo "== Release tests"
+stage "Release tests"
 ctest --test-dir build/ci-release --output-on-failure -j "$jobs" --timeout 900
 
 if [[ "${1:-}" != "--no-sanitize" ]]; then
-  echo "== ASan + UBSan build"
+  stage "ASan + UBSan build"
   cmake -S . -B build/ci-sanitize -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPAINTSPH_WERROR=ON -DPAINTSPH_SANITIZE=ON \
     -DPAINTSPH_BUILD_BENCH=OFF >/dev/null
   cmake --build build/ci-sanitize -j "$jobs"
-  echo "== ASan + UBSan tests"
+  stage "ASan + UBSan tests"
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     ctest --test-dir build/ci-sanitize --output-on-failure -j "$jobs" --timeout 1800
 fi
-echo "paintsph: all checks passed"
+stage "done"
+if [[ ${#failed[@]} -gt 0 ]]; then
+  echo "paintsph: FAILED: ${failed[*]} (builds and tests passed; $((SECONDS - start)) s)" >&2
+  exit 1
+fi
+echo "paintsph: all checks passed in $((SECONDS - start)) s"
