@@ -16,7 +16,9 @@
 #include <cstdio>
 #include <vector>
 
-#include <paintsph/paintsph.hpp>
+// Only the two headers it needs (not the umbrella header), to keep this test quick.
+#include <paintsph/io/png.hpp>
+#include <paintsph/neighbor/uniform_grid.hpp>
 
 namespace ps = paintsph;
 
