@@ -1,0 +1,228 @@
+#pragma once
+/// @file
+/// viscosity::implicit: backward Euler for the viscous term (after Weiler et al. 2018), no time-step limit.
+///
+/// With the Brookshaw / Morris Laplacian of viscosity::explicit_laplacian (same weights, same wall
+/// coupling), apply() solves
+///   (I - dt nu L) v_new = v + dt a,     a = ctx.acceleration on entry (gravity and earlier forces),
+/// and sets ctx.acceleration to (v_new - v) / dt, so the rest of the pipeline (pressure, integration) is
+/// unchanged. Row i is multiplied by the particle volume V_i = m_i / rho_i, which makes the system
+/// symmetric positive definite:
+///   V_i v_i + dt sum_j V_i V_j c_ij (v_i - v_j) + dt V_i sum_k psi_k c_ik v_i = V_i (v_i + dt a_i) + dt V_i sum_k psi_k c_ik v_k,
+///   c_ij = 2 nu_ij |x_ij . grad W_ij| / (|x_ij|^2 + 0.01 h^2),
+/// solved matrix-free by conjugate gradients with a Jacobi preconditioner. The operator acts on the three
+/// velocity components alike, so the per-particle 3x3 block Jacobi preconditioner is the scalar diagonal
+/// times I. Pair weights are computed once per solve and reused by every iteration.
+///
+/// Warm start: from the previous sub-step's viscous acceleration (v0 = v + dt a + dt a_visc,prev, matched by
+/// particle id across reordering and removal) or from v + dt a. Stops when ||r|| <= tolerance ||b|| (2-norms of
+/// the scaled system) after at least min_iterations, or at max_iterations. Iterations go to
+/// ctx.report.viscosity_iterations; last_solve() has the residual and whether it converged.
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "paintsph/core/parallel.hpp"
+#include "paintsph/policies.hpp"
+
+PAINTSPH_NAMESPACE_BEGIN
+
+namespace viscosity {
+
+/// How the implicit solve picks its first guess.
+enum class warm_start : std::uint8_t {
+  previous = 0,  ///< v + dt a + dt * (previous viscous acceleration of the same particle)
+  current = 1,   ///< v + dt a (velocity after the other forces)
+};
+
+/// What one implicit solve did.
+struct implicit_solve_info {
+  std::size_t iterations = 0;  ///< CG iterations
+  real residual = 0;           ///< final ||r|| / ||b||, dimensionless
+  bool converged = true;       ///< residual <= tolerance
+};
+
+/// Implicit (backward Euler) viscosity, unconditionally stable; max_dt() = no_dt_limit.
+class implicit {
+ public:
+  static constexpr bool enabled = true;  ///< always runs
+  /// Settings.
+  struct settings_type {
+    real wall_friction = 1;                   ///< scale of the viscous coupling to walls, in [0, 10]; 1 = no-slip
+    real tolerance = real(1e-4);              ///< relative residual ||r|| / ||b||, in [1e-10, 0.5] (float reaches about 1e-6)
+    std::size_t min_iterations = 1;           ///< at least this many CG iterations, in [0, max_iterations]
+    std::size_t max_iterations = 100;         ///< cap, in [1, 10000]
+    warm_start start = warm_start::previous;  ///< first guess
+    /// Throws config_error when out of range.
+    void validate() const {
+      validate::in_range("viscosity.wall_friction", wall_friction, real(0), real(10));
+      validate::in_range("viscosity.tolerance", tolerance, real(1e-10), real(0.5));
+      validate::in_range("viscosity.max_iterations", max_iterations, std::size_t{1}, std::size_t{10000});
+      validate::in_range("viscosity.min_iterations", min_iterations, std::size_t{0}, max_iterations);
+    }
+  };
+  settings_type settings;  ///< settings
+
+  /// Solves for the viscous velocity and replaces ctx.acceleration by (v_new - v) / dt.
+  template <class Ctx>
+  void apply(Ctx& ctx) {
+    auto& f = ctx.fluid;
+    const std::size_t n = f.size();
+    info_ = {};
+    if (n == 0 || !(ctx.dt > 0)) return;
+    const real dt = ctx.dt;
+    const auto x = f.positions();
+    const auto v = f.velocities();
+    const auto m = f.masses();
+    const auto rho = f.densities();
+    const auto mat = f.materials();
+    const auto& b = ctx.boundary;
+    const auto& nl = ctx.fluid_neighbors;
+    const real h = ctx.kernel.support();
+    const real eta2 = real(0.01) * h * h;
+    const real wall = settings.wall_friction;
+
+    coef_.resize(nl.indices.size());
+    diag_.resize(n);
+    rhs_.resize(n);
+    sol_.resize(n);
+    r_.resize(n);
+    z_.resize(n);
+    p_.resize(n);
+    q_.resize(n);
+    // Pair weights dt V_i V_j c_ij, the diagonal and the right-hand side.
+    parallel_for_each(n, [&](std::size_t i) {
+      const real vi = m[i] / rho[i];
+      const real nu_i = ctx.materials[mat[i]].kinematic_viscosity;
+      real off = 0;
+      const std::uint32_t begin = nl.offsets[i], end = nl.offsets[i + 1];
+      for (std::uint32_t e = begin; e < end; ++e) {
+        const std::uint32_t j = nl.indices[e];
+        const real nu = real(0.5) * (nu_i + ctx.materials[mat[j]].kinematic_viscosity);
+        const vec3 d = x[i] - x[j];
+        const real c = -real(2) * nu * d.dot(ctx.kernel.gradient(d)) / (d.squaredNorm() + eta2);
+        const real w = dt * (vi * (m[j] / rho[j])) * c;
+        coef_[e] = w;
+        off += w;
+      }
+      real wall_diag = 0;
+      vec3 wall_rhs = vec3::Zero();
+      if (wall > 0) {
+        for (const std::uint32_t k : ctx.boundary_neighbors.of(i)) {
+          const vec3 d = x[i] - b.positions[k];
+          const real c = -wall * b.volumes[k] * real(2) * nu_i * d.dot(ctx.kernel.gradient(d)) / (d.squaredNorm() + eta2);
+          wall_diag += c;
+          wall_rhs += c * b.velocities[k];
+        }
+      }
+      diag_[i] = vi + off + dt * vi * wall_diag;
+      const vec3 vstar = v[i] + dt * ctx.acceleration[i];
+      rhs_[i] = vi * vstar + dt * vi * wall_rhs;
+      sol_[i] = vstar;
+    });
+    if (settings.start == warm_start::previous) add_previous_guess(f, dt);
+
+    auto matvec = [&](const std::vector<vec3>& in, std::vector<vec3>& out) {
+      parallel_for_each(n, [&](std::size_t i) {
+        vec3 s = diag_[i] * in[i];
+        const std::uint32_t begin = nl.offsets[i], end = nl.offsets[i + 1];
+        for (std::uint32_t e = begin; e < end; ++e) s -= coef_[e] * in[nl.indices[e]];
+        out[i] = s;
+      });
+    };
+    auto dot = [&](const std::vector<vec3>& a, const std::vector<vec3>& c) {
+      return parallel_reduce_each(
+          n, real(0), [&](std::size_t i) { return a[i].dot(c[i]); }, [](real s, real t) { return s + t; });
+    };
+
+    const real bnorm = std::sqrt(dot(rhs_, rhs_));
+    matvec(sol_, q_);
+    parallel_for_each(n, [&](std::size_t i) {
+      r_[i] = rhs_[i] - q_[i];
+      z_[i] = r_[i] / diag_[i];
+      p_[i] = z_[i];
+    });
+    real rz = dot(r_, z_);
+    real rnorm = std::sqrt(dot(r_, r_));
+    const real target = settings.tolerance * bnorm;
+    std::size_t it = 0;
+    while (it < settings.max_iterations && (rnorm > target || it < settings.min_iterations)) {
+      if (!(rnorm > 0)) break;
+      matvec(p_, q_);
+      const real pq = dot(p_, q_);
+      if (!(pq > 0)) break;  // breakdown (exact solution reached or round-off)
+      const real alpha = rz / pq;
+      parallel_for_each(n, [&](std::size_t i) {
+        sol_[i] += alpha * p_[i];
+        r_[i] -= alpha * q_[i];
+        z_[i] = r_[i] / diag_[i];
+      });
+      const real rz_new = dot(r_, z_);
+      rnorm = std::sqrt(dot(r_, r_));
+      ++it;
+      if (!(rz > 0)) break;
+      const real beta = rz_new / rz;
+      rz = rz_new;
+      parallel_for_each(n, [&](std::size_t i) { p_[i] = z_[i] + beta * p_[i]; });
+    }
+    info_.iterations = it;
+    info_.residual = bnorm > 0 ? rnorm / bnorm : real(0);
+    info_.converged = rnorm <= target || !(bnorm > 0);
+    ctx.report.viscosity_iterations += it;
+
+    // Replace the acceleration and remember the viscous part for the next warm start.
+    prev_accel_.resize(n);
+    prev_ids_.assign(f.ids().begin(), f.ids().end());
+    const real inv_dt = real(1) / dt;
+    parallel_for_each(n, [&](std::size_t i) {
+      const vec3 a_new = (sol_[i] - v[i]) * inv_dt;
+      prev_accel_[i] = a_new - ctx.acceleration[i];
+      ctx.acceleration[i] = a_new;
+    });
+  }
+
+  /// No limit: backward Euler is unconditionally stable.
+  template <class Ctx>
+  [[nodiscard]] real max_dt(const Ctx&) const noexcept {
+    return no_dt_limit;
+  }
+
+  /// What the last apply() did.
+  [[nodiscard]] const implicit_solve_info& last_solve() const noexcept { return info_; }
+
+ private:
+  // sol_ += dt * previous viscous acceleration of the same particle (matched by id).
+  void add_previous_guess(const particle_set& f, real dt) {
+    const auto ids = f.ids();
+    const std::size_t n = ids.size();
+    if (prev_ids_.empty()) return;
+    if (prev_ids_.size() == n && std::equal(prev_ids_.begin(), prev_ids_.end(), ids.begin())) {
+      parallel_for_each(n, [&](std::size_t i) { sol_[i] += dt * prev_accel_[i]; });
+      return;
+    }
+    // Reordered or removed since the last solve: look the previous slot up by id.
+    std::uint32_t max_id = 0;
+    for (const auto id : prev_ids_) max_id = std::max(max_id, id);
+    for (const auto id : ids) max_id = std::max(max_id, id);
+    slot_.assign(static_cast<std::size_t>(max_id) + 1, UINT32_MAX);
+    for (std::size_t k = 0; k < prev_ids_.size(); ++k) slot_[prev_ids_[k]] = static_cast<std::uint32_t>(k);
+    parallel_for_each(n, [&](std::size_t i) {
+      const std::uint32_t k = slot_[ids[i]];
+      if (k != UINT32_MAX) sol_[i] += dt * prev_accel_[k];
+    });
+  }
+
+  std::vector<real> coef_, diag_;
+  std::vector<vec3> rhs_, sol_, r_, z_, p_, q_, prev_accel_;
+  std::vector<particle_id> prev_ids_;
+  std::vector<std::uint32_t> slot_;
+  implicit_solve_info info_;
+};
+
+static_assert(step_policy<implicit>);
+
+}  // namespace viscosity
+
+PAINTSPH_NAMESPACE_END
