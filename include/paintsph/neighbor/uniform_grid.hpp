@@ -57,17 +57,30 @@ class uniform_grid {
   /// grid would need more than max_cells cells.
   index_stats index(std::span<const vec3> points, real cell_size, const aabb& domain);
 
-  /// Builds the neighbour lists of the indexed points among themselves (self excluded), radius = cell size.
+  /// Builds the neighbour lists of the indexed points among themselves (self excluded), radius = cell size:
+  /// j is in out.of(i) when |x_i - x_j| < cell size. Lists are in the original numbering (or the one set by
+  /// renumber()); the order inside a list is fixed (cell order of the neighbours). Reuses out's storage.
   void build_self_lists(neighbor_lists& out) const;
-  /// Builds, for each query point, the list of indexed points within the cell size of it.
+  /// Builds, for each query point, the list of indexed points within the cell size of it (strictly less).
+  /// Non-finite queries get empty lists. Reuses out's storage.
   void build_query_lists(std::span<const vec3> queries, neighbor_lists& out) const;
 
   /// Calls f(j) for every indexed point j with |x_j - p| < radius (radius <= cell size), in a fixed order.
   template <class F>
   void for_each_near(const vec3& p, real radius, F&& f) const;
 
-  /// The permutation that puts the points in cell order: new k = old cell_order()[k].
+  /// The permutation that puts the points in cell order: new k = old cell_order()[k]. Cells are in
+  /// x-fastest linear order; inside a cell points keep their input order; non-finite points come last.
   [[nodiscard]] std::span<const std::uint32_t> cell_order() const noexcept { return sorted_; }
+  /// The permutation that puts the points in Morton (Z-curve) order of their cells: new k = old
+  /// morton_order()[k]. Inside a cell points keep their input order; non-finite points come last.
+  /// Better locality than cell_order() when rows of cells are long (large domains).
+  [[nodiscard]] std::vector<std::uint32_t> morton_order() const;
+  /// Tells the grid that the indexed points were permuted by `order` (new k = old order[k], for example
+  /// particle_set::reorder(cell_order())), so that every index the grid hands out refers to the new
+  /// numbering, without indexing again. `order` must be a permutation of [0, size()); it may alias
+  /// cell_order().
+  void renumber(std::span<const std::uint32_t> order);
   /// Start of each cell's run in cell_order(); size cell_count() + 2 (the last run holds non-finite points).
   [[nodiscard]] std::span<const std::uint32_t> cell_starts() const noexcept { return cell_start_; }
   /// Number of cells per axis.
@@ -88,14 +101,16 @@ class uniform_grid {
  private:
   template <class F>
   void visit_rows(const ivec3& c, F&& f) const;
-  void fill_lists(std::span<const vec3> queries, bool exclude_self, neighbor_lists& out) const;
+  struct sorted_queries;
+  void fill_lists(const sorted_queries& q, bool exclude_self, neighbor_lists& out) const;
 
   aabb domain_;
   real cell_ = 0, inv_cell_ = 0;
   ivec3 dims_ = ivec3::Zero();
-  std::vector<std::uint32_t> cell_start_;  // size cells + 2
-  std::vector<std::uint32_t> sorted_;      // original index of the k-th point in cell order
-  std::vector<real> sx_, sy_, sz_;         // coordinates in cell order (SoA for vectorised distance tests)
+  std::vector<std::uint32_t> cell_start_;   // size cells + 2
+  std::vector<std::uint32_t> sorted_;       // original index of the k-th point in cell order
+  std::vector<real> sx_, sy_, sz_;          // coordinates in cell order (SoA for vectorised distance tests)
+  std::vector<std::uint32_t> keys_, hist_;  // index() scratch, kept to avoid page faults on every call
 };
 
 /// The neighbour-search policy slot.
