@@ -1,0 +1,105 @@
+#pragma once
+/// @file
+/// paper_map: what liquid left on and in a horizontal sheet of paper (normal +y), on a 2D grid of cells
+/// over the sheet's (x, z) plane. Renderers read it without copying.
+///
+/// Cell (iu, iv) covers x in [x0 + iu c, x0 + (iu+1) c), z in [z0 + iv c, z0 + (iv+1) c) (c = cell size,
+/// (x0, z0) = origin); iu runs fastest. Three layers, each an areal density:
+///   pigment  kg/m^2, K values per cell (cell-major: the K pigments of one cell are contiguous);
+///   residue  m: height of the binder left on the surface (unabsorbable volume / cell area);
+///   wetness  m: liquid absorbed into the sheet below the cell (volume / cell area).
+/// Totals are value * cell_area summed over cells (total_pigment(), total_residue_volume(), ...).
+///
+/// Deposits use cloud-in-cell weights over the four nearest cell centres (sum 1), so they are smooth and
+/// conserve exactly what is put in; points outside the map are clamped onto its border cells.
+
+#include <cstddef>
+#include <span>
+#include <vector>
+
+#include "paintsph/core/vec.hpp"
+
+PAINTSPH_NAMESPACE_BEGIN
+
+namespace absorption {
+
+/// Placement and resolution of a paper_map.
+struct paper_map_spec {
+  vec2 origin = vec2::Zero();  ///< (x, z) of the lower corner of cell (0, 0), m (finite)
+  real cell = real(1e-3);      ///< cell edge, m, in [1e-7, 1]
+  int columns = 0;             ///< cells along x, in [1, 16384]
+  int rows = 0;                ///< cells along z, in [1, 16384]
+  real surface_y = 0;          ///< height of the sheet's top surface, m (finite); residue heights are above it
+
+  /// Throws config_error naming the field for any value out of range.
+  void validate() const;
+  /// The spec whose cells cover [lo, hi] in x and z (lo.y() ignored), m; surface at surface_y.
+  [[nodiscard]] static paper_map_spec covering(const vec3& lo, const vec3& hi, real cell, real surface_y);
+};
+
+/// Pigment, residue and wetness over a sheet. See the file comment for the layout and units.
+class paper_map {
+ public:
+  paper_map() = default;
+  /// A zeroed map with `pigments` pigment layers (validates the spec).
+  paper_map(const paper_map_spec& spec, std::size_t pigments);
+
+  /// Placement and resolution.
+  [[nodiscard]] const paper_map_spec& spec() const noexcept { return spec_; }
+  /// False for a default-constructed map (no paper in the scene yet).
+  [[nodiscard]] bool valid() const noexcept { return spec_.columns > 0; }
+  /// Cells along x.
+  [[nodiscard]] int columns() const noexcept { return spec_.columns; }
+  /// Cells along z.
+  [[nodiscard]] int rows() const noexcept { return spec_.rows; }
+  /// Cell edge, m.
+  [[nodiscard]] real cell_size() const noexcept { return spec_.cell; }
+  /// Cell area, m^2.
+  [[nodiscard]] real cell_area() const noexcept { return spec_.cell * spec_.cell; }
+  /// (x, z) of the lower corner of cell (0, 0), m.
+  [[nodiscard]] const vec2& origin() const noexcept { return spec_.origin; }
+  /// Number of pigments K.
+  [[nodiscard]] std::size_t pigment_count() const noexcept { return pigments_; }
+  /// Number of cells.
+  [[nodiscard]] std::size_t cell_count() const noexcept { return wetness_.size(); }
+  /// Linear index of cell (iu, iv) (no bounds check).
+  [[nodiscard]] std::size_t index(int iu, int iv) const noexcept {
+    return static_cast<std::size_t>(iv) * static_cast<std::size_t>(spec_.columns) + static_cast<std::size_t>(iu);
+  }
+  /// The cell holding world (x, z), clamped into the map.
+  [[nodiscard]] std::size_t cell_of(real x, real z) const noexcept;
+
+  /// Pigment areal density, kg/m^2, cell_count() * K values (cell-major), zero copy.
+  [[nodiscard]] std::span<const real> pigment() const noexcept { return pigment_; }
+  /// Binder residue height above the surface, m, one per cell, zero copy.
+  [[nodiscard]] std::span<const real> residue() const noexcept { return residue_; }
+  /// Absorbed liquid per area, m (volume / area), one per cell, zero copy.
+  [[nodiscard]] std::span<const real> wetness() const noexcept { return wetness_; }
+
+  /// Adds `mass` kg of pigment k around world (x, z) (cloud-in-cell).
+  void deposit_pigment(real x, real z, std::size_t k, double mass) noexcept;
+  /// Adds `volume` m^3 of binder residue around (x, z).
+  void deposit_residue(real x, real z, double volume) noexcept { spread(residue_, 1, 0, x, z, volume); }
+  /// Adds `volume` m^3 of absorbed liquid around (x, z).
+  void add_wetness(real x, real z, double volume) noexcept { spread(wetness_, 1, 0, x, z, volume); }
+  /// Zeroes every layer.
+  void clear() noexcept;
+
+  /// Total pigment k on the map, kg (summed in double).
+  [[nodiscard]] double total_pigment(std::size_t k) const noexcept;
+  /// Total residue volume, m^3.
+  [[nodiscard]] double total_residue_volume() const noexcept;
+  /// Total absorbed liquid volume, m^3.
+  [[nodiscard]] double total_wetness_volume() const noexcept;
+
+ private:
+  void spread(std::vector<real>& layer, std::size_t stride, std::size_t k, real x, real z, double amount) noexcept;
+
+  paper_map_spec spec_;
+  std::size_t pigments_ = 0;
+  std::vector<real> pigment_, residue_, wetness_;
+};
+
+}  // namespace absorption
+
+PAINTSPH_NAMESPACE_END

@@ -1,0 +1,103 @@
+#include "paintsph/absorption/paper_map.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "paintsph/core/validate.hpp"
+
+PAINTSPH_NAMESPACE_BEGIN
+
+namespace absorption {
+
+void paper_map_spec::validate() const {
+  validate::finite("paper_map_spec.origin", vec3(origin.x(), origin.y(), 0));
+  validate::in_range("paper_map_spec.cell", cell, real(1e-7), real(1));
+  validate::in_range("paper_map_spec.columns", columns, 1, 16384);
+  validate::in_range("paper_map_spec.rows", rows, 1, 16384);
+  validate::finite("paper_map_spec.surface_y", vec3(0, surface_y, 0));
+}
+
+paper_map_spec paper_map_spec::covering(const vec3& lo, const vec3& hi, real cell, real surface_y) {
+  paper_map_spec s;
+  s.origin = vec2(lo.x(), lo.z());
+  s.cell = cell;
+  s.surface_y = surface_y;
+  const auto count = [&](real extent) {
+    const double n = std::ceil(static_cast<double>(std::max(extent, real(0))) / static_cast<double>(cell));
+    return static_cast<int>(std::clamp(n, 1.0, 16384.0));
+  };
+  s.columns = count(hi.x() - lo.x());
+  s.rows = count(hi.z() - lo.z());
+  return s;
+}
+
+paper_map::paper_map(const paper_map_spec& spec, std::size_t pigments) : spec_(spec), pigments_(pigments) {
+  spec_.validate();
+  const std::size_t n = static_cast<std::size_t>(spec_.columns) * static_cast<std::size_t>(spec_.rows);
+  pigment_.assign(n * pigments_, real(0));
+  residue_.assign(n, real(0));
+  wetness_.assign(n, real(0));
+}
+
+std::size_t paper_map::cell_of(real x, real z) const noexcept {
+  const auto clamp_cell = [](real t, int n) {
+    if (!std::isfinite(t)) return 0;
+    return static_cast<int>(std::clamp(std::floor(static_cast<double>(t)), 0.0, static_cast<double>(n - 1)));
+  };
+  return index(clamp_cell((x - spec_.origin.x()) / spec_.cell, spec_.columns), clamp_cell((z - spec_.origin.y()) / spec_.cell, spec_.rows));
+}
+
+void paper_map::spread(std::vector<real>& layer, std::size_t stride, std::size_t k, real x, real z, double amount) noexcept {
+  if (!valid() || !(amount != 0)) return;
+  // Cloud-in-cell on cell centres; positions clamped to the span of centres so the weights sum to 1.
+  const double c = static_cast<double>(spec_.cell);
+  const auto axis = [&](real t, double o, int n, int& i0, double& f) {
+    double s = std::isfinite(t) ? (static_cast<double>(t) - o) / c - 0.5 : 0.0;
+    s = std::clamp(s, 0.0, static_cast<double>(n - 1));
+    i0 = std::min(static_cast<int>(std::floor(s)), std::max(n - 2, 0));
+    f = n > 1 ? s - static_cast<double>(i0) : 0.0;
+  };
+  int iu = 0, iv = 0;
+  double fu = 0, fv = 0;
+  axis(x, static_cast<double>(spec_.origin.x()), spec_.columns, iu, fu);
+  axis(z, static_cast<double>(spec_.origin.y()), spec_.rows, iv, fv);
+  const double per_area = amount / (c * c);
+  const auto add = [&](int u, int v, double w) {
+    if (w <= 0) return;
+    real& cell = layer[index(u, v) * stride + k];
+    cell = static_cast<real>(static_cast<double>(cell) + per_area * w);
+  };
+  add(iu, iv, (1 - fu) * (1 - fv));
+  if (spec_.columns > 1) add(iu + 1, iv, fu * (1 - fv));
+  if (spec_.rows > 1) add(iu, iv + 1, (1 - fu) * fv);
+  if (spec_.columns > 1 && spec_.rows > 1) add(iu + 1, iv + 1, fu * fv);
+}
+
+void paper_map::deposit_pigment(real x, real z, std::size_t k, double mass) noexcept {
+  if (k < pigments_) spread(pigment_, pigments_, k, x, z, mass);
+}
+
+void paper_map::clear() noexcept {
+  std::fill(pigment_.begin(), pigment_.end(), real(0));
+  std::fill(residue_.begin(), residue_.end(), real(0));
+  std::fill(wetness_.begin(), wetness_.end(), real(0));
+}
+
+namespace {
+double layer_total(const std::vector<real>& layer, std::size_t stride, std::size_t k, real area) {
+  double sum = 0;
+  for (std::size_t i = k; i < layer.size(); i += stride) sum += static_cast<double>(layer[i]);
+  return sum * static_cast<double>(area);
+}
+}  // namespace
+
+double paper_map::total_pigment(std::size_t k) const noexcept {
+  return k < pigments_ ? layer_total(pigment_, pigments_, k, cell_area()) : 0.0;
+}
+double paper_map::total_residue_volume() const noexcept { return layer_total(residue_, 1, 0, cell_area()); }
+double paper_map::total_wetness_volume() const noexcept { return layer_total(wetness_, 1, 0, cell_area()); }
+
+}  // namespace absorption
+
+PAINTSPH_NAMESPACE_END

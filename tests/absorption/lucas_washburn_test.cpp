@@ -1,0 +1,142 @@
+// absorption::lucas_washburn inside a basic_simulation: a drop falling on paper.
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include <fmt/format.h>
+#include <catch2/catch.hpp>
+
+#include "absorption/drop_scene.hpp"
+
+namespace ps = paintsph;
+using ps::real;
+using ps::vec3;
+
+namespace {
+
+void run(drop_scene::sim_type& sim, real duration, real frame = real(0.01)) {
+  for (real t = 0; t < duration - real(1e-6); t += frame) {
+    const ps::step_report r = sim.advance(frame);
+    REQUIRE_FALSE(r.non_finite_state);
+  }
+}
+
+double lowest_y(const drop_scene::sim_type& sim) {
+  double y = 1e9;
+  for (const vec3& x : sim.particles().positions()) y = std::min(y, static_cast<double>(x.y()));
+  return y;
+}
+
+struct profile {
+  double max_height = 0;    // tallest standing layer (residue + liquid), m
+  double mean_height = 0;   // over covered cells, m
+  double pigment_cv = 0;    // std/mean of the pigment layer over covered cells
+  double pigment_peak = 0;  // max/mean of the pigment layer over covered cells
+  double residue_max = 0;   // binder residue only, m
+  std::size_t covered = 0;  // cells with pigment above 5% of the peak
+};
+
+profile measure(const drop_scene::sim_type& sim) {
+  profile p;
+  const auto h = drop_scene::standing_height(sim);
+  const auto a = drop_scene::pigment_layer(sim, 0);
+  const double peak = *std::max_element(a.begin(), a.end());
+  double sum = 0, sum2 = 0, hsum = 0;
+  for (std::size_t c = 0; c < a.size(); ++c) {
+    p.max_height = std::max(p.max_height, h[c]);
+    p.residue_max = std::max(p.residue_max, static_cast<double>(sim.absorption_policy().map().residue()[c]));
+    if (!(a[c] > 0.05 * peak)) continue;
+    ++p.covered;
+    sum += a[c];
+    sum2 += a[c] * a[c];
+    hsum += h[c];
+  }
+  if (p.covered > 0) {
+    const double n = static_cast<double>(p.covered), mean = sum / n;
+    p.pigment_cv = std::sqrt(std::max(0.0, sum2 / n - mean * mean)) / mean;
+    p.pigment_peak = peak / mean;
+    p.mean_height = hsum / n;
+  }
+  return p;
+}
+
+}  // namespace
+
+TEST_CASE("drop on paper with capillary radius 0 absorbs nothing", "[absorption]") {
+  ps::paper_material sealed = drop_scene::absorbent_paper();
+  sealed.capillary_radius = 0;
+  auto sim = drop_scene::build(sealed, drop_scene::watercolor());
+  const std::size_t n0 = sim.particles().size();
+  const double v0 = drop_scene::fluid_volume(sim), p0 = drop_scene::fluid_pigment(sim, 0);
+  run(sim, real(0.12));
+  fmt::print("sealed sheet: {} particles, lowest particle at y = {:.2f} mm after 0.12 s\n", sim.particles().size(), lowest_y(sim) * 1e3);
+  CHECK(lowest_y(sim) < 0.0015);  // the drop has landed on the sheet (surface at y = 0)
+  CHECK(sim.particles().size() == n0);
+  CHECK(sim.absorption_policy().statistics().absorbed == 0);
+  CHECK(sim.absorption_policy().statistics().deposited_pigment == 0);
+  for (const real l : sim.particles().penetrations()) CHECK(l == 0);
+  CHECK(drop_scene::boundary_wetness(sim) == 0);
+  CHECK(sim.absorption_policy().map().total_wetness_volume() == 0);
+  CHECK(sim.absorption_policy().map().total_pigment(0) == 0);
+  CHECK(drop_scene::fluid_volume(sim) == Approx(v0).epsilon(1e-12));
+  CHECK(drop_scene::fluid_pigment(sim, 0) == Approx(p0).epsilon(1e-6));
+}
+
+TEST_CASE("absorption conserves pigment and liquid volume", "[absorption]") {
+  ps::fluid_material paint = drop_scene::watercolor();
+  paint.absorbable_fraction = real(0.7);  // 30% binder residue
+  auto sim = drop_scene::build(drop_scene::absorbent_paper(), paint);
+  const double pig0[2] = {drop_scene::fluid_pigment(sim, 0), drop_scene::fluid_pigment(sim, 1)};
+  const double v0 = drop_scene::fluid_volume(sim);
+  const std::size_t n0 = sim.particles().size();
+  double worst_pig = 0, worst_vol = 0, worst_bnd = 0, worst_wet = 0;
+  for (int frame = 0; frame < 15; ++frame) {
+    run(sim, real(0.01));
+    const auto& map = sim.absorption_policy().map();
+    for (std::size_t k = 0; k < 2; ++k) {
+      const double fluid = drop_scene::fluid_pigment(sim, k);
+      worst_pig = std::max(worst_pig, std::abs(fluid + map.total_pigment(k) - pig0[k]) / pig0[k]);
+      worst_bnd = std::max(worst_bnd, std::abs(fluid + drop_scene::boundary_pigment(sim, k) - pig0[k]) / pig0[k]);
+    }
+    const double vf = drop_scene::fluid_volume(sim);
+    worst_vol = std::max(worst_vol, std::abs(vf + map.total_wetness_volume() + map.total_residue_volume() - v0) / v0);
+    worst_wet = std::max(worst_wet, std::abs(drop_scene::boundary_wetness(sim) - map.total_wetness_volume()) / v0);
+  }
+  const auto& st = sim.absorption_policy().statistics();
+  fmt::print(
+      "conservation: {} of {} particles absorbed in 0.15 s; pigment (fluid + map) rel. error {:.2e}, (fluid + paper particles) {:.2e}; "
+      "volume (fluid + wetness + residue) {:.2e}; paper-particle vs map wetness {:.2e}\n",
+      st.absorbed, n0, worst_pig, worst_bnd, worst_vol, worst_wet);
+  CHECK(st.absorbed > n0 / 4);  // the test exercises absorption
+  CHECK(worst_pig < 1e-5);
+  CHECK(worst_bnd < 1e-5);
+  CHECK(worst_vol < 1e-5);
+  CHECK(worst_wet < 1e-5);
+  CHECK(sim.absorption_policy().map().total_residue_volume() ==
+        Approx(0.3 / 0.7 * sim.absorption_policy().map().total_wetness_volume()).epsilon(1e-4));
+}
+
+TEST_CASE("drop on absorbent paper leaves flatter pigment and less residue than on canvas", "[absorption]") {
+  ps::fluid_material paint = drop_scene::watercolor(real(1e-3));  // viscous enough to stand as a dome on canvas
+  paint.absorbable_fraction = real(0.9);                          // a little binder stays as residue
+  auto on_paper = drop_scene::build(drop_scene::absorbent_paper(), paint);
+  auto on_canvas = drop_scene::build(drop_scene::canvas(), paint);
+  const std::size_t n0 = on_paper.particles().size();
+  run(on_paper, real(0.2));
+  run(on_canvas, real(0.2));
+  const profile p = measure(on_paper), c = measure(on_canvas);
+  fmt::print("drop of {} particles after 0.2 s:\n", n0);
+  fmt::print(
+      "  paper  (r_c = 1e-5 m): {:4} absorbed, standing layer max {:.3f} mm, mean {:.3f} mm, binder residue max {:.4f} mm, "
+      "pigment cv {:.2f}, peak/mean {:.2f}, {} cells\n",
+      on_paper.absorption_policy().statistics().absorbed, p.max_height * 1e3, p.mean_height * 1e3, p.residue_max * 1e3, p.pigment_cv,
+      p.pigment_peak, p.covered);
+  fmt::print(
+      "  canvas (r_c = 1e-8 m): {:4} absorbed, standing layer max {:.3f} mm, mean {:.3f} mm, binder residue max {:.4f} mm, "
+      "pigment cv {:.2f}, peak/mean {:.2f}, {} cells\n",
+      on_canvas.absorption_policy().statistics().absorbed, c.max_height * 1e3, c.mean_height * 1e3, c.residue_max * 1e3, c.pigment_cv,
+      c.pigment_peak, c.covered);
+  CHECK(p.max_height < c.max_height);
+  CHECK(p.mean_height < c.mean_height);
+  CHECK(p.pigment_cv < c.pigment_cv);
+}
