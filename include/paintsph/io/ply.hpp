@@ -1,0 +1,41 @@
+#pragma once
+/// @file
+/// Binary little-endian PLY for particles and triangle meshes, and readers for both.
+///
+/// Particles: one `vertex` element with float (double in double-precision builds) properties
+/// x y z [vx vy vz] [density] [pressure] [c0 .. c(K-1)], then [material] as ushort and [id] as uint.
+/// Meshes: `vertex` with x y z [nx ny nz] and `face` with `property list uchar uint vertex_indices`.
+/// The readers accept any binary_little_endian PLY with those property names (any numeric type; faces
+/// with more than three vertices are fan-triangulated); ASCII and big-endian files are rejected.
+
+#include <filesystem>
+#include <span>
+
+#include "paintsph/core/particle_set.hpp"
+#include "paintsph/io/particle_table.hpp"
+#include "paintsph/render/mesh.hpp"
+
+PAINTSPH_NAMESPACE_BEGIN
+
+namespace io {
+
+/// Writes the particles of `set` (position plus the chosen attributes). Particles whose `skip` flag is
+/// non-zero are left out (`skip` empty = none; otherwise its size must equal set.size(), else config_error).
+/// Creates missing parent folders; throws io_error naming the path when it cannot write.
+void write_particles_ply(const std::filesystem::path& path, const particle_set& set, const particle_fields& fields = {},
+                         std::span<const std::uint8_t> skip = {});
+
+/// Reads a particle PLY (as written above, or any binary PLY with x y z). Throws io_error naming the path
+/// when the file is missing, not a binary little-endian PLY, truncated, or has no x y z.
+[[nodiscard]] particle_table read_particles_ply(const std::filesystem::path& path);
+
+/// Writes a triangle mesh (normals too when mesh.normals is filled). Throws io_error naming the path.
+void write_mesh_ply(const std::filesystem::path& path, const render::triangle_mesh& mesh);
+
+/// Reads a triangle mesh. Throws io_error naming the path on a missing, malformed or truncated file or
+/// an out-of-range vertex index.
+[[nodiscard]] render::triangle_mesh read_mesh_ply(const std::filesystem::path& path);
+
+}  // namespace io
+
+PAINTSPH_NAMESPACE_END
