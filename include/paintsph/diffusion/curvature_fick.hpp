@@ -1,0 +1,247 @@
+#pragma once
+/// @file
+/// diffusion::curvature_fick: Fick diffusion with the paper's curvature-based diffusivity (Eq. 8),
+///   D = omega_D (-lap c) / |grad c|,
+/// per pigment (it depends on that pigment's field), omega_D per material (fluid_material::diffusivity_weight).
+///
+/// Evaluation, per sub-cycle and per pigment:
+/// - lap c_i = sum_j b_ij (c_i - c_j) with the pair coefficients of pairwise.hpp, and
+///   grad c_i = sum_j (m_j/rho_j) (c_j - c_i) grad W_ij (difference form: zero in a uniform field);
+/// - kappa_i = -lap c_i / max(|grad c_i|, gradient_floor / h), 1/m. The floor is the guard where |grad c| -> 0:
+///   there kappa takes the sign of -lap c with a bounded magnitude, so a smooth maximum (where Eq. 8 tends to
+///   +infinity) ends up at D_max and a flat region, where lap c = 0 too, at 0;
+/// - the pair diffusivity is Eq. 8 at the pair midpoint,
+///   D_ij = clamp(omega_ij * (kappa_i + kappa_j) / 2, 0, max_diffusivity),
+///   with omega_ij = 2 omega_i omega_j / (omega_i + omega_j), the harmonic mean over materials (as fick does
+///   for D: a material with omega_D = 0 takes no part), and the arithmetic mean of the curvature, which is a
+///   smooth field, not a material property. D_ij is symmetric, so pigment is conserved exactly.
+///   Why not the harmonic mean of particle D's: Eq. 8 is <= 0 on the outer half of every front (where lap c > 0),
+///   so after the clamp D_i = 0 there and a harmonic mean would freeze every front in place.
+/// - one explicit Euler step as in fick.
+///
+/// The result: diffusion is fast where the pigment field is convex (-lap c > 0: the body of a blob, the tip of
+/// a bulge) and stops where it is concave, which amplifies small irregularities of the front instead of
+/// smoothing them (the irregular fronts of the paper's Figure 3). The front itself moves only by the
+/// averaging with the inner side, so it stays sharp.
+///
+/// Time step: as fick with D_max = settings.max_diffusivity (the clamp is what makes the explicit limit finite):
+/// dt_limit = min(dt_factor h^2 / max_diffusivity, 0.5 / (max_diffusivity max_i sum_j |b_ij|)); apply() takes
+/// ceil(ctx.dt / dt_limit) sub-cycles, recomputing D in each. max_diffusivity therefore sets the cost.
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <vector>
+
+#include "paintsph/core/validate.hpp"
+#include "paintsph/diffusion/pairwise.hpp"
+#include "paintsph/policies.hpp"
+
+PAINTSPH_NAMESPACE_BEGIN
+
+namespace diffusion {
+
+/// Curvature-based (Eq. 8) Fick diffusion.
+class curvature_fick {
+ public:
+  static constexpr bool enabled = true;  ///< runs after integration every sub-step
+  /// Settings.
+  struct settings_type {
+    real max_diffusivity = real(1e-5);  ///< D_max, upper clamp of Eq. 8's D, m^2/s, in [1e-15, 1]; sets the explicit limit
+    real gradient_floor = real(1e-3);   ///< |grad c| guard g0 = gradient_floor / h (c is a mass fraction), dimensionless, in [1e-9, 1]
+    real dt_factor = real(0.1);         ///< explicit limit dt <= dt_factor h^2 / D_max, dimensionless, in [1e-4, 0.5]
+    bool renormalize = true;  ///< scale the Laplacian so that it is exact for quadratic fields (pairwise.hpp); off = plain Brookshaw sum
+    bool subcycle = true;     ///< true: sub-cycle inside apply(); false: limit the flow step through max_dt()
+    /// Throws config_error when out of range.
+    void validate() const {
+      validate::in_range("diffusion.max_diffusivity", max_diffusivity, real(1e-15), real(1));
+      validate::in_range("diffusion.gradient_floor", gradient_floor, real(1e-9), real(1));
+      validate::in_range("diffusion.dt_factor", dt_factor, real(1e-4), real(0.5));
+    }
+  };
+  settings_type settings;  ///< settings
+
+  /// Diffuses ctx.fluid's concentrations over ctx.dt seconds.
+  template <class Ctx>
+  void apply(Ctx& ctx) {
+    auto& f = ctx.fluid;
+    const std::size_t k = f.pigment_count();
+    last_subcycles_ = 0;
+    last_limit_ = 0;
+    if (k == 0 || f.size() == 0 || !(ctx.dt > real(0)) || !any_weight(ctx)) return;
+    const auto mat = f.materials();
+    const auto x = f.positions();
+    const auto m = f.masses();
+    const auto rho = f.densities();
+    const auto& nl = ctx.fluid_neighbors;
+    build_pair_coefficients(ctx, coef_, settings.renormalize, alpha_);
+    grad_.resize(nl.pairs());
+    omega_.resize(nl.pairs());
+    parallel_for_each(f.size(), [&](std::size_t i) {
+      const real wi = ctx.materials[mat[i]].diffusivity_weight;
+      for (std::uint32_t p = nl.offsets[i]; p < nl.offsets[i + 1]; ++p) {
+        const std::uint32_t j = nl.indices[p];
+        const real r = (x[i] - x[j]).norm();
+        grad_[p] = r > real(0) ? m[j] / rho[j] * ctx.kernel.derivative(r) / r : real(0);
+        omega_[p] = harmonic_mean(wi, ctx.materials[mat[j]].diffusivity_weight);
+      }
+    });
+    const real h = ctx.kernel.support();
+    const real d_max = settings.max_diffusivity;
+    real limit = settings.dt_factor * h * h / d_max;
+    const real row = max_row_sum(nl, coef_) * d_max;
+    if (row > real(0)) limit = std::min(limit, real(0.5) / row);
+    last_limit_ = limit;
+    const std::size_t n = subcycle_count(ctx.dt, limit);
+    const real dts = ctx.dt / static_cast<real>(n);
+    const auto c = f.concentrations();
+    scratch_.resize(c.size());
+    kappa_.resize(c.size());
+    std::span<real> src = c, dst = scratch_;
+    const real g0 = settings.gradient_floor / h;
+    for (std::size_t s = 0; s < n; ++s) {
+      dispatch(k, [&]<std::size_t KC>() {
+        curvature_pass<KC>(x, nl, src, k, g0);
+        update_pass<KC>(nl, src, dst, k, d_max, dts);
+      });
+      std::swap(src, dst);
+    }
+    if (src.data() != c.data()) std::copy(src.begin(), src.end(), c.begin());
+    last_subcycles_ = n;
+    total_subcycles_ += n;
+  }
+
+  /// no_dt_limit when sub-cycling, else dt_factor h^2 / max_diffusivity, s.
+  template <class Ctx>
+  [[nodiscard]] real max_dt(const Ctx& ctx) const {
+    if (settings.subcycle || ctx.fluid.pigment_count() == 0 || !any_weight(ctx)) return no_dt_limit;
+    const real h = ctx.kernel.support();
+    return settings.dt_factor * h * h / settings.max_diffusivity;
+  }
+
+  /// Curvature kappa = -lap c / max(|grad c|, g0) of the last sub-cycle's input field, 1/m, per particle and
+  /// pigment (particle-major, like particle_set::concentrations()); omega_D * kappa clamped is Eq. 8's D.
+  [[nodiscard]] std::span<const real> curvature() const noexcept { return kappa_; }
+  /// The sub-cycle length limit dt_limit of the last apply() (0 when nothing diffused), s.
+  [[nodiscard]] real last_limit() const noexcept { return last_limit_; }
+  /// Sub-cycles taken by the last apply() (0 when nothing diffused).
+  [[nodiscard]] std::size_t last_subcycles() const noexcept { return last_subcycles_; }
+  /// Sub-cycles taken since construction.
+  [[nodiscard]] std::size_t total_subcycles() const noexcept { return total_subcycles_; }
+
+ private:
+  template <class Ctx>
+  static bool any_weight(const Ctx& ctx) {
+    for (const auto& mm : ctx.materials)
+      if (mm.diffusivity_weight > real(0)) return true;
+    return false;
+  }
+
+  template <class F>
+  static void dispatch(std::size_t k, F&& f) {
+    switch (k) {
+      case 1:
+        f.template operator()<1>();
+        break;
+      case 2:
+        f.template operator()<2>();
+        break;
+      case 3:
+        f.template operator()<3>();
+        break;
+      case 4:
+        f.template operator()<4>();
+        break;
+      case 8:
+        f.template operator()<8>();
+        break;
+      default:
+        f.template operator()<0>();
+        break;
+    }
+  }
+
+  // kappa_ = -lap c / max(|grad c|, g0) per particle and pigment.
+  template <std::size_t KC>
+  void curvature_pass(std::span<const vec3> x, const neighbor::neighbor_lists& nl, std::span<const real> c, std::size_t k_count, real g0) {
+    parallel_for_each(nl.queries(), [&](std::size_t i) {
+      const std::uint32_t p0 = nl.offsets[i], p1 = nl.offsets[i + 1];
+      if constexpr (KC > 0) {
+        real lap[KC] = {};
+        vec3 grad[KC];
+        for (std::size_t q = 0; q < KC; ++q) grad[q] = vec3::Zero();
+        const real* ci = c.data() + i * KC;
+        for (std::uint32_t p = p0; p < p1; ++p) {
+          const std::size_t j = nl.indices[p];
+          const real* cj = c.data() + j * KC;
+          const vec3 gd = grad_[p] * (x[i] - x[j]);
+          for (std::size_t q = 0; q < KC; ++q) {
+            const real dc = ci[q] - cj[q];
+            lap[q] += coef_[p] * dc;
+            grad[q] -= dc * gd;
+          }
+        }
+        for (std::size_t q = 0; q < KC; ++q) kappa_[i * KC + q] = -lap[q] / std::max(grad[q].norm(), g0);
+      } else {
+        for (std::size_t q = 0; q < k_count; ++q) {
+          const real ci = c[i * k_count + q];
+          real lap = 0;
+          vec3 grad = vec3::Zero();
+          for (std::uint32_t p = p0; p < p1; ++p) {
+            const std::size_t j = nl.indices[p];
+            const real dc = ci - c[j * k_count + q];
+            lap += coef_[p] * dc;
+            grad -= (dc * grad_[p]) * (x[i] - x[j]);
+          }
+          kappa_[i * k_count + q] = -lap / std::max(grad.norm(), g0);
+        }
+      }
+    });
+  }
+
+  // dst = src + dt sum_j b_ij D_ij (src_i - src_j), D_ij = clamp(omega_ij (kappa_i + kappa_j)/2, 0, d_max).
+  template <std::size_t KC>
+  void update_pass(const neighbor::neighbor_lists& nl, std::span<const real> src, std::span<real> dst, std::size_t k_count, real d_max,
+                   real dt) const {
+    parallel_for_each(nl.queries(), [&](std::size_t i) {
+      const std::uint32_t p0 = nl.offsets[i], p1 = nl.offsets[i + 1];
+      if constexpr (KC > 0) {
+        real acc[KC] = {};
+        const real* ci = src.data() + i * KC;
+        const real* ki = kappa_.data() + i * KC;
+        for (std::uint32_t p = p0; p < p1; ++p) {
+          const std::size_t j = nl.indices[p];
+          const real* cj = src.data() + j * KC;
+          const real* kj = kappa_.data() + j * KC;
+          const real b = coef_[p], w = real(0.5) * omega_[p];
+          for (std::size_t q = 0; q < KC; ++q) {
+            const real d = std::clamp(w * (ki[q] + kj[q]), real(0), d_max);
+            acc[q] += b * d * (ci[q] - cj[q]);
+          }
+        }
+        for (std::size_t q = 0; q < KC; ++q) dst[i * KC + q] = flush_tiny(ci[q] + dt * acc[q]);
+      } else {
+        for (std::size_t q = 0; q < k_count; ++q) {
+          const std::size_t iq = i * k_count + q;
+          real acc = 0;
+          for (std::uint32_t p = p0; p < p1; ++p) {
+            const std::size_t jq = std::size_t{nl.indices[p]} * k_count + q;
+            const real d = std::clamp(real(0.5) * omega_[p] * (kappa_[iq] + kappa_[jq]), real(0), d_max);
+            acc += coef_[p] * d * (src[iq] - src[jq]);
+          }
+          dst[iq] = flush_tiny(src[iq] + dt * acc);
+        }
+      }
+    });
+  }
+
+  std::vector<real> alpha_, coef_, grad_, omega_, scratch_, kappa_;
+  std::size_t last_subcycles_ = 0, total_subcycles_ = 0;
+  real last_limit_ = 0;
+};
+
+static_assert(step_policy<curvature_fick>);
+
+}  // namespace diffusion
+
+PAINTSPH_NAMESPACE_END

@@ -1,0 +1,120 @@
+#pragma once
+/// @file
+/// diffusion::fick: Fick diffusion of the K pigment concentrations with a constant diffusivity per material
+/// (fluid_material::diffusivity), the paper's Eq. 6-7 in the conservative pairwise form of pairwise.hpp.
+///
+/// Between particles of two materials the harmonic mean 2 D_i D_j / (D_i + D_j) is used, the series
+/// conductance of the two media: it keeps the flux continuous across a binder/solvent interface, and a
+/// material with D = 0 neither gives nor takes pigment. All K pigments share the material's D.
+///
+/// Time step. The simulation calls apply() after integration, so pigment moves with the particles
+/// (advection) and apply() adds the diffusion of one flow sub-step ctx.dt. Explicit diffusion is limited to
+///   dt_limit = min(dt_factor h^2 / D_max, 0.5 / max_i sum_j |b_ij D_ij|)
+/// (h = kernel support, D_max the largest material diffusivity; the second term is the monotonicity bound of
+/// pairwise.hpp, which only binds on strongly compressed or disordered particles). With `subcycle` on (the
+/// default) max_dt() returns no_dt_limit and apply() takes ceil(ctx.dt / dt_limit) equal sub-cycles, so a
+/// fast-diffusing scene does not shrink the flow step. With `subcycle` off, max_dt() returns
+/// dt_factor h^2 / D_max to the adaptive step instead; apply() still sub-cycles if it is ever handed a longer
+/// step (fixed_dt), so it never runs unstable.
+
+#include <algorithm>
+#include <cstddef>
+#include <vector>
+
+#include "paintsph/core/validate.hpp"
+#include "paintsph/diffusion/pairwise.hpp"
+#include "paintsph/policies.hpp"
+
+PAINTSPH_NAMESPACE_BEGIN
+
+namespace diffusion {
+
+/// Constant-diffusivity Fick diffusion.
+class fick {
+ public:
+  static constexpr bool enabled = true;  ///< runs after integration every sub-step
+  /// Settings.
+  struct settings_type {
+    real dt_factor = real(0.1);  ///< explicit limit dt <= dt_factor h^2 / D_max (h = support), dimensionless, in [1e-4, 0.5]
+    bool renormalize = true;     ///< scale the Laplacian so that it is exact for quadratic fields (pairwise.hpp); off = plain Brookshaw sum
+    bool subcycle = true;        ///< true: sub-cycle inside apply(); false: limit the flow step through max_dt()
+    /// Throws config_error when out of range.
+    void validate() const { validate::in_range("diffusion.dt_factor", dt_factor, real(1e-4), real(0.5)); }
+  };
+  settings_type settings;  ///< settings
+
+  /// Diffuses ctx.fluid's concentrations over ctx.dt seconds.
+  template <class Ctx>
+  void apply(Ctx& ctx) {
+    auto& f = ctx.fluid;
+    const std::size_t k = f.pigment_count();
+    last_subcycles_ = 0;
+    last_limit_ = 0;
+    if (k == 0 || f.size() == 0 || !(ctx.dt > real(0))) return;
+    const real d_max = largest_diffusivity(ctx);
+    if (!(d_max > real(0))) return;
+    const auto mat = f.materials();
+    build_pair_coefficients(ctx, coef_, settings.renormalize, alpha_);
+    const auto& nl = ctx.fluid_neighbors;
+    parallel_for_each(f.size(), [&](std::size_t i) {
+      const real di = ctx.materials[mat[i]].diffusivity;
+      for (std::uint32_t p = nl.offsets[i]; p < nl.offsets[i + 1]; ++p)
+        coef_[p] *= harmonic_mean(di, ctx.materials[mat[nl.indices[p]]].diffusivity);
+    });
+    const real h = ctx.kernel.support();
+    real limit = settings.dt_factor * h * h / d_max;
+    const real row = max_row_sum(nl, coef_);
+    if (row > real(0)) limit = std::min(limit, real(0.5) / row);
+    last_limit_ = limit;
+    run_subcycles(f.concentrations(), nl, k, ctx.dt, limit);
+  }
+
+  /// no_dt_limit when sub-cycling, else dt_factor h^2 / D_max, s.
+  template <class Ctx>
+  [[nodiscard]] real max_dt(const Ctx& ctx) const {
+    if (settings.subcycle || ctx.fluid.pigment_count() == 0) return no_dt_limit;
+    const real d_max = largest_diffusivity(ctx);
+    if (!(d_max > real(0))) return no_dt_limit;
+    const real h = ctx.kernel.support();
+    return settings.dt_factor * h * h / d_max;
+  }
+
+  /// The sub-cycle length limit dt_limit of the last apply() (0 when nothing diffused), s.
+  [[nodiscard]] real last_limit() const noexcept { return last_limit_; }
+  /// Sub-cycles taken by the last apply() (0 when nothing diffused).
+  [[nodiscard]] std::size_t last_subcycles() const noexcept { return last_subcycles_; }
+  /// Sub-cycles taken since construction.
+  [[nodiscard]] std::size_t total_subcycles() const noexcept { return total_subcycles_; }
+
+ private:
+  template <class Ctx>
+  static real largest_diffusivity(const Ctx& ctx) {
+    real d = 0;
+    for (const auto& m : ctx.materials) d = std::max(d, m.diffusivity);
+    return d;
+  }
+
+  void run_subcycles(std::span<real> c, const neighbor::neighbor_lists& nl, std::size_t k, real dt, real limit) {
+    const std::size_t n = subcycle_count(dt, limit);
+    const real dts = dt / static_cast<real>(n);
+    scratch_.resize(c.size());
+    std::span<real> src = c, dst = scratch_;
+    for (std::size_t s = 0; s < n; ++s) {
+      euler_step(nl, coef_, src, dst, k, dts);
+      std::swap(src, dst);
+    }
+    if (src.data() != c.data()) std::copy(src.begin(), src.end(), c.begin());
+    last_subcycles_ = n;
+    total_subcycles_ += n;
+  }
+
+  std::vector<real> alpha_, coef_, scratch_;
+  std::size_t last_subcycles_ = 0, total_subcycles_ = 0;
+  real last_limit_ = 0;
+};
+
+static_assert(step_policy<fick>);
+
+}  // namespace diffusion
+
+PAINTSPH_NAMESPACE_END
