@@ -121,10 +121,10 @@ class simulation_builder {
 
     // Sample every shape.
     std::vector<std::vector<vec3>> fluid_pts(fluids_.size());
-    aabb all = fluids_.front().shape.bounds;
+    aabb all = fluids_.front().region.bounds;
     for (std::size_t i = 0; i < fluids_.size(); ++i) {
-      fluid_pts[i] = sample_checked("fluid[" + std::to_string(i) + "]", fluids_[i].shape, s.spacing, jitter_, seed_ + static_cast<std::uint32_t>(i));
-      all = all.merged(fluids_[i].shape.bounds);
+      fluid_pts[i] = sample_checked("fluid[" + std::to_string(i) + "]", fluids_[i].region, s.spacing, jitter_, seed_ + static_cast<std::uint32_t>(i));
+      all = all.merged(fluids_[i].region.bounds);
     }
     std::vector<std::vector<vec3>> wall_pts(walls_.size()), paper_pts(papers_.size());
     for (std::size_t i = 0; i < walls_.size(); ++i) {
@@ -132,8 +132,8 @@ class simulation_builder {
       all = all.merged(walls_[i].bounds);
     }
     for (std::size_t i = 0; i < papers_.size(); ++i) {
-      paper_pts[i] = sample_checked("paper[" + std::to_string(i) + "].shape", papers_[i].shape, s.spacing, 0, 0);
-      all = all.merged(papers_[i].shape.bounds);
+      paper_pts[i] = sample_checked("paper[" + std::to_string(i) + "].shape", papers_[i].region, s.spacing, 0, 0);
+      all = all.merged(papers_[i].region.bounds);
     }
     if (!domain_set_) {
       const real margin = std::max(real(4) * s.support(), real(0.25) * all.size().maxCoeff());
@@ -183,12 +183,12 @@ class simulation_builder {
  private:
   struct fluid_entry {
     fluid_material material;
-    shape shape;
+    paintsph::shape region;
     vec3 velocity;
   };
   struct paper_entry {
     paper_material material;
-    shape shape;
+    paintsph::shape region;
   };
 
   static std::vector<vec3> sample_checked(const std::string& where, const shape& sh, real spacing, real jitter, std::uint32_t seed) {
