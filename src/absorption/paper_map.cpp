@@ -24,7 +24,8 @@ paper_map_spec paper_map_spec::covering(const vec3& lo, const vec3& hi, real cel
   s.cell = cell;
   s.surface_y = surface_y;
   const auto count = [&](real extent) {
-    const double n = std::ceil(static_cast<double>(std::max(extent, real(0))) / static_cast<double>(cell));
+    // The tolerance keeps an extent that is a whole number of cells (up to rounding) from gaining one.
+    const double n = std::ceil(static_cast<double>(std::max(extent, real(0))) / static_cast<double>(cell) - 1e-4);
     return static_cast<int>(std::clamp(n, 1.0, 16384.0));
   };
   s.columns = count(hi.x() - lo.x());
