@@ -1,0 +1,148 @@
+// Accuracy against cost of pigment diffusion: a Gaussian (sigma0 = 3 cm, D = 1e-4 m^2/s) spread until its
+// variance doubles (t = 4.5 s), at several particle spacings, for diffusion::fick and diffusion::curvature_fick.
+//
+// Error: relative L2 error of the concentration at the particles, sqrt(sum V (c - c_ref)^2 / sum V c_ref^2).
+// fick: c_ref = the exact Gaussian. curvature_fick (Eq. 8 has no closed-form solution): c_ref = the run at the
+// finest spacing (0.006 m) on the same layout, Shepard-interpolated to the particle (self-convergence).
+// Cost: wall time of the apply() calls (10 flow steps of 0.45 s, sub-cycled inside).
+//
+// Output CSV on stdout: method,layout,parameter,ms_per_step,error,N,threads,total_ms,subcycles
+//   parameter = particle spacing in m. Usage: diffusion_sweep [--quick] > docs/images/diffusion_convergence.csv
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <memory>
+#include <vector>
+
+#include <fmt/format.h>
+#include <tbb/info.h>
+
+#include "../../tests/diffusion/diffusion_fixture.hpp"
+#include "paintsph/diffusion/curvature_fick.hpp"
+#include "paintsph/diffusion/fick.hpp"
+
+using paintsph_test::diffusion_cloud;
+namespace ps = paintsph;
+using ps::real;
+
+namespace {
+
+constexpr double box = 0.36;     // cube side, m
+constexpr double sigma0 = 0.03;  // m
+constexpr double d_fick = 1e-4;  // m^2/s
+constexpr double t_end = sigma0 * sigma0 / (2 * d_fick);
+constexpr int steps = 10;
+
+double exact(const ps::vec3& x) {
+  const double s2 = sigma0 * sigma0 + 2 * d_fick * t_end;
+  return std::pow(sigma0 * sigma0 / s2, 1.5) * std::exp(-static_cast<double>(x.squaredNorm()) / (2 * s2));
+}
+
+std::unique_ptr<diffusion_cloud> make_cloud(double spacing, real jitter) {
+  auto cl = std::make_unique<diffusion_cloud>(static_cast<real>(spacing), 1);
+  ps::fluid_material m;
+  m.diffusivity = static_cast<real>(d_fick);
+  m.diffusivity_weight = real(2e-6);  // m^3/s
+  cl->add_material(m);
+  const int n = static_cast<int>(std::lround(box / spacing));
+  cl->fill(n, n, n, jitter, 17, [](const ps::vec3&) { return std::uint16_t{0}; });
+  cl->refresh();
+  for (std::size_t i = 0; i < cl->fluid.size(); ++i)
+    cl->fluid.concentration(i)[0] =
+        static_cast<real>(std::exp(-static_cast<double>(cl->fluid.positions()[i].squaredNorm()) / (2 * sigma0 * sigma0)));
+  return cl;
+}
+
+struct result {
+  double total_ms = 0;
+  std::size_t subcycles = 0;
+};
+
+template <class Policy>
+result run(Policy& p, diffusion_cloud& cl) {
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int k = 0; k < steps; ++k) {
+    auto ctx = cl.context(static_cast<real>(t_end / steps));
+    p.apply(ctx);
+  }
+  const auto t1 = std::chrono::steady_clock::now();
+  return {std::chrono::duration<double, std::milli>(t1 - t0).count(), p.total_subcycles()};
+}
+
+// Shepard interpolation of the reference cloud's field at x.
+double sample(const diffusion_cloud& ref, const ps::vec3& x) {
+  double num = 0, den = 0;
+  ref.grid.for_each_near(x, ref.kernel.support(), [&](std::uint32_t j) {
+    const double w =
+        static_cast<double>(ref.fluid.masses()[j] / ref.fluid.densities()[j] * ref.kernel.value((x - ref.fluid.positions()[j]).norm()));
+    num += w * static_cast<double>(ref.fluid.concentration(j)[0]);
+    den += w;
+  });
+  return den > 0 ? num / den : 0.0;
+}
+
+template <class Ref>
+double l2_error(const diffusion_cloud& cl, Ref&& reference) {
+  double e2 = 0, r2 = 0;
+  for (std::size_t i = 0; i < cl.fluid.size(); ++i) {
+    const double v = static_cast<double>(cl.fluid.masses()[i] / cl.fluid.densities()[i]);
+    const double r = reference(cl.fluid.positions()[i]);
+    const double d = static_cast<double>(cl.fluid.concentration(i)[0]) - r;
+    e2 += v * d * d;
+    r2 += v * r * r;
+  }
+  return std::sqrt(e2 / r2);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
+  const int threads = tbb::info::default_concurrency();
+  std::vector<double> spacings = {0.03, 0.024, 0.02, 0.015, 0.012, 0.01, 0.0075};
+  double ref_spacing = 0.006;
+  if (quick) {
+    spacings = {0.03, 0.02, 0.015};
+    ref_spacing = 0.01;
+  }
+  const real jitter = real(0.25);
+  auto curvature_policy = [] {
+    ps::diffusion::curvature_fick c;
+    c.settings.max_diffusivity = real(2e-4);
+    return c;
+  };
+
+  // References for curvature_fick, one per layout.
+  std::unique_ptr<diffusion_cloud> refs[2];
+  for (int l = 0; l < 2; ++l) {
+    refs[l] = make_cloud(ref_spacing, l == 1 ? jitter : real(0));
+    auto c = curvature_policy();
+    const result r = run(c, *refs[l]);
+    fmt::print(stderr, "curvature_fick reference ({}) at spacing {} m: {} particles, {:.0f} ms\n", l == 1 ? "jittered" : "lattice",
+               ref_spacing, refs[l]->fluid.size(), r.total_ms);
+  }
+
+  fmt::print("method,layout,parameter,ms_per_step,error,N,threads,total_ms,subcycles\n");
+  for (const double sp : spacings) {
+    for (const real jit : {real(0), jitter}) {
+      const char* layout = jit > 0 ? "jittered" : "lattice";
+      {
+        auto cl = make_cloud(sp, jit);
+        ps::diffusion::fick f;
+        const result r = run(f, *cl);
+        fmt::print("fick,{},{},{:.4f},{:.6e},{},{},{:.3f},{}\n", layout, sp, r.total_ms / steps, l2_error(*cl, exact), cl->fluid.size(),
+                   threads, r.total_ms, r.subcycles);
+      }
+      {
+        const diffusion_cloud& ref = *refs[jit > 0 ? 1 : 0];
+        auto cl = make_cloud(sp, jit);
+        auto c = curvature_policy();
+        const result r = run(c, *cl);
+        fmt::print("curvature_fick,{},{},{:.4f},{:.6e},{},{},{:.3f},{}\n", layout, sp, r.total_ms / steps,
+                   l2_error(*cl, [&](const ps::vec3& x) { return sample(ref, x); }), cl->fluid.size(), threads, r.total_ms, r.subcycles);
+      }
+      std::fflush(stdout);
+    }
+  }
+  return 0;
+}
