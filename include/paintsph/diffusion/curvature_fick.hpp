@@ -74,22 +74,18 @@ class curvature_fick {
     const auto m = f.masses();
     const auto rho = f.densities();
     const auto& nl = ctx.fluid_neighbors;
-    build_pair_coefficients(ctx, coef_, settings.renormalize, alpha_);
     grad_.resize(nl.pairs());
     omega_.resize(nl.pairs());
-    parallel_for_each(f.size(), [&](std::size_t i) {
-      const real wi = ctx.materials[mat[i]].diffusivity_weight;
-      for (std::uint32_t p = nl.offsets[i]; p < nl.offsets[i + 1]; ++p) {
-        const std::uint32_t j = nl.indices[p];
-        const real r = (x[i] - x[j]).norm();
-        grad_[p] = r > real(0) ? m[j] / rho[j] * ctx.kernel.derivative(r) / r : real(0);
-        omega_[p] = harmonic_mean(wi, ctx.materials[mat[j]].diffusivity_weight);
-      }
+    const real row_b = build_pair_coefficients(ctx, coef_, settings.renormalize, alpha_, [&](std::size_t i, std::size_t j, std::size_t p) {
+      const real r = (x[i] - x[j]).norm();
+      grad_[p] = r > real(0) ? m[j] / rho[j] * ctx.kernel.derivative(r) / r : real(0);
+      omega_[p] = harmonic_mean(ctx.materials[mat[i]].diffusivity_weight, ctx.materials[mat[j]].diffusivity_weight);
+      return real(1);
     });
     const real h = ctx.kernel.support();
     const real d_max = settings.max_diffusivity;
     real limit = settings.dt_factor * h * h / d_max;
-    const real row = max_row_sum(nl, coef_) * d_max;
+    const real row = row_b * d_max;
     if (row > real(0)) limit = std::min(limit, real(0.5) / row);
     last_limit_ = limit;
     const std::size_t n = subcycle_count(ctx.dt, limit);

@@ -54,16 +54,12 @@ class fick {
     const real d_max = largest_diffusivity(ctx);
     if (!(d_max > real(0))) return;
     const auto mat = f.materials();
-    build_pair_coefficients(ctx, coef_, settings.renormalize, alpha_);
     const auto& nl = ctx.fluid_neighbors;
-    parallel_for_each(f.size(), [&](std::size_t i) {
-      const real di = ctx.materials[mat[i]].diffusivity;
-      for (std::uint32_t p = nl.offsets[i]; p < nl.offsets[i + 1]; ++p)
-        coef_[p] *= harmonic_mean(di, ctx.materials[mat[nl.indices[p]]].diffusivity);
+    const real row = build_pair_coefficients(ctx, coef_, settings.renormalize, alpha_, [&](std::size_t i, std::size_t j, std::size_t) {
+      return harmonic_mean(ctx.materials[mat[i]].diffusivity, ctx.materials[mat[j]].diffusivity);
     });
     const real h = ctx.kernel.support();
     real limit = settings.dt_factor * h * h / d_max;
-    const real row = max_row_sum(nl, coef_);
     if (row > real(0)) limit = std::min(limit, real(0.5) / row);
     last_limit_ = limit;
     run_subcycles(f.concentrations(), nl, k, ctx.dt, limit);

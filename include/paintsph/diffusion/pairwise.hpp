@@ -43,16 +43,18 @@ namespace diffusion {
 }
 
 /// Builds the pair coefficients b_ij (1/m^2, <= 0; see the file comment), one per entry of
-/// ctx.fluid_neighbors.indices, into `b`. Uses the current positions and densities of ctx.fluid.
+/// ctx.fluid_neighbors.indices, into `b`, each multiplied by scale(i, j, p) (for example a pair diffusivity;
+/// it must be symmetric in i and j, and >= 0). Returns max_i sum_j |b_ij| (the monotonicity bound is 1 / that).
+/// Uses the current positions and densities of ctx.fluid.
 ///
-/// With `renormalize`, b_ij is scaled by (alpha_i + alpha_j)/2, alpha_i = 3 / tr M_i with
+/// With `renormalize`, b_ij is also scaled by (alpha_i + alpha_j)/2, alpha_i = 3 / tr M_i with
 /// M_i = -1/2 sum_j b_ij x_ij x_ij^T (which is the identity for a full, ordered neighbourhood), clamped to
 /// [1/2, 2]. This makes the operator exact for quadratic fields on average over directions: on jittered
 /// particles the plain sum under-estimates the Laplacian by several percent (11% at a uniform jitter of
 /// +-0.25 spacing, measured), and at a free surface, where half the neighbours are missing, by about half.
 /// The factor is symmetric, so conservation and monotonicity are unaffected. `alpha` is scratch storage.
-template <class Ctx>
-void build_pair_coefficients(const Ctx& ctx, std::vector<real>& b, bool renormalize, std::vector<real>& alpha) {
+template <class Ctx, class PairScale>
+real build_pair_coefficients(const Ctx& ctx, std::vector<real>& b, bool renormalize, std::vector<real>& alpha, PairScale&& scale) {
   const auto& f = ctx.fluid;
   const auto x = f.positions();
   const auto m = f.masses();
@@ -61,24 +63,42 @@ void build_pair_coefficients(const Ctx& ctx, std::vector<real>& b, bool renormal
   const real h = ctx.kernel.support();
   const real eta2 = real(0.01) * h * h;
   b.resize(nl.pairs());
-  if (renormalize) alpha.resize(f.size());
+  alpha.resize(f.size());
   parallel_for_each(f.size(), [&](std::size_t i) {
     const real inv_rho_i = real(1) / rho[i];
     real trace = 0;
     for (std::uint32_t p = nl.offsets[i]; p < nl.offsets[i + 1]; ++p) {
       const std::uint32_t j = nl.indices[p];
-      const vec3 d = x[i] - x[j];
-      const real r2 = d.squaredNorm();
-      const real fd = d.dot(ctx.kernel.gradient(d));  // r W'(r) <= 0
-      b[p] = m[j] * (inv_rho_i + real(1) / rho[j]) * fd / (r2 + eta2);
-      trace -= real(0.5) * b[p] * r2;
+      const real r2 = (x[i] - x[j]).squaredNorm();
+      const real r = std::sqrt(r2);
+      const real fd = r * ctx.kernel.derivative(r);  // x_ij . grad W_ij = r W'(r) <= 0
+      const real bp = m[j] * (inv_rho_i + real(1) / rho[j]) * fd / (r2 + eta2);
+      b[p] = bp;
+      trace -= bp * r2;
     }
-    if (renormalize) alpha[i] = trace > real(1.5) ? std::clamp(real(3) / trace, real(0.5), real(2)) : real(2);
+    trace *= real(0.5);
+    alpha[i] = !renormalize ? real(1) : trace > real(1.5) ? std::clamp(real(3) / trace, real(0.5), real(2)) : real(2);
   });
-  if (!renormalize) return;
-  parallel_for_each(f.size(), [&](std::size_t i) {
-    for (std::uint32_t p = nl.offsets[i]; p < nl.offsets[i + 1]; ++p) b[p] *= real(0.5) * (alpha[i] + alpha[nl.indices[p]]);
-  });
+  // Each particle's row is visited exactly once; it writes only its own slots.
+  return parallel_reduce_each(
+      f.size(), real(0),
+      [&](std::size_t i) {
+        real row = 0;
+        for (std::uint32_t p = nl.offsets[i]; p < nl.offsets[i + 1]; ++p) {
+          const std::uint32_t j = nl.indices[p];
+          const real bp = b[p] * (real(0.5) * (alpha[i] + alpha[j])) * scale(i, std::size_t{j}, std::size_t{p});
+          b[p] = bp;
+          row += std::abs(bp);
+        }
+        return row;
+      },
+      [](real u, real v) { return std::max(u, v); });
+}
+
+/// build_pair_coefficients without a pair scale (scale = 1).
+template <class Ctx>
+real build_pair_coefficients(const Ctx& ctx, std::vector<real>& b, bool renormalize, std::vector<real>& alpha) {
+  return build_pair_coefficients(ctx, b, renormalize, alpha, [](std::size_t, std::size_t, std::size_t) { return real(1); });
 }
 
 /// Largest over particles of sum_j |coef_ij| (1/s when coef includes D): 1 / this is the monotonicity bound.
