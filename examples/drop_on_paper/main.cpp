@@ -47,7 +47,7 @@ int main(int argc, char** argv) {
   watercolor.kinematic_viscosity = real(1e-4);  // raised: the SPH drop has no surface tension to hold it together
   watercolor.dynamic_viscosity = real(1e-3);    // water's, for absorption
   watercolor.surface_tension = real(0.0728);
-  watercolor.absorbable_fraction = 1;
+  watercolor.absorbable_fraction = real(0.95);  // a little gum arabic stays on the sheet
   watercolor.concentrations = {real(0.2), real(0)};
   // Acrylic: a viscous binder with a red pigment (pigment 1); only half its volume can soak in.
   ps::fluid_material acrylic;
@@ -77,11 +77,14 @@ int main(int argc, char** argv) {
   canvas.absorbency.clear();
 
   const real r = real(0.0055), half = real(0.018), gap = real(0.002);
+  ps::absorption::lucas_washburn::settings_type absorption;
+  absorption.map_cell = real(1e-3);  // map cells a little wider than the spacing smooth out the particle lattice
   ps::simulation_settings settings;
   settings.spacing = s;
   settings.max_dt = real(1e-3);
   auto sim = ps::simulation_builder<sim_type::policies_type>{}
                  .settings(settings)
+                 .absorption(absorption)
                  .add_paper(paper, ps::shapes::box(vec3(-2 * half - gap, -3 * s, -half), vec3(-gap, 0, half)))
                  .add_paper(canvas, ps::shapes::box(vec3(gap, -3 * s, -half), vec3(2 * half + gap, 0, half)))
                  .add_fluid(watercolor, ps::shapes::sphere(vec3(-half - gap, r + real(0.002), 0), r), vec3(0, real(-0.3), 0))
@@ -101,23 +104,25 @@ int main(int argc, char** argv) {
                rep.substeps, sim.particles().size(), st.absorbed, st.contacts, wall, rep.any_flag() ? "  [flags]" : "");
   }
 
-  // Pigment on the sheet: what the map holds plus what the standing liquid still carries.
-  const auto& map = sim.absorption_policy().map();
+  // Pigment on the sheet: what the map holds plus what the standing liquid still carries, and the standing
+  // height: binder residue plus the liquid still on the sheet. A copy of the map takes the standing liquid
+  // with the same cloud-in-cell deposits the policy uses.
+  ps::absorption::paper_map view = sim.absorption_policy().map();
+  const auto& fl = sim.particles();
+  for (std::size_t i = 0; i < fl.size(); ++i) {
+    const vec3 x = fl.positions()[i];
+    if (x.y() < view.spec().surface_y - real(0.005)) continue;  // fell off the sheet
+    const double m = static_cast<double>(fl.masses()[i]);
+    for (std::size_t q = 0; q < view.pigment_count(); ++q)
+      view.deposit_pigment(x.x(), x.z(), q, m * static_cast<double>(fl.concentration(i)[q]));
+    view.deposit_residue(x.x(), x.z(), m / static_cast<double>(sim.materials()[fl.materials()[i]].rest_density));
+  }
+  const auto& map = view;
   const std::size_t cells = map.cell_count(), k = map.pigment_count();
   std::vector<double> pig(cells * 2, 0.0), height(cells, 0.0);
   for (std::size_t c = 0; c < cells; ++c) {
     for (std::size_t q = 0; q < std::min<std::size_t>(k, 2); ++q) pig[c * 2 + q] = static_cast<double>(map.pigment()[c * k + q]);
     height[c] = static_cast<double>(map.residue()[c]);
-  }
-  const auto& fl = sim.particles();
-  const double area = static_cast<double>(map.cell_area());
-  for (std::size_t i = 0; i < fl.size(); ++i) {
-    const vec3 x = fl.positions()[i];
-    if (x.y() < map.spec().surface_y - real(0.005)) continue;  // fell off the sheet
-    const std::size_t c = map.cell_of(x.x(), x.z());
-    const double m = static_cast<double>(fl.masses()[i]);
-    for (std::size_t q = 0; q < std::min<std::size_t>(k, 2); ++q) pig[c * 2 + q] += m * static_cast<double>(fl.concentration(i)[q]) / area;
-    height[c] += m / static_cast<double>(sim.materials()[fl.materials()[i]].rest_density) / area;
   }
   double pig_max = 0, h_max = 0, h_paper = 0, h_canvas = 0;
   for (std::size_t c = 0; c < cells; ++c) {
@@ -126,12 +131,12 @@ int main(int argc, char** argv) {
   }
   // Image: left half of the top panel = pigment (blue watercolor, red acrylic) on white paper,
   // bottom panel = standing height (residue + liquid) as a colour map.
-  const int px = 6, w = map.columns(), hgt = map.rows();
+  const int px = 8, w = map.columns(), hgt = map.rows();
   ps::image img(static_cast<std::size_t>(w * px), static_cast<std::size_t>(2 * hgt * px + px), ps::rgba8{255, 255, 255, 255});
   for (int iv = 0; iv < hgt; ++iv)
     for (int iu = 0; iu < w; ++iu) {
       const std::size_t c = map.index(iu, iv);
-      const double blue = std::min(1.0, pig[c * 2] / pig_max * 2.5), red = std::min(1.0, pig[c * 2 + 1] / pig_max * 2.5);
+      const double blue = std::min(1.0, pig[c * 2] / pig_max * 1.4), red = std::min(1.0, pig[c * 2 + 1] / pig_max * 1.4);
       const auto ch = [](double v) { return static_cast<std::uint8_t>(std::lround(255.0 * std::clamp(v, 0.0, 1.0))); };
       const ps::rgba8 top{ch(1 - 0.9 * blue), ch(1 - 0.7 * blue - 0.8 * red), ch(1 - 0.2 * blue - 0.9 * red), 255};
       const ps::rgba8 bottom = ps::colormap(height[c] / h_max);
