@@ -1,0 +1,3 @@
+add_executable(viscoelastic_comparison main.cpp)
+target_link_libraries(viscoelastic_comparison PRIVATE paintsph::paintsph)
+paintsph_configure_program(viscoelastic_comparison)
