@@ -13,6 +13,11 @@
 /// Walls and paper (optional): a boundary particle within h acts as a resting partner of weight
 /// wall_friction that takes no impulse (the full impulse goes to the fluid particle): a sticky canvas.
 ///
+/// Canvas drag (an addition, not in Clavet; wall_drag > 0): a fluid particle near wall particles has its
+/// velocity pulled toward theirs at the rate wall_drag * sum_b (1 - q_ib) (1/s), capped at 1/dt, so wet
+/// ink holds on a tilted canvas instead of sliding off (the radial impulses alone give almost no
+/// tangential friction on a flat wall). It damps only; it does not conserve momentum (the wall absorbs it).
+///
 /// Stability guards: a pair's impulse is capped at u (the pair stops approaching, never bounces back:
 /// Clavet's explicit impulse overshoots when dt (1 - q)(sigma + beta u) > 1); pairs with r < 1e-6 h have
 /// no direction and are skipped. max_dt() keeps the summed linear damping rate sigma S1 / 2 (S1 = lattice
@@ -40,12 +45,15 @@ class clavet_impulses {
     real sigma = 20;         ///< linear viscosity, 1/s, in [0, 1e6]
     real beta = real(0.5);   ///< quadratic viscosity, 1/m, in [0, 1e6]
     real wall_friction = 0;  ///< weight of wall/paper particles as resting partners, dimensionless, in [0, 10]; 0 = no wall coupling
-    real dt_factor = 1;      ///< max_dt = dt_factor * 2 / (sigma S1), in (0, 10]
+    real wall_drag =
+        0;  ///< canvas drag rate (not in Clavet), 1/s, in [0, 1e6]: pulls the velocity toward the wall velocity, weighted by (1 - q)
+    real dt_factor = 1;  ///< max_dt = dt_factor * 2 / (sigma S1), in (0, 10]
     /// Throws config_error when out of range.
     void validate() const {
       validate::in_range("clavet_impulses.sigma", sigma, real(0), real(1e6));
       validate::in_range("clavet_impulses.beta", beta, real(0), real(1e6));
       validate::in_range("clavet_impulses.wall_friction", wall_friction, real(0), real(10));
+      validate::in_range("clavet_impulses.wall_drag", wall_drag, real(0), real(1e6));
       validate::in_range("clavet_impulses.dt_factor", dt_factor, real(1e-4), real(10));
     }
   };
@@ -65,7 +73,7 @@ class clavet_impulses {
     const real inv_h = real(1) / h;
     const real r_min2 = real(1e-12) * h * h;
     const real dt = ctx.dt;
-    const real sigma = settings.sigma, beta = settings.beta, wall = settings.wall_friction;
+    const real sigma = settings.sigma, beta = settings.beta, wall = settings.wall_friction, drag = settings.wall_drag;
     // Impulse magnitude of one pair (velocity, m/s), capped at u.
     auto impulse = [&](real q, real u) {
       const real i = dt * (1 - q) * (sigma * u + beta * u * u);
@@ -97,6 +105,22 @@ class clavet_impulses {
           const real u = (v[i] - bv[b]).dot(rh);
           if (u <= 0) continue;
           dv -= (wall * impulse(q, u)) * rh;
+        }
+      }
+      if (drag > 0) {
+        // Linear drag toward the boundary's velocity; the rate is capped at 1/dt so it never overshoots.
+        real wsum = 0;
+        vec3 vb = vec3::Zero();
+        for (const std::uint32_t b : ctx.boundary_neighbors.of(i)) {
+          const real r = (bx[b] - x[i]).norm();
+          if (!(r < h)) continue;
+          const real w = 1 - r * inv_h;
+          wsum += w;
+          vb += w * bv[b];
+        }
+        if (wsum > 0) {
+          const real rate = std::min(drag * wsum, real(1) / dt);
+          dv -= (rate * dt) * (v[i] + dv - vb / wsum);
         }
       }
       ctx.acceleration[i] += dv / dt;

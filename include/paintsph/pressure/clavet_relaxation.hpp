@@ -46,6 +46,10 @@
 ///  - max_dt() limits dt to dt_factor * sqrt(h / (k S2 + k_near S3)) (S2, S3 the lattice sums of
 ///    (1 - q)^2 and (1 - q)^3): the relaxation acts like a spring of stiffness ~ (k S2 + k_near S3) / h,
 ///    and a Jacobi step is stable only when dt^2 times that stays below ~1.
+///  - a fluid particle closer than boundary_min_distance * spacing to a wall particle is pushed out to that
+///    distance (Clavet resolves collisions with separate geometry; with particle walls the density terms
+///    alone let a particle slip through the holes of the wall lattice, at s / sqrt(2) from four wall
+///    particles, when gravity presses it on the wall);
 /// The caps break exact momentum conservation only while they are active.
 
 #include <algorithm>
@@ -94,11 +98,13 @@ class clavet_relaxation {
   static constexpr bool enabled = true;  ///< always runs
   /// Settings. Densities are dimensionless sums; the stiffnesses turn them into accelerations.
   struct settings_type {
-    real rest_density = 0;       ///< rho0, dimensionless, in [0, 1e4]; 0 = the lattice sum S2 at the scene spacing (a resting 3D lattice)
-    real stiffness = 50;         ///< k, m/s^2 per unit density, in [0, 1e9]
-    real near_stiffness = 25;    ///< k_near, m/s^2 per unit near density, in [0, 1e9] (see "Rest state" above for the ratio to k)
-    real boundary_weight = 1;    ///< scale of wall/paper particles in the densities, dimensionless, in [0, 10]
-    std::size_t iterations = 1;  ///< relaxation passes per sub-step, in [1, 100]
+    real rest_density = 0;     ///< rho0, dimensionless, in [0, 1e4]; 0 = the lattice sum S2 at the scene spacing (a resting 3D lattice)
+    real stiffness = 50;       ///< k, m/s^2 per unit density, in [0, 1e9]
+    real near_stiffness = 25;  ///< k_near, m/s^2 per unit near density, in [0, 1e9] (see "Rest state" above for the ratio to k)
+    real boundary_weight = 1;  ///< scale of wall/paper particles in the densities, dimensionless, in [0, 10]
+    real boundary_min_distance =
+        real(0.8);  ///< fluid particles are pushed out to this distance from wall particles, fraction of the spacing, in [0, 2]; 0 = off
+    std::size_t iterations = 1;          ///< relaxation passes per sub-step, in [1, 100]
     real max_displacement = real(0.25);  ///< cap of one pass's displacement, fraction of h, in (0, 1]
     real max_step = real(0.5);           ///< cap of a particle's motion per sub-step (speed <= max_step h / dt), fraction of h, in (0, 10]
     real dt_factor = real(0.5);          ///< factor of the stability limit in max_dt(), in (0, 10]
@@ -108,6 +114,7 @@ class clavet_relaxation {
       validate::in_range("clavet_relaxation.stiffness", stiffness, real(0), real(1e9));
       validate::in_range("clavet_relaxation.near_stiffness", near_stiffness, real(0), real(1e9));
       validate::in_range("clavet_relaxation.boundary_weight", boundary_weight, real(0), real(10));
+      validate::in_range("clavet_relaxation.boundary_min_distance", boundary_min_distance, real(0), real(2));
       validate::in_range("clavet_relaxation.iterations", iterations, std::size_t{1}, std::size_t{100});
       validate::in_range("clavet_relaxation.max_displacement", max_displacement, real(1e-4), real(1));
       validate::in_range("clavet_relaxation.max_step", max_step, real(1e-4), real(10));
@@ -132,6 +139,7 @@ class clavet_relaxation {
     const real r_min2 = real(1e-12) * h * h;
     const real inv_h = real(1) / h;
     const real max_d = settings.max_displacement * h;
+    const real r_wall = settings.boundary_min_distance * ctx.spacing;
     const auto x = f.positions();
     const auto v = f.velocities();
     const auto pr = f.pressures();
@@ -200,6 +208,15 @@ class clavet_relaxation {
             if (q >= 1) continue;
             const real t = 1 - q;
             disp -= (wb * dt2 * (p_[i] * t + p_near_[i] * t * t) / r) * rib;
+          }
+        }
+        if (r_wall > 0) {
+          for (const std::uint32_t b : ctx.boundary_neighbors.of(i)) {
+            const vec3 rib = bx[b] - xp_[i];
+            const real r2 = rib.squaredNorm();
+            if (r2 >= r_wall * r_wall || r2 <= r_min2) continue;
+            const real r = std::sqrt(r2);
+            disp -= ((r_wall - r) / r) * rib;
           }
         }
         const real len2 = disp.squaredNorm();
