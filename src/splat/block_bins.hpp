@@ -24,6 +24,16 @@ PAINTSPH_NAMESPACE_BEGIN
 
 namespace splat::detail {
 
+/// floor and ceil to int for |x| well inside int range (std::ceil is a libm call without SSE4.1).
+inline int floor_int(real x) noexcept {
+  const int t = static_cast<int>(x);
+  return t - (static_cast<real>(t) > x ? 1 : 0);
+}
+inline int ceil_int(real x) noexcept {
+  const int t = static_cast<int>(x);
+  return t + (static_cast<real>(t) < x ? 1 : 0);
+}
+
 class block_bins {
  public:
   /// local: particle positions relative to node 0, m; non-finite entries are left out. Particles whose
@@ -109,8 +119,8 @@ class block_bins {
           bool empty = false;
           for (int a = 0; a < 3; ++a) {
             // q is within radius of the node box, so these stay small and convert safely.
-            nlo[a] = std::max(lo[a], static_cast<int>(std::ceil((q[a] - radius_) * inv)));
-            nhi[a] = std::min(hi[a] - 1, static_cast<int>(std::floor((q[a] + radius_) * inv)));
+            nlo[a] = std::max(lo[a], ceil_int((q[a] - radius_) * inv));
+            nhi[a] = std::min(hi[a] - 1, floor_int((q[a] + radius_) * inv));
             empty = empty || nlo[a] > nhi[a];
           }
           if (!empty) f(order_[k], q, nlo, nhi);

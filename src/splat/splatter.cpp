@@ -15,40 +15,52 @@ namespace splat {
 
 namespace {
 
-// Kernels as functions of r^2 (W = 0 for r^2 >= h^2 is handled by the caller's r^2 < h^2 test).
-struct cubic3 {
-  kernels::cubic_spline k;
-  real operator()(real r2) const noexcept { return k.value(std::sqrt(r2)); }
-};
-struct wendland3 {
-  kernels::wendland_c2 k;
-  real operator()(real r2) const noexcept { return k.value(std::sqrt(r2)); }
-};
-// 2D forms of the same kernels, normalised so the area integral is 1 (1/m^2).
-struct cubic2 {
+// Kernels as functions of r^2, written branch-free (selects, no early returns) so the row loops
+// vectorise. Callers only pass r^2 <= h^2 (up to rounding, which the clamps absorb).
+// M4 written as 2 (1-q)+^3 - 8 (1/2-q)+^3, with x+ = max(x, 0) = (x + |x|) / 2: one formula on both
+// intervals (it expands to 6 (q^3 - q^2) + 1 for q <= 1/2), so there is no branch or select.
+struct cubic_form {
   real inv_h, sigma;
-  explicit cubic2(real h) : inv_h(real(1) / h), sigma(real(40) / (real(7) * std::numbers::pi_v<real> * h * h)) {}
   real operator()(real r2) const noexcept {
     const real q = std::sqrt(r2) * inv_h;
-    if (q >= real(1)) return real(0);
-    if (q <= real(0.5)) return sigma * (real(6) * (q * q * q - q * q) + real(1));
-    const real t = real(1) - q;
-    return sigma * real(2) * t * t * t;
+    const real u = real(1) - q, v = real(0.5) - q;
+    const real t = real(0.5) * (u + std::abs(u)), s = real(0.5) * (v + std::abs(v));
+    return sigma * (real(2) * t * t * t - real(8) * s * s * s);
   }
 };
-struct wendland2 {
+struct wendland_form {
   real inv_h, sigma;
-  explicit wendland2(real h) : inv_h(real(1) / h), sigma(real(7) / (std::numbers::pi_v<real> * h * h)) {}
   real operator()(real r2) const noexcept {
     const real q = std::sqrt(r2) * inv_h;
-    if (q >= real(1)) return real(0);
-    const real t = real(1) - q;
+    const real u = real(1) - q;
+    const real t = real(0.5) * (u + std::abs(u));
     const real t2 = t * t;
     return sigma * t2 * t2 * (real(1) + real(4) * q);
   }
 };
+// 3D normalisations match core/kernels.hpp; the 2D ones make the area integral 1 (1/m^2).
+cubic_form cubic3(real h) { return {real(1) / h, real(8) / (std::numbers::pi_v<real> * h * h * h)}; }
+wendland_form wendland3(real h) { return {real(1) / h, real(21) / (real(2) * std::numbers::pi_v<real> * h * h * h)}; }
+cubic_form cubic2(real h) { return {real(1) / h, real(40) / (real(7) * std::numbers::pi_v<real> * h * h)}; }
+wendland_form wendland2(real h) { return {real(1) / h, real(7) / (std::numbers::pi_v<real> * h * h)}; }
 
-constexpr int block_nodes = 8;
+// Kernel weights of one row of `count` nodes at x offsets x0, x0 - dx, ... from the particle (int counter:
+// int -> float converts in SIMD, 64-bit unsigned does not).
+template <class W>
+void kernel_row(const W& kernel, real* __restrict w, int count, real x0, real dx, real ryz) {
+  for (int c = 0; c < count; ++c) {
+    const real d = x0 - static_cast<real>(c) * dx;
+    w[c] = kernel(d * d + ryz);
+  }
+}
+// y += a x over count values.
+void axpy(real* __restrict y, const real* __restrict x, int count, real a) {
+  for (int c = 0; c < count; ++c) y[c] += a * x[c];
+}
+
+// Nodes per block edge. Large blocks rarely split a particle's support between blocks (which cuts its
+// rows into shorter pieces); 32 instead of 8 made the surface field pass 1.5x faster.
+constexpr int block_nodes = 32;
 
 void check_field(const particle_source& p, const field_view& f, std::size_t out_components) {
   p.validate();
@@ -79,6 +91,13 @@ void splat_blocks(const detail::block_bins& bins, const std::vector<real>& volum
       for (int j = lo.y(); j < hi.y(); ++j)
         std::fill_n(out.begin() + static_cast<std::ptrdiff_t>(node(lo.x(), j, k) * C), static_cast<std::size_t>(ext.x()) * C, real(0));
     std::vector<real> wsum(shepard ? static_cast<std::size_t>(ext.x() * ext.y() * ext.z()) : 0, real(0));
+    const real inv_dx = real(1) / dx;
+    std::vector<real> wrow(static_cast<std::size_t>(ext.x()));
+    auto lidx = [&](int i, int j, int k) {
+      return (static_cast<std::size_t>(k - lo.z()) * static_cast<std::size_t>(ext.y()) + static_cast<std::size_t>(j - lo.y())) *
+                 static_cast<std::size_t>(ext.x()) +
+             static_cast<std::size_t>(i - lo.x());
+    };
     bins.for_each_candidate(b, [&](std::uint32_t pj, const vec3& q, const ivec3& nlo, const ivec3& nhi) {
       const real v = volume[pj];
       const real* a = f.values.data() + static_cast<std::size_t>(pj) * C;
@@ -88,18 +107,26 @@ void splat_blocks(const detail::block_bins& bins, const std::vector<real>& volum
           const real dy = q.y() - static_cast<real>(j) * dx;
           const real ryz = dy * dy + dz * dz;
           if (ryz >= h2) continue;
-          real* row = out.data() + node(0, j, k) * C;
-          const std::size_t lrow =
-              (static_cast<std::size_t>(k - lo.z()) * static_cast<std::size_t>(ext.y()) + static_cast<std::size_t>(j - lo.y())) *
-              static_cast<std::size_t>(ext.x());
-          for (int i = nlo.x(); i <= nhi.x(); ++i) {
-            const real dxi = q.x() - static_cast<real>(i) * dx;
-            const real r2 = dxi * dxi + ryz;
-            if (r2 >= h2) continue;
-            const real w = v * kernel(r2);
-            real* o = row + static_cast<std::size_t>(i) * C;
-            for (std::size_t c = 0; c < C; ++c) o[c] += w * a[c];
-            if (shepard) wsum[lrow + static_cast<std::size_t>(i - lo.x())] += w;
+          // The exact run of nodes of this row inside the support: no wasted tests, no branch inside.
+          const real half = std::sqrt(h2 - ryz);
+          const int i0 = std::max(nlo.x(), detail::ceil_int((q.x() - half) * inv_dx));
+          const int i1 = std::min(nhi.x(), detail::floor_int((q.x() + half) * inv_dx));
+          if (i1 < i0) continue;
+          const int count = i1 - i0 + 1;
+          kernel_row(kernel, wrow.data(), count, q.x() - static_cast<real>(i0) * dx, dx, ryz);
+          real* row = out.data() + node(i0, j, k) * C;
+          if (C == 1) {
+            axpy(row, wrow.data(), count, v * a[0]);
+          } else {
+            for (int c = 0; c < count; ++c) {
+              const real w = v * wrow[static_cast<std::size_t>(c)];
+              real* o = row + static_cast<std::size_t>(c) * C;
+              for (std::size_t comp = 0; comp < C; ++comp) o[comp] += w * a[comp];
+            }
+          }
+          if (shepard) {
+            real* ws = wsum.data() + lidx(i0, j, k);
+            axpy(ws, wrow.data(), count, v);
           }
         }
       }
@@ -152,9 +179,9 @@ void dispatch(const splat_settings& s, bool plane, Run&& run) {
       run(wendland2(s.support));
   } else {
     if (s.kernel == kernel_kind::cubic_spline)
-      run(cubic3{kernels::cubic_spline(s.support)});
+      run(cubic3(s.support));
     else
-      run(wendland3{kernels::wendland_c2(s.support)});
+      run(wendland3(s.support));
   }
 }
 
@@ -202,7 +229,7 @@ void splat_to_grid(const particle_source& particles, const field_view& field, co
     local[j] = used ? vec3(particles.positions[j] - out.origin()) : vec3::Constant(nan);
   }
   detail::block_bins bins;
-  const int block = std::max(block_nodes, static_cast<int>(std::ceil(settings.support / out.spacing())));
+  const int block = std::max(block_nodes, static_cast<int>(std::ceil(2 * settings.support / out.spacing())));
   bins.build(local, out.dims(), out.spacing(), settings.support, block);
   dispatch(settings, false,
            [&](const auto& kernel) { splat_blocks(bins, vol, field, settings, kernel, out.dims(), out.spacing(), out.values()); });
@@ -235,7 +262,7 @@ void splat_to_plane(const particle_source& particles, const field_view& field, c
   }
   const ivec3 dims(ps.dims[0], ps.dims[1], 1);
   detail::block_bins bins;
-  const int block = std::max(2 * block_nodes, static_cast<int>(std::ceil(settings.support / ps.spacing)));
+  const int block = std::max(2 * block_nodes, static_cast<int>(std::ceil(2 * settings.support / ps.spacing)));
   bins.build(local, dims, ps.spacing, settings.support, block);
   dispatch(settings, true, [&](const auto& kernel) { splat_blocks(bins, vol, field, settings, kernel, dims, ps.spacing, out.values()); });
 }
