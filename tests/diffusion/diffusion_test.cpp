@@ -213,18 +213,25 @@ TEST_CASE("curvature_fick diffusivity: large at a maximum, zero where the field 
   for (const real k : kappa) CHECK(std::isfinite(k));
 }
 
-TEST_CASE("simulation with diffusion::fick: two touching blocks exchange pigment and conserve it", "[diffusion][simulation]") {
-  using sim_policies = ps::policies<ps::neighbor::uniform_grid, ps::pressure::pcisph, ps::viscosity::explicit_laplacian,
-                                    ps::elasticity::none, ps::diffusion::fick>;
+namespace {
+// Two touching blocks of fluid in a tank (paint with c = 1 beside clean water), a few frames of a full
+// simulation with the given diffusion policy: pigment crosses into the water and is conserved.
+template <class Diffusion>
+void two_blocks(const char* name, const typename Diffusion::settings_type& settings) {
+  using sim_policies =
+      ps::policies<ps::neighbor::uniform_grid, ps::pressure::pcisph, ps::viscosity::explicit_laplacian, ps::elasticity::none, Diffusion>;
   ps::fluid_material paint, water;
   paint.name = "paint";
   paint.diffusivity = real(2e-5);
+  paint.diffusivity_weight = real(1e-6);
   paint.concentrations = {real(1)};
   water.diffusivity = real(1e-4);
+  water.diffusivity_weight = real(4e-6);
   water.concentrations = {real(0)};
   const real sp = real(0.01);
   auto sim = ps::simulation_builder<sim_policies>{}
                  .spacing(sp)
+                 .diffusion(settings)
                  .add_wall(ps::shapes::container(ps::vec3(real(-0.1), 0, real(-0.05)), ps::vec3(real(0.1), real(0.2), real(0.05)), 2 * sp))
                  .add_fluid(paint, ps::shapes::box(ps::vec3(real(-0.1), 0, real(-0.05)), ps::vec3(0, real(0.08), real(0.05))))
                  .add_fluid(water, ps::shapes::box(ps::vec3(0, 0, real(-0.05)), ps::vec3(real(0.1), real(0.08), real(0.05))))
@@ -255,13 +262,24 @@ TEST_CASE("simulation with diffusion::fick: two touching blocks exchange pigment
   }
   const double drift = total() / t0 - 1;
   fmt::print(
-      "simulation with diffusion::fick ({} particles, {} sub-steps, {} diffusion sub-cycles): pigment drift {:.2e}, "
+      "simulation with diffusion::{} ({} particles, {} sub-steps, {} diffusion sub-cycles): pigment drift {:.2e}, "
       "largest concentration in the water block {:.4f}, range [{:.3g}, {:.6f}]\n",
-      p.size(), substeps, sim.diffusion_policy().total_subcycles(), drift, static_cast<double>(water_max), static_cast<double>(lo),
+      name, p.size(), substeps, sim.diffusion_policy().total_subcycles(), drift, static_cast<double>(water_max), static_cast<double>(lo),
       static_cast<double>(hi));
   CHECK(finite);
   CHECK(std::abs(drift) < 1e-5);
   CHECK(water_max > real(0.01));
   CHECK(lo >= real(-1e-6));
   CHECK(hi <= real(1) + real(1e-6));
+}
+}  // namespace
+
+TEST_CASE("simulation with diffusion::fick: two touching blocks exchange pigment and conserve it", "[diffusion][simulation]") {
+  two_blocks<ps::diffusion::fick>("fick", {});
+}
+
+TEST_CASE("simulation with diffusion::curvature_fick: two touching blocks exchange pigment and conserve it", "[diffusion][simulation]") {
+  ps::diffusion::curvature_fick::settings_type st;
+  st.max_diffusivity = real(1e-4);
+  two_blocks<ps::diffusion::curvature_fick>("curvature_fick", st);
 }
