@@ -2,6 +2,10 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <utility>
+#include <vector>
+
+#include <tbb/global_control.h>
 
 #include <fmt/format.h>
 #include <catch2/catch.hpp>
@@ -139,4 +143,30 @@ TEST_CASE("drop on absorbent paper leaves flatter pigment and less residue than 
   CHECK(p.max_height < c.max_height);
   CHECK(p.mean_height < c.mean_height);
   CHECK(p.pigment_cv < c.pigment_cv);
+}
+
+TEST_CASE("absorption results are bitwise identical for 1 and 2 threads", "[absorption]") {
+  auto once = [](std::size_t threads) {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+    ps::fluid_material paint = drop_scene::watercolor();
+    paint.absorbable_fraction = real(0.8);
+    auto sim = drop_scene::build(drop_scene::absorbent_paper(), paint);
+    run(sim, real(0.03));  // part way: some particles absorbed, others still in contact
+    const auto& map = sim.absorption_policy().map();
+    std::vector<real> state(map.pigment().begin(), map.pigment().end());
+    state.insert(state.end(), map.residue().begin(), map.residue().end());
+    state.insert(state.end(), map.wetness().begin(), map.wetness().end());
+    state.insert(state.end(), sim.boundary().deposited.begin(), sim.boundary().deposited.end());
+    state.insert(state.end(), sim.boundary().wetness.begin(), sim.boundary().wetness.end());
+    state.insert(state.end(), sim.particles().penetrations().begin(), sim.particles().penetrations().end());
+    state.insert(state.end(), sim.particles().concentrations().begin(), sim.particles().concentrations().end());
+    return std::pair{state, sim.absorption_policy().statistics().absorbed};
+  };
+  const auto [a, na] = once(1);
+  const auto [b, nb] = once(2);
+  fmt::print("determinism: {} particles absorbed in 0.03 s with 1 thread, {} with 2\n", na, nb);
+  CHECK(na > 0);
+  CHECK(na == nb);
+  REQUIRE(a.size() == b.size());
+  CHECK(std::equal(a.begin(), a.end(), b.begin()));
 }

@@ -64,7 +64,7 @@ enum class hydrostatic_model : std::uint8_t {
 
 /// Counters of the policy since construction (or reset_statistics()).
 struct absorption_statistics {
-  std::size_t contacts = 0;      ///< liquid particles in contact with paper in the last sub-step
+  std::size_t contacts = 0;      ///< liquid particles in contact with absorbing paper in the last sub-step
   std::size_t absorbing = 0;     ///< of those, particles whose penetration advanced
   std::size_t absorbed = 0;      ///< particles absorbed (removed), total
   double absorbed_volume = 0;    ///< liquid volume moved into paper, m^3, total
