@@ -14,6 +14,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <ctime>
+#include <numbers>
 #include <numeric>
 #include <random>
 #include <vector>
@@ -70,20 +72,55 @@ std::vector<vec3> cell_ordered(const scene& s) {
 
 constexpr std::size_t block = 1024;
 
-// rho_i = sum_j m_j W(|x_i - x_j|), self included; gather form over fixed blocks.
+// The cubic spline of kernels::cubic_spline::value() in branch-free form (a select instead of returns), so
+// that a loop over neighbours vectorises; same constants and operation order.
+struct cubic_spline_select {
+  real inv_h, sigma;
+  explicit cubic_spline_select(real h) : inv_h(real(1) / h), sigma(real(8) / (std::numbers::pi_v<real> * h * h * h)) {}
+  [[nodiscard]] real operator()(real r) const noexcept {
+    const real q = r * inv_h;
+    const real inner = sigma * (real(6) * (q * q * q - q * q) + real(1));
+    const real t = std::max(real(1) - q, real(0));
+    const real outer = sigma * real(2) * t * t * t;
+    return q <= real(0.5) ? inner : outer;
+  }
+};
+
+// rho_i = sum_j m_j W(|x_i - x_j|), self included; gather form over fixed blocks. The neighbours are summed
+// in `lanes` interleaved partial sums (a fixed order, so bitwise reproducible) so that the compiler can
+// vectorise without -ffast-math; positions are read as a flat float array because a gather cannot scale an
+// index by sizeof(vec3) = 12.
+constexpr std::size_t lanes = 8;
+
 void density_csr(std::span<const vec3> x, std::span<const real> m, const neighbor_lists& l, const ps::kernels::cubic_spline& w,
                  std::span<real> rho) {
   const real w0 = w.value(0);
+  const cubic_spline_select ws(w.support());
+  const real* xp = x.data()->data();
+  const real* mp = m.data();
   tbb::parallel_for(
       tbb::blocked_range<std::size_t>(0, x.size(), block),
       [&](const tbb::blocked_range<std::size_t>& r) {
         for (std::size_t i = r.begin(); i != r.end(); ++i) {
-          const real xi = x[i].x(), yi = x[i].y(), zi = x[i].z();
-          real sum = m[i] * w0;
-          for (const std::uint32_t j : l.of(i)) {
-            const real dx = xi - x[j].x(), dy = yi - x[j].y(), dz = zi - x[j].z();
-            sum += m[j] * w.value(std::sqrt(dx * dx + dy * dy + dz * dz));
+          const real xi = xp[3 * i], yi = xp[3 * i + 1], zi = xp[3 * i + 2];
+          const std::uint32_t* nb = l.indices.data() + l.offsets[i];
+          const std::size_t cnt = l.offsets[i + 1] - l.offsets[i];
+          real part[lanes] = {};
+          std::size_t t = 0;
+          for (; t + lanes <= cnt; t += lanes) {
+            for (std::size_t u = 0; u < lanes; ++u) {
+              const std::size_t j = nb[t + u];
+              const real dx = xi - xp[3 * j], dy = yi - xp[3 * j + 1], dz = zi - xp[3 * j + 2];
+              part[u] += mp[j] * ws(std::sqrt(dx * dx + dy * dy + dz * dz));
+            }
           }
+          for (std::size_t u = 0; t < cnt; ++t, ++u) {
+            const std::size_t j = nb[t];
+            const real dx = xi - xp[3 * j], dy = yi - xp[3 * j + 1], dz = zi - xp[3 * j + 2];
+            part[u] += mp[j] * ws(std::sqrt(dx * dx + dy * dy + dz * dz));
+          }
+          real sum = mp[i] * w0;
+          for (std::size_t u = 0; u < lanes; ++u) sum += part[u];
           rho[i] = sum;
         }
       },
@@ -105,15 +142,43 @@ void density_cells(std::span<const vec3> x, std::span<const real> m, const unifo
       tbb::simple_partitioner{});
 }
 
-void set_counters(benchmark::State& state, std::size_t n, std::size_t pairs) {
+// Wall time and process CPU time (all threads) of the timed part of each iteration. On a shared machine the
+// CPU time is the robust measure of cost: core-seconds spent, whatever else runs.
+struct stopwatch {
+  double wall = 0, cpu = 0;
+  static double cpu_now() {
+    timespec ts{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+  }
+  template <class F>
+  void time(F&& f) {
+    const auto w0 = std::chrono::steady_clock::now();
+    const double c0 = cpu_now();
+    f();
+    cpu += cpu_now() - c0;
+    wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+  }
+};
+
+template <class F>
+stopwatch run(benchmark::State& state, F&& f) {
+  stopwatch sw;
+  for (auto _ : state) sw.time(f);
+  return sw;
+}
+
+// ns_particle, ns_pair: wall time; core_ns_pair: CPU time of all threads per pair (ns per pair per core).
+void set_counters(benchmark::State& state, const stopwatch& sw, std::size_t n, std::size_t pairs) {
   const auto it = static_cast<double>(state.iterations());
   state.SetComplexityN(static_cast<benchmark::IterationCount>(n));
-  state.counters["ns_per_particle"] =
-      benchmark::Counter(it * static_cast<double>(n) * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
-  if (pairs > 0)
-    state.counters["ns_per_pair"] =
-        benchmark::Counter(it * static_cast<double>(pairs) * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
-  state.counters["neighbours"] = static_cast<double>(pairs) / static_cast<double>(n);
+  state.counters["ns_particle"] = sw.wall / it * 1e9 / static_cast<double>(n);
+  state.counters["core_ns_particle"] = sw.cpu / it * 1e9 / static_cast<double>(n);
+  if (pairs > 0) {
+    state.counters["ns_pair"] = sw.wall / it * 1e9 / static_cast<double>(pairs);
+    state.counters["core_ns_pair"] = sw.cpu / it * 1e9 / static_cast<double>(pairs);
+    state.counters["neighbours"] = static_cast<double>(pairs) / static_cast<double>(n);
+  }
 }
 
 std::size_t self_pairs(std::span<const vec3> x, const ps::aabb& d) {
@@ -129,11 +194,25 @@ void BM_grid_index(benchmark::State& state) {
   tbb::global_control c(tbb::global_control::max_allowed_parallelism, Threads);
   const auto s = make_scene(static_cast<std::size_t>(state.range(0)));
   uniform_grid g;
-  for (auto _ : state) {
+  const stopwatch sw = run(state, [&] {
     g.index(s.x, support, s.domain);
     benchmark::DoNotOptimize(g.cell_order().data());
-  }
-  set_counters(state, s.x.size(), 0);
+  });
+  set_counters(state, sw, s.x.size(), 0);
+}
+
+// The steady state of a simulation that reorders periodically: the input is already nearly in cell order.
+template <int Threads>
+void BM_grid_index_sorted(benchmark::State& state) {
+  tbb::global_control c(tbb::global_control::max_allowed_parallelism, Threads);
+  const auto s = make_scene(static_cast<std::size_t>(state.range(0)));
+  const auto x = cell_ordered(s);
+  uniform_grid g;
+  const stopwatch sw = run(state, [&] {
+    g.index(x, support, s.domain);
+    benchmark::DoNotOptimize(g.cell_order().data());
+  });
+  set_counters(state, sw, x.size(), 0);
 }
 
 template <int Threads>
@@ -146,11 +225,11 @@ void BM_reorder(benchmark::State& state) {
   uniform_grid g;
   g.index(p.positions(), support, s.domain);
   const std::vector<std::uint32_t> order(g.cell_order().begin(), g.cell_order().end());
-  for (auto _ : state) {
+  const stopwatch sw = run(state, [&] {
     p.reorder(order);  // the same random-access permutation every time (the set starts shuffled)
     benchmark::DoNotOptimize(p.positions().data());
-  }
-  set_counters(state, s.x.size(), 0);
+  });
+  set_counters(state, sw, s.x.size(), 0);
 }
 
 template <int Threads>
@@ -159,11 +238,11 @@ void BM_morton_order(benchmark::State& state) {
   const auto s = make_scene(static_cast<std::size_t>(state.range(0)));
   uniform_grid g;
   g.index(s.x, support, s.domain);
-  for (auto _ : state) {
+  const stopwatch sw = run(state, [&] {
     auto order = g.morton_order();
     benchmark::DoNotOptimize(order.data());
-  }
-  set_counters(state, s.x.size(), 0);
+  });
+  set_counters(state, sw, s.x.size(), 0);
 }
 
 template <int Threads>
@@ -174,11 +253,11 @@ void BM_build_self_lists(benchmark::State& state) {
   uniform_grid g;
   g.index(x, support, s.domain);
   neighbor_lists l;
-  for (auto _ : state) {
+  const stopwatch sw = run(state, [&] {
     g.build_self_lists(l);
     benchmark::DoNotOptimize(l.indices.data());
-  }
-  set_counters(state, x.size(), l.pairs());
+  });
+  set_counters(state, sw, x.size(), l.pairs());
 }
 
 template <int Threads>
@@ -189,11 +268,11 @@ void BM_build_query_lists(benchmark::State& state) {
   uniform_grid g;
   g.index(x, support, s.domain);
   neighbor_lists l;
-  for (auto _ : state) {
+  const stopwatch sw = run(state, [&] {
     g.build_query_lists(x, l);
     benchmark::DoNotOptimize(l.indices.data());
-  }
-  set_counters(state, x.size(), l.pairs());
+  });
+  set_counters(state, sw, x.size(), l.pairs());
 }
 
 template <int Threads>
@@ -206,7 +285,7 @@ void BM_enumerate_csr(benchmark::State& state) {
   neighbor_lists l;
   g.build_self_lists(l);
   std::vector<std::uint32_t> out(x.size());
-  for (auto _ : state) {
+  const stopwatch sw = run(state, [&] {
     tbb::parallel_for(
         tbb::blocked_range<std::size_t>(0, x.size(), block),
         [&](const tbb::blocked_range<std::size_t>& r) {
@@ -218,8 +297,8 @@ void BM_enumerate_csr(benchmark::State& state) {
         },
         tbb::simple_partitioner{});
     benchmark::DoNotOptimize(out.data());
-  }
-  set_counters(state, x.size(), l.pairs());
+  });
+  set_counters(state, sw, x.size(), l.pairs());
 }
 
 template <int Threads>
@@ -230,7 +309,7 @@ void BM_enumerate_cells(benchmark::State& state) {
   uniform_grid g;
   g.index(x, support, s.domain);
   std::vector<std::uint32_t> out(x.size());
-  for (auto _ : state) {
+  const stopwatch sw = run(state, [&] {
     tbb::parallel_for(
         tbb::blocked_range<std::size_t>(0, x.size(), block),
         [&](const tbb::blocked_range<std::size_t>& r) {
@@ -242,8 +321,8 @@ void BM_enumerate_cells(benchmark::State& state) {
         },
         tbb::simple_partitioner{});
     benchmark::DoNotOptimize(out.data());
-  }
-  set_counters(state, x.size(), self_pairs(x, s.domain));
+  });
+  set_counters(state, sw, x.size(), self_pairs(x, s.domain));
 }
 
 template <int Threads>
@@ -258,11 +337,11 @@ void BM_density_csr(benchmark::State& state) {
   g.index(x, support, s.domain);
   neighbor_lists l;
   g.build_self_lists(l);
-  for (auto _ : state) {
+  const stopwatch sw = run(state, [&] {
     density_csr(x, m, l, w, rho);
     benchmark::DoNotOptimize(rho.data());
-  }
-  set_counters(state, x.size(), l.pairs());
+  });
+  set_counters(state, sw, x.size(), l.pairs());
 }
 
 template <int Threads>
@@ -275,11 +354,11 @@ void BM_density_cells(benchmark::State& state) {
   const ps::kernels::cubic_spline w(support);
   uniform_grid g;
   g.index(x, support, s.domain);
-  for (auto _ : state) {
+  const stopwatch sw = run(state, [&] {
     density_cells(x, m, g, w, rho);
     benchmark::DoNotOptimize(rho.data());
-  }
-  set_counters(state, x.size(), self_pairs(x, s.domain));
+  });
+  set_counters(state, sw, x.size(), self_pairs(x, s.domain));
 }
 
 // The goals, timed stage by stage inside each iteration so that their ratios come from the same moments:
@@ -295,9 +374,11 @@ void BM_goals(benchmark::State& state) {
   const ps::kernels::cubic_spline w(support);
   uniform_grid g;
   neighbor_lists l;
-  double t_index = 0, t_reorder = 0, t_lists = 0, t_density = 0;
-  using clock = std::chrono::steady_clock;
-  auto secs = [](clock::time_point a, clock::time_point b) { return std::chrono::duration<double>(b - a).count(); };
+  // One untimed round first, so that the lists' storage exists (as in a running simulation).
+  g.index(p.positions(), support, s.domain);
+  g.build_self_lists(l);
+  density_csr(p.positions(), p.masses(), l, w, p.densities());
+  stopwatch t_index, t_reorder, t_lists, t_density;
   std::mt19937 rng(1);
   for (auto _ : state) {
     state.PauseTiming();
@@ -308,33 +389,36 @@ void BM_goals(benchmark::State& state) {
       p.reorder(shuffle);
     }
     state.ResumeTiming();
-    const auto t0 = clock::now();
-    g.index(p.positions(), support, s.domain);
-    const auto t1 = clock::now();
-    p.reorder(g.cell_order());
-    g.renumber(g.cell_order());
-    const auto t2 = clock::now();
-    g.build_self_lists(l);
-    const auto t3 = clock::now();
-    density_csr(p.positions(), p.masses(), l, w, p.densities());
-    const auto t4 = clock::now();
+    t_index.time([&] { g.index(p.positions(), support, s.domain); });
+    t_reorder.time([&] {
+      p.reorder(g.cell_order());
+      g.renumber(g.cell_order());
+    });
+    t_lists.time([&] { g.build_self_lists(l); });
+    t_density.time([&] { density_csr(p.positions(), p.masses(), l, w, p.densities()); });
     benchmark::DoNotOptimize(p.densities().data());
-    t_index += secs(t0, t1);
-    t_reorder += secs(t1, t2);
-    t_lists += secs(t2, t3);
-    t_density += secs(t3, t4);
   }
   const double it = static_cast<double>(state.iterations());
-  const double n = static_cast<double>(p.size());
+  const double n = static_cast<double>(p.size()), pairs = static_cast<double>(l.pairs());
   state.SetComplexityN(static_cast<benchmark::IterationCount>(p.size()));
-  state.counters["index_ms"] = t_index / it * 1e3;
-  state.counters["reorder_ms"] = t_reorder / it * 1e3;
-  state.counters["lists_ms"] = t_lists / it * 1e3;
-  state.counters["density_ms"] = t_density / it * 1e3;
-  state.counters["a_ratio"] = (t_index + t_reorder) / t_density;                                       // goal (a): <= 1.5
-  state.counters["lists_ratio"] = t_lists / t_density;                                                 // CSR build in density passes
-  state.counters["b_ns_pair_core"] = t_density / it * 1e9 * Threads / static_cast<double>(l.pairs());  // goal (b): <= 3
-  state.counters["neighbours"] = static_cast<double>(l.pairs()) / n;
+  state.counters["index_ms"] = t_index.wall / it * 1e3;
+  state.counters["reorder_ms"] = t_reorder.wall / it * 1e3;
+  state.counters["lists_ms"] = t_lists.wall / it * 1e3;
+  state.counters["density_ms"] = t_density.wall / it * 1e3;
+  state.counters["index_cpu_ms"] = t_index.cpu / it * 1e3;
+  state.counters["reorder_cpu_ms"] = t_reorder.cpu / it * 1e3;
+  state.counters["lists_cpu_ms"] = t_lists.cpu / it * 1e3;
+  state.counters["density_cpu_ms"] = t_density.cpu / it * 1e3;
+  // Goal (a): index + reorder <= 1.5 density passes, by wall time and by CPU time (core-seconds).
+  state.counters["a_ratio"] = (t_index.wall + t_reorder.wall) / t_density.wall;
+  state.counters["a_ratio_cpu"] = (t_index.cpu + t_reorder.cpu) / t_density.cpu;
+  // The CSR build in density passes.
+  state.counters["lists_ratio"] = t_lists.wall / t_density.wall;
+  state.counters["lists_ratio_cpu"] = t_lists.cpu / t_density.cpu;
+  // Goal (b): <= 3 ns per pair per core: wall time x threads, and CPU time of all threads.
+  state.counters["b_ns_pair_core"] = t_density.wall / it * 1e9 * Threads / pairs;
+  state.counters["b_core_ns_pair_cpu"] = t_density.cpu / it * 1e9 / pairs;
+  state.counters["neighbours"] = pairs / n;
 }
 
 #define PAINTSPH_NEIGHBOR_BENCH(fn)   \
@@ -352,6 +436,7 @@ void BM_goals(benchmark::State& state) {
       ->Complexity(benchmark::oN)
 
 PAINTSPH_NEIGHBOR_BENCH(BM_grid_index);
+PAINTSPH_NEIGHBOR_BENCH(BM_grid_index_sorted);
 PAINTSPH_NEIGHBOR_BENCH(BM_reorder);
 PAINTSPH_NEIGHBOR_BENCH(BM_morton_order);
 PAINTSPH_NEIGHBOR_BENCH(BM_build_self_lists);

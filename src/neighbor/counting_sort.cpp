@@ -11,17 +11,17 @@ namespace neighbor::detail {
 
 namespace {
 constexpr std::size_t bucket_block = 4096;  // buckets per task of the column scan
-constexpr std::size_t min_chunk = 32768;    // fewer points per chunk are not worth a histogram row
-constexpr std::size_t max_chunks = 64;
+constexpr std::size_t min_chunk = 65536;    // fewer points per chunk are not worth a histogram row
+constexpr std::size_t max_chunks = 8;       // enough for a few cores; more rows cost zeroing and scanning
 }  // namespace
 
 void counting_sort(std::span<const std::uint32_t> keys, std::size_t buckets, std::vector<std::uint32_t>& start,
                    std::vector<std::uint32_t>& order, std::vector<std::uint32_t>& scratch) {
   const std::size_t n = keys.size();
-  // The histogram rows cost chunks * buckets; keep that within about twice the number of points so that
-  // a sparse grid (many more cells than points) falls back to one chunk.
+  // The histogram rows cost chunks * buckets; keep that within the number of points so that a sparse grid
+  // (many more cells than points) falls back to one chunk.
   std::size_t chunks = std::min(max_chunks, n / min_chunk);
-  while (chunks > 1 && chunks * buckets > 2 * n) chunks /= 2;
+  while (chunks > 1 && chunks * buckets > n) chunks /= 2;
   chunks = std::max<std::size_t>(chunks, 1);
   const std::size_t per = (n + chunks - 1) / std::max<std::size_t>(chunks, 1);
 
