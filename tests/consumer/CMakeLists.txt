@@ -21,11 +21,13 @@ set(_script "${CMAKE_CURRENT_SOURCE_DIR}/run_consumer.cmake")
 
 if(PAINTSPH_INSTALL)
   add_test(NAME "consumer: install" COMMAND ${CMAKE_COMMAND} ${_common} -DMODE=install -P ${_script})
-  set_tests_properties("consumer: install" PROPERTIES FIXTURES_SETUP paintsph_installed TIMEOUT 120)
+  # COST: ctest -j starts costly tests first; these are slow (a CMake configure each), so they overlap the unit
+# tests instead of running last, alone, on the critical path.
+set_tests_properties("consumer: install" PROPERTIES FIXTURES_SETUP paintsph_installed TIMEOUT 120 COST 1000)
   add_test(NAME "consumer: find_package" COMMAND ${CMAKE_COMMAND} ${_common} -DMODE=find_package -P ${_script})
   add_test(NAME "consumer: precision mismatch fails to link" COMMAND ${CMAKE_COMMAND} ${_common} -DMODE=precision_mismatch -P ${_script})
   set_tests_properties("consumer: find_package" "consumer: precision mismatch fails to link" PROPERTIES
-    FIXTURES_REQUIRED paintsph_installed TIMEOUT 300)
+    FIXTURES_REQUIRED paintsph_installed TIMEOUT 300 COST 500)
 else()
   message(STATUS "paintsph: PAINTSPH_INSTALL is off, so the find_package consumer tests are not registered")
 endif()
@@ -41,4 +43,4 @@ set(_sub_args -DPAINTSPH_DOUBLE=${_other_double} -DPAINTSPH_WERROR=${PAINTSPH_WE
 string(REPLACE ";" "|" _sub_args "${_sub_args}")  # a ; would split the add_test argument
 add_test(NAME "consumer: add_subdirectory (other precision)"
   COMMAND ${CMAKE_COMMAND} ${_common} -DMODE=add_subdirectory "-DSUB_ARGS=${_sub_args}" -P ${_script})
-set_tests_properties("consumer: add_subdirectory (other precision)" PROPERTIES TIMEOUT 900)
+set_tests_properties("consumer: add_subdirectory (other precision)" PROPERTIES TIMEOUT 900 COST 2000)
