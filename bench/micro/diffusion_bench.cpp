@@ -77,8 +77,9 @@ void BM_fick_subcycle(benchmark::State& state) {
   tbb::global_control gc(tbb::global_control::max_allowed_parallelism, Threads);
   auto cl = make_cloud(static_cast<int>(state.range(1)), static_cast<std::size_t>(state.range(0)));
   auto ctx = cl->context(real(1e-3));
-  std::vector<real> coef, alpha;
-  ps::diffusion::build_pair_coefficients(ctx, coef, true, alpha);
+  std::vector<real> coef;
+  ps::diffusion::pair_scratch scratch;
+  ps::diffusion::build_pair_coefficients(ctx, coef, true, scratch);
   for (real& a : coef) a *= real(1e-6);
   const auto c = cl->fluid.concentrations();
   std::vector<real> dst(c.size());

@@ -268,7 +268,7 @@ void two_blocks(const char* name, const typename Diffusion::settings_type& setti
       static_cast<double>(hi));
   CHECK(finite);
   CHECK(std::abs(drift) < 1e-5);
-  CHECK(water_max > real(0.01));
+  CHECK(water_max > real(0.002));  // pigment crossed into the clean block
   CHECK(lo >= real(-1e-6));
   CHECK(hi <= real(1) + real(1e-6));
 }

@@ -71,16 +71,19 @@ class curvature_fick {
     if (k == 0 || f.size() == 0 || !(ctx.dt > real(0)) || !any_weight(ctx)) return;
     const auto mat = f.materials();
     const auto x = f.positions();
-    const auto m = f.masses();
-    const auto rho = f.densities();
     const auto& nl = ctx.fluid_neighbors;
-    grad_.resize(nl.pairs());
-    omega_.resize(nl.pairs());
-    const real row_b = build_pair_coefficients(ctx, coef_, settings.renormalize, alpha_, [&](std::size_t i, std::size_t j, std::size_t p) {
-      const real r = (x[i] - x[j]).norm();
-      grad_[p] = r > real(0) ? m[j] / rho[j] * ctx.kernel.derivative(r) / r : real(0);
-      omega_[p] = harmonic_mean(ctx.materials[mat[i]].diffusivity_weight, ctx.materials[mat[j]].diffusivity_weight);
-      return real(1);
+    omega_.resize(f.size());
+    parallel_for_each(f.size(), [&](std::size_t i) { omega_[i] = ctx.materials[mat[i]].diffusivity_weight; });
+    pair_omega_.resize(nl.pairs());
+    // b_ij stays unscaled: it is also the Laplacian in kappa. omega_ij is applied in the update.
+    const real row_b = build_pair_coefficients(
+        ctx, coef_, settings.renormalize, pair_scratch_, [](std::size_t, std::size_t) { return real(1); }, &grad_);
+    parallel_for_each(f.size(), [&](std::size_t i) {
+      const real wi = omega_[i];
+      for (std::uint32_t p = nl.offsets[i]; p < nl.offsets[i + 1]; ++p) {
+        const real wj = omega_[nl.indices[p]];
+        pair_omega_[p] = wi == wj ? wi : harmonic_mean(wi, wj);
+      }
     });
     const real h = ctx.kernel.support();
     const real d_max = settings.max_diffusivity;
@@ -209,7 +212,7 @@ class curvature_fick {
           const std::size_t j = nl.indices[p];
           const real* cj = src.data() + j * KC;
           const real* kj = kappa_.data() + j * KC;
-          const real b = coef_[p], w = real(0.5) * omega_[p];
+          const real b = coef_[p], w = real(0.5) * pair_omega_[p];
           for (std::size_t q = 0; q < KC; ++q) {
             const real d = std::clamp(w * (ki[q] + kj[q]), real(0), d_max);
             acc[q] += b * d * (ci[q] - cj[q]);
@@ -222,7 +225,7 @@ class curvature_fick {
           real acc = 0;
           for (std::uint32_t p = p0; p < p1; ++p) {
             const std::size_t jq = std::size_t{nl.indices[p]} * k_count + q;
-            const real d = std::clamp(real(0.5) * omega_[p] * (kappa_[iq] + kappa_[jq]), real(0), d_max);
+            const real d = std::clamp(real(0.5) * pair_omega_[p] * (kappa_[iq] + kappa_[jq]), real(0), d_max);
             acc += coef_[p] * d * (src[iq] - src[jq]);
           }
           dst[iq] = flush_tiny(src[iq] + dt * acc);
@@ -231,7 +234,8 @@ class curvature_fick {
     });
   }
 
-  std::vector<real> alpha_, coef_, grad_, omega_, scratch_, kappa_;
+  pair_scratch pair_scratch_;
+  std::vector<real> coef_, grad_, omega_, pair_omega_, scratch_, kappa_;
   std::size_t last_subcycles_ = 0, total_subcycles_ = 0;
   real last_limit_ = 0;
 };

@@ -55,9 +55,11 @@ class fick {
     if (!(d_max > real(0))) return;
     const auto mat = f.materials();
     const auto& nl = ctx.fluid_neighbors;
-    const real row = build_pair_coefficients(ctx, coef_, settings.renormalize, alpha_, [&](std::size_t i, std::size_t j, std::size_t) {
-      return harmonic_mean(ctx.materials[mat[i]].diffusivity, ctx.materials[mat[j]].diffusivity);
-    });
+    diffusivity_.resize(f.size());
+    parallel_for_each(f.size(), [&](std::size_t i) { diffusivity_[i] = ctx.materials[mat[i]].diffusivity; });
+    const real* const d = diffusivity_.data();
+    const real row = build_pair_coefficients(ctx, coef_, settings.renormalize, pair_scratch_,
+                                             [d](std::size_t i, std::size_t j) { return d[i] == d[j] ? d[i] : harmonic_mean(d[i], d[j]); });
     const real h = ctx.kernel.support();
     real limit = settings.dt_factor * h * h / d_max;
     if (row > real(0)) limit = std::min(limit, real(0.5) / row);
@@ -104,7 +106,8 @@ class fick {
     total_subcycles_ += n;
   }
 
-  std::vector<real> alpha_, coef_, scratch_;
+  pair_scratch pair_scratch_;
+  std::vector<real> diffusivity_, coef_, scratch_;
   std::size_t last_subcycles_ = 0, total_subcycles_ = 0;
   real last_limit_ = 0;
 };

@@ -42,19 +42,27 @@ namespace diffusion {
   return s > real(0) ? real(2) * a * b / s : real(0);
 }
 
+/// Per-particle scratch of build_pair_coefficients (kept by the policies so a sub-step allocates nothing).
+struct pair_scratch {
+  std::vector<real> alpha;    ///< renormalisation factor per particle, dimensionless
+  std::vector<real> inv_rho;  ///< 1 / density per particle, m^3/kg
+};
+
 /// Builds the pair coefficients b_ij (1/m^2, <= 0; see the file comment), one per entry of
-/// ctx.fluid_neighbors.indices, into `b`, each multiplied by scale(i, j, p) (for example a pair diffusivity;
+/// ctx.fluid_neighbors.indices, into `b`, each multiplied by scale(i, j) (for example a pair diffusivity;
 /// it must be symmetric in i and j, and >= 0). Returns max_i sum_j |b_ij| (the monotonicity bound is 1 / that).
-/// Uses the current positions and densities of ctx.fluid.
+/// Uses the current positions and densities of ctx.fluid. If `grad_weight` is not null it also receives
+/// (m_j / rho_j) W'(r_ij) / r_ij per pair (1/m^4 m^3), so that grad c_i = sum_j grad_weight_ij (c_j - c_i) x_ij.
 ///
 /// With `renormalize`, b_ij is also scaled by (alpha_i + alpha_j)/2, alpha_i = 3 / tr M_i with
 /// M_i = -1/2 sum_j b_ij x_ij x_ij^T (which is the identity for a full, ordered neighbourhood), clamped to
 /// [1/2, 2]. This makes the operator exact for quadratic fields on average over directions: on jittered
 /// particles the plain sum under-estimates the Laplacian by several percent (11% at a uniform jitter of
 /// +-0.25 spacing, measured), and at a free surface, where half the neighbours are missing, by about half.
-/// The factor is symmetric, so conservation and monotonicity are unaffected. `alpha` is scratch storage.
+/// The factor is symmetric, so conservation and monotonicity are unaffected.
 template <class Ctx, class PairScale>
-real build_pair_coefficients(const Ctx& ctx, std::vector<real>& b, bool renormalize, std::vector<real>& alpha, PairScale&& scale) {
+real build_pair_coefficients(const Ctx& ctx, std::vector<real>& b, bool renormalize, pair_scratch& scratch, PairScale&& scale,
+                             std::vector<real>* grad_weight = nullptr) {
   const auto& f = ctx.fluid;
   const auto x = f.positions();
   const auto m = f.masses();
@@ -63,18 +71,26 @@ real build_pair_coefficients(const Ctx& ctx, std::vector<real>& b, bool renormal
   const real h = ctx.kernel.support();
   const real eta2 = real(0.01) * h * h;
   b.resize(nl.pairs());
-  alpha.resize(f.size());
+  if (grad_weight != nullptr) grad_weight->resize(nl.pairs());
+  scratch.alpha.resize(f.size());
+  scratch.inv_rho.resize(f.size());
+  real* const alpha = scratch.alpha.data();
+  real* const inv_rho = scratch.inv_rho.data();
+  real* const gw = grad_weight != nullptr ? grad_weight->data() : nullptr;
+  parallel_for_each(f.size(), [&](std::size_t i) { inv_rho[i] = real(1) / rho[i]; });
   parallel_for_each(f.size(), [&](std::size_t i) {
-    const real inv_rho_i = real(1) / rho[i];
+    const real inv_rho_i = inv_rho[i];
+    const vec3 xi = x[i];
     real trace = 0;
     for (std::uint32_t p = nl.offsets[i]; p < nl.offsets[i + 1]; ++p) {
       const std::uint32_t j = nl.indices[p];
-      const real r2 = (x[i] - x[j]).squaredNorm();
+      const real r2 = (xi - x[j]).squaredNorm();
       const real r = std::sqrt(r2);
-      const real fd = r * ctx.kernel.derivative(r);  // x_ij . grad W_ij = r W'(r) <= 0
-      const real bp = m[j] * (inv_rho_i + real(1) / rho[j]) * fd / (r2 + eta2);
+      const real dw = ctx.kernel.derivative(r);                                  // <= 0, 0 outside the support
+      const real bp = m[j] * (inv_rho_i + inv_rho[j]) * (r * dw) / (r2 + eta2);  // r W'(r) = x_ij . grad W_ij
       b[p] = bp;
       trace -= bp * r2;
+      if (gw != nullptr) gw[p] = r > real(0) ? m[j] * inv_rho[j] * dw / r : real(0);
     }
     trace *= real(0.5);
     alpha[i] = !renormalize ? real(1) : trace > real(1.5) ? std::clamp(real(3) / trace, real(0.5), real(2)) : real(2);
@@ -84,9 +100,10 @@ real build_pair_coefficients(const Ctx& ctx, std::vector<real>& b, bool renormal
       f.size(), real(0),
       [&](std::size_t i) {
         real row = 0;
+        const real ai = alpha[i];
         for (std::uint32_t p = nl.offsets[i]; p < nl.offsets[i + 1]; ++p) {
           const std::uint32_t j = nl.indices[p];
-          const real bp = b[p] * (real(0.5) * (alpha[i] + alpha[j])) * scale(i, std::size_t{j}, std::size_t{p});
+          const real bp = b[p] * (real(0.5) * (ai + alpha[j])) * scale(i, std::size_t{j});
           b[p] = bp;
           row += std::abs(bp);
         }
@@ -97,8 +114,8 @@ real build_pair_coefficients(const Ctx& ctx, std::vector<real>& b, bool renormal
 
 /// build_pair_coefficients without a pair scale (scale = 1).
 template <class Ctx>
-real build_pair_coefficients(const Ctx& ctx, std::vector<real>& b, bool renormalize, std::vector<real>& alpha) {
-  return build_pair_coefficients(ctx, b, renormalize, alpha, [](std::size_t, std::size_t, std::size_t) { return real(1); });
+real build_pair_coefficients(const Ctx& ctx, std::vector<real>& b, bool renormalize, pair_scratch& scratch) {
+  return build_pair_coefficients(ctx, b, renormalize, scratch, [](std::size_t, std::size_t) { return real(1); });
 }
 
 /// Largest over particles of sum_j |coef_ij| (1/s when coef includes D): 1 / this is the monotonicity bound.
