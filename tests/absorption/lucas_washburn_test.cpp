@@ -32,23 +32,25 @@ double lowest_y(const drop_scene::sim_type& sim) {
 }
 
 struct profile {
-  double max_height = 0;    // tallest standing layer (residue + liquid), m
-  double mean_height = 0;   // over covered cells, m
-  double pigment_cv = 0;    // std/mean of the pigment layer over covered cells
-  double pigment_peak = 0;  // max/mean of the pigment layer over covered cells
-  double residue_max = 0;   // binder residue only, m
-  std::size_t covered = 0;  // cells with pigment above 5% of the peak
+  double max_height = 0;      // tallest standing layer (residue + liquid), m
+  double mean_height = 0;     // over covered cells, m
+  double pigment_height = 0;  // pigment-weighted mean height above the surface (pigment on the map at 0), m
+  double pigment_cv = 0;      // std/mean of the pigment layer over covered cells
+  double pigment_peak = 0;    // max/mean of the pigment layer over covered cells
+  double residue_max = 0;     // binder residue only, m
+  std::size_t covered = 0;    // cells with pigment above 5% of the peak
 };
 
 profile measure(const drop_scene::sim_type& sim) {
   profile p;
+  const auto& map = sim.absorption_policy().map();
   const auto h = drop_scene::standing_height(sim);
   const auto a = drop_scene::pigment_layer(sim, 0);
   const double peak = *std::max_element(a.begin(), a.end());
   double sum = 0, sum2 = 0, hsum = 0;
   for (std::size_t c = 0; c < a.size(); ++c) {
     p.max_height = std::max(p.max_height, h[c]);
-    p.residue_max = std::max(p.residue_max, static_cast<double>(sim.absorption_policy().map().residue()[c]));
+    p.residue_max = std::max(p.residue_max, static_cast<double>(map.residue()[c]));
     if (!(a[c] > 0.05 * peak)) continue;
     ++p.covered;
     sum += a[c];
@@ -61,7 +63,24 @@ profile measure(const drop_scene::sim_type& sim) {
     p.pigment_peak = peak / mean;
     p.mean_height = hsum / n;
   }
+  double lifted = 0, total = map.total_pigment(0);
+  const auto& f = sim.particles();
+  const double surface = static_cast<double>(map.spec().surface_y);
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    const double mc = static_cast<double>(f.masses()[i]) * static_cast<double>(f.concentration(i)[0]);
+    lifted += mc * std::max(0.0, static_cast<double>(f.positions()[i].y()) - surface);
+    total += mc;
+  }
+  p.pigment_height = lifted / total;
   return p;
+}
+
+void print(const char* label, const drop_scene::sim_type& sim, const profile& p) {
+  fmt::print(
+      "  {}: {:4} absorbed, standing layer max {:.3f} mm, mean {:.3f} mm, binder residue max {:.4f} mm, pigment height {:.3f} mm, "
+      "pigment std/mean {:.2f}, peak/mean {:.2f}, {} cells\n",
+      label, sim.absorption_policy().statistics().absorbed, p.max_height * 1e3, p.mean_height * 1e3, p.residue_max * 1e3,
+      p.pigment_height * 1e3, p.pigment_cv, p.pigment_peak, p.covered);
 }
 
 }  // namespace
@@ -120,6 +139,11 @@ TEST_CASE("absorption conserves pigment and liquid volume", "[absorption]") {
         Approx(0.3 / 0.7 * sim.absorption_policy().map().total_wetness_volume()).epsilon(1e-4));
 }
 
+// "Flatter" in the paper's sense (§4.3: watercolour on paper is thin and flat, paint on canvas thick): the
+// pigment ends in a thin layer on the sheet instead of inside a standing body of paint. Measured by the
+// pigment-weighted mean height above the surface and by the standing layer (residue + liquid). The lateral
+// uniformity of the pigment (std/mean over the footprint) is printed, not asserted: both drops keep their
+// footprint's profile, and the two values (about 0.5 each) swap order with small changes of the flow.
 TEST_CASE("drop on absorbent paper leaves flatter pigment and less residue than on canvas", "[absorption]") {
   ps::fluid_material paint = drop_scene::watercolor(real(1e-3));  // viscous enough to stand as a dome on canvas
   paint.absorbable_fraction = real(0.9);                          // a little binder stays as residue
@@ -130,19 +154,13 @@ TEST_CASE("drop on absorbent paper leaves flatter pigment and less residue than 
   run(on_canvas, real(0.2));
   const profile p = measure(on_paper), c = measure(on_canvas);
   fmt::print("drop of {} particles after 0.2 s:\n", n0);
-  fmt::print(
-      "  paper  (r_c = 1e-5 m): {:4} absorbed, standing layer max {:.3f} mm, mean {:.3f} mm, binder residue max {:.4f} mm, "
-      "pigment cv {:.2f}, peak/mean {:.2f}, {} cells\n",
-      on_paper.absorption_policy().statistics().absorbed, p.max_height * 1e3, p.mean_height * 1e3, p.residue_max * 1e3, p.pigment_cv,
-      p.pigment_peak, p.covered);
-  fmt::print(
-      "  canvas (r_c = 1e-8 m): {:4} absorbed, standing layer max {:.3f} mm, mean {:.3f} mm, binder residue max {:.4f} mm, "
-      "pigment cv {:.2f}, peak/mean {:.2f}, {} cells\n",
-      on_canvas.absorption_policy().statistics().absorbed, c.max_height * 1e3, c.mean_height * 1e3, c.residue_max * 1e3, c.pigment_cv,
-      c.pigment_peak, c.covered);
-  CHECK(p.max_height < c.max_height);
-  CHECK(p.mean_height < c.mean_height);
-  CHECK(p.pigment_cv < c.pigment_cv);
+  print("paper  (r_c = 1e-5 m)", on_paper, p);
+  print("canvas (r_c = 1e-8 m)", on_canvas, c);
+  CHECK(p.pigment_height < 0.1 * c.pigment_height);
+  CHECK(p.max_height < 0.5 * c.max_height);
+  CHECK(p.mean_height < 0.5 * c.mean_height);
+  CHECK(p.residue_max > 0);  // the binder residue is there, and it is what stands on the paper
+  CHECK(p.max_height == Approx(p.residue_max));
 }
 
 TEST_CASE("absorption results are bitwise identical for 1 and 2 threads", "[absorption]") {

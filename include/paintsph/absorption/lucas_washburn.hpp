@@ -176,17 +176,20 @@ class lucas_washburn {
       const double in_pores = phi * area * static_cast<double>(l);
       const double absorbable = static_cast<double>(liquid.absorbable_fraction) * volume;
       absorbed[i] = static_cast<real>(std::min(in_pores, absorbable));
-      if (in_pores >= absorbable) ctx.remove[i] = 1;
+      if (in_pores >= absorbable) {
+        ctx.remove[i] = 1;
+        advanced_[i] = 2;
+      }
     });
 
     // Transfers onto the paper: serial in particle order (deterministic, no atomics).
-    const std::size_t kp = std::min(f.pigment_count(), b.pigment_count);
+    const std::size_t kp = f.pigment_count(), kb = std::min(kp, b.pigment_count);
     const double settle = 1.0 - std::exp(-static_cast<double>(settings.deposition_rate) * dt);
     for (std::size_t i = 0; i < n; ++i) {
       if (target_[i] == none) continue;
       ++stats_.contacts;
-      stats_.absorbing += advanced_[i];
-      const bool gone = ctx.remove[i] != 0;
+      stats_.absorbing += advanced_[i] != 0 ? 1 : 0;
+      const bool gone = advanced_[i] == 2;  // absorbed by this policy in this sub-step
       if (!gone && !(settle > 0)) continue;
       weigh_paper(ctx, i);
       const auto c = f.concentration(i);
@@ -198,7 +201,7 @@ class lucas_washburn {
         if (!(mass > 0)) continue;
         c[k] = after;
         map_.deposit_pigment(x[i].x(), x[i].z(), k, mass);
-        for (std::size_t q = 0; q < weights_.size(); ++q) {
+        for (std::size_t q = 0; k < kb && q < weights_.size(); ++q) {  // (a boundary built with fewer pigments: map only)
           real& d = b.deposited[static_cast<std::size_t>(paper_ids_[q]) * b.pigment_count + k];
           d = static_cast<real>(static_cast<double>(d) + mass * weights_[q]);
         }
