@@ -9,10 +9,22 @@ cd "$(dirname "$0")/.."
 scripts/install_deps.sh
 jobs=$(nproc)
 start=$SECONDS
+# CPU seconds (user + sys) used by finished child processes, from bash's `times`; with the wall time it shows
+# whether a slow stage was slow or only starved of CPU by other work on the machine.
+times_file=$(mktemp)
+trap 'rm -f "$times_file"' EXIT
+# `times` must run in this shell (not in a pipe or $(...)) to see its children, so it writes to a file.
+child_cpu() { awk 'NR == 2 { n = 0; for (i = 1; i <= 2; i++) { split($i, a, "m"); n += a[1] * 60 + a[2] } printf "%.0f", n }' "$times_file"; }
+times >"$times_file"
 stage_start=$SECONDS
-stage() {  # prints how long the previous stage took, then the next stage's name
-  if [[ $SECONDS -gt $stage_start ]]; then echo "   ($((SECONDS - stage_start)) s)"; fi
+stage_cpu=$(child_cpu)
+stage() {  # prints the wall and CPU time of the previous stage, then the next stage's name
+  local cpu
+  times >"$times_file"
+  cpu=$(child_cpu)
+  if [[ $SECONDS -gt $stage_start ]]; then echo "   ($((SECONDS - stage_start)) s wall, $((cpu - stage_cpu)) s CPU)"; fi
   stage_start=$SECONDS
+  stage_cpu=$cpu
   echo "== $1"
 }
 
