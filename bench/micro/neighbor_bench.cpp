@@ -253,6 +253,7 @@ void BM_build_self_lists(benchmark::State& state) {
   uniform_grid g;
   g.index(x, support, s.domain);
   neighbor_lists l;
+  g.build_self_lists(l);  // untimed first build: the lists' storage exists, as in a running simulation
   const stopwatch sw = run(state, [&] {
     g.build_self_lists(l);
     benchmark::DoNotOptimize(l.indices.data());
@@ -268,6 +269,7 @@ void BM_build_query_lists(benchmark::State& state) {
   uniform_grid g;
   g.index(x, support, s.domain);
   neighbor_lists l;
+  g.build_query_lists(x, l);  // untimed first build: the lists' storage exists, as in a running simulation
   const stopwatch sw = run(state, [&] {
     g.build_query_lists(x, l);
     benchmark::DoNotOptimize(l.indices.data());
