@@ -14,7 +14,7 @@
 /// wall_friction that takes no impulse (the full impulse goes to the fluid particle): a sticky canvas.
 ///
 /// Canvas drag (an addition, not in Clavet; wall_drag > 0): a fluid particle near wall particles has its
-/// velocity pulled toward theirs at the rate wall_drag * sum_b (1 - q_ib) (1/s), capped at 1/dt, so wet
+/// velocity pulled toward theirs at the rate wall_drag * sum_b (1 - q_ib^2) (1/s), capped at 1/dt, so wet
 /// ink holds on a tilted canvas instead of sliding off (the radial impulses alone give almost no
 /// tangential friction on a flat wall). It damps only; it does not conserve momentum (the wall absorbs it).
 ///
@@ -46,7 +46,7 @@ class clavet_impulses {
     real beta = real(0.5);   ///< quadratic viscosity, 1/m, in [0, 1e6]
     real wall_friction = 0;  ///< weight of wall/paper particles as resting partners, dimensionless, in [0, 10]; 0 = no wall coupling
     real wall_drag =
-        0;  ///< canvas drag rate (not in Clavet), 1/s, in [0, 1e6]: pulls the velocity toward the wall velocity, weighted by (1 - q)
+        0;  ///< canvas drag rate (not in Clavet), 1/s, in [0, 1e6]: pulls the velocity toward the wall velocity, weighted by (1 - q^2)
     real dt_factor = 1;  ///< max_dt = dt_factor * 2 / (sigma S1), in (0, 10]
     /// Throws config_error when out of range.
     void validate() const {
@@ -79,46 +79,38 @@ class clavet_impulses {
       const real i = dt * (1 - q) * (sigma * u + beta * u * u);
       return std::min(i, u);
     };
+    const real h2 = h * h, inv_h2 = real(1) / h2;
     parallel_for_each(n, [&](std::size_t i) {
       vec3 dv = vec3::Zero();
       for (const std::uint32_t j : ctx.fluid_neighbors.of(i)) {
         const vec3 rij = x[j] - x[i];
         const real r2 = rij.squaredNorm();
-        if (r2 <= r_min2) continue;
+        const real ur = (v[i] - v[j]).dot(rij);  // u * r: the sign test needs no square root
+        if (ur <= 0 || r2 <= r_min2 || r2 >= h2) continue;
         const real r = std::sqrt(r2);
-        const real q = r * inv_h;
-        if (q >= 1) continue;
-        const vec3 rh = rij / r;
-        const real u = (v[i] - v[j]).dot(rh);
-        if (u <= 0) continue;
-        dv -= (real(0.5) * impulse(q, u)) * rh;
+        const real u = ur / r;
+        dv -= (real(0.5) * impulse(r * inv_h, u) / r) * rij;
       }
-      if (wall > 0) {
+      if (wall > 0 || drag > 0) {
+        real wsum = 0;
+        vec3 vb = vec3::Zero(), dw = vec3::Zero();
         for (const std::uint32_t b : ctx.boundary_neighbors.of(i)) {
           const vec3 rib = bx[b] - x[i];
           const real r2 = rib.squaredNorm();
-          if (r2 <= r_min2) continue;
-          const real r = std::sqrt(r2);
-          const real q = r * inv_h;
-          if (q >= 1) continue;
-          const vec3 rh = rib / r;
-          const real u = (v[i] - bv[b]).dot(rh);
-          if (u <= 0) continue;
-          dv -= (wall * impulse(q, u)) * rh;
-        }
-      }
-      if (drag > 0) {
-        // Linear drag toward the boundary's velocity; the rate is capped at 1/dt so it never overshoots.
-        real wsum = 0;
-        vec3 vb = vec3::Zero();
-        for (const std::uint32_t b : ctx.boundary_neighbors.of(i)) {
-          const real r = (bx[b] - x[i]).norm();
-          if (!(r < h)) continue;
-          const real w = 1 - r * inv_h;
+          if (r2 <= r_min2 || r2 >= h2) continue;
+          const real w = 1 - r2 * inv_h2;  // drag weight 1 - q^2: no square root
           wsum += w;
           vb += w * bv[b];
+          if (wall > 0) {
+            const real ur = (v[i] - bv[b]).dot(rib);
+            if (ur <= 0) continue;
+            const real r = std::sqrt(r2);
+            dw -= (wall * impulse(r * inv_h, ur / r) / r) * rib;
+          }
         }
-        if (wsum > 0) {
+        dv += dw;
+        if (drag > 0 && wsum > 0) {
+          // Linear drag toward the boundary's velocity; the rate is capped at 1/dt so it never overshoots.
           const real rate = std::min(drag * wsum, real(1) / dt);
           dv -= (rate * dt) * (v[i] + dv - vb / wsum);
         }

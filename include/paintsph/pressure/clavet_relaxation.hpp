@@ -138,6 +138,7 @@ class clavet_relaxation {
     const real k = settings.stiffness, kn = settings.near_stiffness, wb = settings.boundary_weight;
     const real r_min2 = real(1e-12) * h * h;
     const real inv_h = real(1) / h;
+    const real h2 = h * h;
     const real max_d = settings.max_displacement * h;
     const real r_wall = settings.boundary_min_distance * ctx.spacing;
     const auto x = f.positions();
@@ -158,9 +159,8 @@ class clavet_relaxation {
         real d = 0, dn = 0;
         for (const std::uint32_t j : ctx.fluid_neighbors.of(i)) {
           const real r2 = (xp_[j] - xp_[i]).squaredNorm();
-          if (r2 <= r_min2) continue;
+          if (r2 <= r_min2 || r2 >= h2) continue;
           const real q = std::sqrt(r2) * inv_h;
-          if (q >= 1) continue;
           const real t = 1 - q;
           d += t * t;
           dn += t * t * t;
@@ -168,9 +168,8 @@ class clavet_relaxation {
         if (wb > 0) {
           for (const std::uint32_t b : ctx.boundary_neighbors.of(i)) {
             const real r2 = (bx[b] - xp_[i]).squaredNorm();
-            if (r2 <= r_min2) continue;
+            if (r2 <= r_min2 || r2 >= h2) continue;
             const real q = std::sqrt(r2) * inv_h;
-            if (q >= 1) continue;
             const real t = 1 - q;
             d += wb * t * t;
             dn += wb * t * t * t;
@@ -190,33 +189,23 @@ class clavet_relaxation {
         for (const std::uint32_t j : ctx.fluid_neighbors.of(i)) {
           const vec3 rij = xp_[j] - xp_[i];
           const real r2 = rij.squaredNorm();
-          if (r2 <= r_min2) continue;
+          if (r2 <= r_min2 || r2 >= h2) continue;
           const real r = std::sqrt(r2);
           const real q = r * inv_h;
-          if (q >= 1) continue;
           const real t = 1 - q;
           const real mag = real(0.5) * ((p_[i] + p_[j]) * t + (p_near_[i] + p_near_[j]) * t * t);
           disp -= (dt2 * mag / r) * rij;
         }
-        if (wb > 0) {
+        if (wb > 0 || r_wall > 0) {
           for (const std::uint32_t b : ctx.boundary_neighbors.of(i)) {
             const vec3 rib = bx[b] - xp_[i];
             const real r2 = rib.squaredNorm();
-            if (r2 <= r_min2) continue;
+            if (r2 <= r_min2 || r2 >= h2) continue;
             const real r = std::sqrt(r2);
-            const real q = r * inv_h;
-            if (q >= 1) continue;
-            const real t = 1 - q;
-            disp -= (wb * dt2 * (p_[i] * t + p_near_[i] * t * t) / r) * rib;
-          }
-        }
-        if (r_wall > 0) {
-          for (const std::uint32_t b : ctx.boundary_neighbors.of(i)) {
-            const vec3 rib = bx[b] - xp_[i];
-            const real r2 = rib.squaredNorm();
-            if (r2 >= r_wall * r_wall || r2 <= r_min2) continue;
-            const real r = std::sqrt(r2);
-            disp -= ((r_wall - r) / r) * rib;
+            const real t = 1 - r * inv_h;
+            real push = wb * dt2 * (p_[i] * t + p_near_[i] * t * t);
+            if (r < r_wall) push += r_wall - r;  // the wall guard: out to r_wall
+            disp -= (push / r) * rib;
           }
         }
         const real len2 = disp.squaredNorm();
@@ -226,7 +215,6 @@ class clavet_relaxation {
       parallel_for_each(n, [&](std::size_t i) { xp_[i] += d_[i]; });
       ++res.iterations;
     }
-    densities_at_prediction();  // report the state the relaxation reached
 
     const real v_max = settings.max_step * h / dt;
     parallel_for_each(n, [&](std::size_t i) {
@@ -273,7 +261,8 @@ class clavet_relaxation {
     return cached_rho0_;
   }
 
-  /// Clavet densities sum (1 - q)^2 at the relaxed positions of the last sub-step, per particle (dimensionless).
+  /// Clavet densities sum (1 - q)^2 of the last sub-step's last relaxation pass (evaluated before that
+  /// pass's displacement), per particle as ordered during that sub-step (dimensionless).
   [[nodiscard]] std::span<const real> densities() const noexcept { return rho_; }
   /// Clavet near densities sum (1 - q)^3 of the last sub-step, per particle (dimensionless).
   [[nodiscard]] std::span<const real> near_densities() const noexcept { return rho_near_; }
