@@ -165,7 +165,6 @@ splat::grid3 zhu_bridson_field(const surface_source& p, const surface_settings& 
     };
     // Five block-local arrays (structure of arrays so the row loop vectorises): w, w x, w y, w z, w r.
     std::vector<real> acc(bins.block_empty(b) ? 0 : 5 * m, real(0));
-    const real inv_dx = real(1) / dx;
     if (!acc.empty()) {
       bins.for_each_candidate(b, [&](std::uint32_t pj, const vec3& q, const ivec3& nlo, const ivec3& nhi) {
         const real r = p.radii.empty() ? s.particle_radius : p.radii[pj];
@@ -175,10 +174,9 @@ splat::grid3 zhu_bridson_field(const surface_source& p, const surface_settings& 
             const real dy = q.y() - static_cast<real>(j) * dx;
             const real ryz = dy * dy + dz * dz;
             if (ryz >= R2) continue;
-            // The exact run of nodes of this row inside the kernel radius.
-            const real half = std::sqrt(R2 - ryz);
-            const int i0 = std::max(nlo.x(), splat::detail::ceil_int((q.x() - half) * inv_dx));
-            const int i1 = std::min(nhi.x(), splat::detail::floor_int((q.x() + half) * inv_dx));
+            // The whole clipped box row: the weight is exactly 0 outside R, and trimming each row to the exact
+            // run (a sqrt and two roundings per row) measured slower.
+            const int i0 = nlo.x(), i1 = nhi.x();
             if (i1 < i0) continue;
             const std::size_t first = lidx(i0, j, k);
             real* __restrict w0 = acc.data() + first;
