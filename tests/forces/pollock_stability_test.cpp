@@ -27,7 +27,7 @@ void run_pollock(const char* name) {
                  .build();
   const auto ctx_limit = [&] {
     const real h = sim.kernel().support();
-    return std::pair{real(0.125) * h * h / paint.kinematic_viscosity,
+    return std::pair{ps::viscosity::explicit_laplacian{}.settings.dt_factor * h * h / paint.kinematic_viscosity,
                      sim.elasticity_policy().settings.dt_factor * h / std::sqrt(paint.elasticity)};
   }();
   const auto [viscous_limit, elastic_limit] = ctx_limit;
