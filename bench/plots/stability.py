@@ -47,9 +47,9 @@ def chart(rows, sweeps, ykey, ylabel, title, out):
                 ax.scatter([k], [y + 0.28], marker="*", s=180, zorder=3,
                            facecolors="black" if ok else "none", edgecolors="black")
                 continue
-            ax.scatter([k], [y], marker="s", s=260, color="#3a9a48" if ok else "#d03b2f", zorder=2)
+            ax.scatter([k], [y], marker="s", s=150, color="#3a9a48" if ok else "#d03b2f", zorder=2)
             if not ok:
-                ax.text(k, y, REASON.get(r["reason"], "?"), ha="center", va="center", color="white", fontsize=8, zorder=4)
+                ax.text(k, y, REASON.get(r["reason"], "?"), ha="center", va="center", color="white", fontsize=7, zorder=4)
         ax.axvline(1.0, color="grey", lw=0.8, ls="--")
         ax.set_xscale("log", base=2)
         ax.set_xlabel("k = dt / dt_limit")

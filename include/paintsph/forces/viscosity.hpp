@@ -27,8 +27,8 @@ class explicit_laplacian {
   struct settings_type {
     real wall_friction = 1;  ///< scale of the viscous coupling to walls, dimensionless, in [0, 10]; 1 = no-slip, 0 = free slip
     /// viscous limit factor in dt <= dt_factor h^2 / nu (h = support), in (0, 1]. The stability sweep
-    /// (bench/sweeps/stability_sweep.cpp, docs/validation.md) finds fixed steps stable at 0.0625 h^2/nu and
-    /// failing at 0.094 h^2/nu (a cube dropped into a box, nu = 0.08 and 0.3 m^2/s); 0.05 keeps a margin
+    /// (bench/sweeps/stability_sweep.cpp, docs/validation.md) finds fixed steps stable up to 0.075 h^2/nu and
+    /// failing from 0.094 h^2/nu (a cube dropped into a box, nu = 0.08 and 0.3 m^2/s); 0.05 keeps a margin
     /// (the 0.125 often quoted is for the smoothing length, about half the support).
     real dt_factor = real(0.05);
     /// Throws config_error when out of range.
