@@ -1,11 +1,10 @@
 // Cost of one absorption::lucas_washburn sub-step (apply()) at scale: 100k liquid particles standing on a
 // 50k-particle sheet of paper.
 //
-// Scene: a 158 x 158 lattice (spacing 1 mm), paper 2 layers deep (49,928 particles), liquid 4 layers above
-// it (99,856 particles; the bottom layer, 24,964 particles, is in contact). Jittered by +-0.1 s. The
-// fluid -> boundary lists are built once (the simulation builds them anyway). dt = 1e-8 s keeps every
-// particle below its absorption threshold, so each iteration does the same work: contact search,
-// Washburn update of every contact, and (deposit = 1) the serial transfer of pigment onto the paper
+// Scene: a side x side lattice (side = 158 for the headline case) (spacing 1 mm), paper 2 layers deep (49,928 particles), liquid 4 layers
+// above it (99,856 particles; the bottom layer, 24,964 particles, is in contact). Jittered by +-0.1 s. The fluid -> boundary lists are
+// built once (the simulation builds them anyway). dt = 1e-8 s keeps every particle below its absorption threshold, so each iteration does
+// the same work: contact search, Washburn update of every contact, and (deposit = 1) the serial transfer of pigment onto the paper
 // particles and the map for every contact. deposit = 0 sets deposition_rate = 0 and shows what the
 // parallel part alone costs.
 // Counters: s_per_liquid (wall time per liquid particle, printed with an SI prefix: 60n = 60 ns), contacts.
@@ -13,6 +12,8 @@
 #include <benchmark/benchmark.h>
 
 #include <cstdint>
+#include <map>
+#include <memory>
 #include <random>
 #include <vector>
 
@@ -28,7 +29,6 @@ using ps::vec3;
 namespace {
 
 constexpr real spacing = real(1e-3);
-constexpr int side = 158;
 
 struct absorption_scene {
   ps::particle_set fluid{2};
@@ -41,7 +41,7 @@ struct absorption_scene {
   ps::step_report report;
   ps::kernels::cubic_spline kernel{2 * spacing};
 
-  absorption_scene() {
+  explicit absorption_scene(int side) {
     std::mt19937 rng(3);
     std::uniform_real_distribution<real> j(real(-0.1) * spacing, real(0.1) * spacing);
     boundary.pigment_count = 2;
@@ -68,7 +68,8 @@ struct absorption_scene {
     paper.capillary_radius = real(1e-5);
     paper.thickness = real(0.02);
     papers.push_back(paper);
-    const ps::aabb domain{vec3(-4 * spacing, -4 * spacing, -4 * spacing), vec3((side + 4) * spacing, 8 * spacing, (side + 4) * spacing)};
+    const ps::aabb domain{vec3(-4 * spacing, -4 * spacing, -4 * spacing),
+                          vec3(real(side + 4) * spacing, 8 * spacing, real(side + 4) * spacing)};
     ps::neighbor::uniform_grid grid;
     grid.index(boundary.positions, kernel.support(), domain);
     grid.build_query_lists(fluid.positions(), fb);
@@ -82,14 +83,16 @@ struct absorption_scene {
   }
 };
 
-absorption_scene& shared_scene() {
-  static absorption_scene s;
-  return s;
+absorption_scene& shared_scene(int side) {
+  static std::map<int, std::unique_ptr<absorption_scene>> scenes;
+  auto& s = scenes[side];
+  if (!s) s = std::make_unique<absorption_scene>(side);
+  return *s;
 }
 
 void BM_absorption_substep(benchmark::State& state) {
   tbb::global_control threads(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(state.range(0)));
-  auto& s = shared_scene();
+  auto& s = shared_scene(static_cast<int>(state.range(2)));
   ps::absorption::lucas_washburn policy;
   policy.settings.deposition_rate = state.range(1) != 0 ? real(1) : real(0);
   auto ctx = s.context();
@@ -103,12 +106,21 @@ void BM_absorption_substep(benchmark::State& state) {
   state.counters["contacts"] = static_cast<double>(policy.statistics().contacts);
   state.counters["liquid"] = static_cast<double>(s.fluid.size());
   state.counters["paper"] = static_cast<double>(s.boundary.size());
+  state.SetComplexityN(static_cast<std::int64_t>(s.fluid.size()));
 }
 
 }  // namespace
 
+// The 100k-on-50k case, both thread counts, deposition off and on.
 BENCHMARK(BM_absorption_substep)
-    ->ArgNames({"threads", "deposit"})
-    ->ArgsProduct({{1, 2}, {0, 1}})
+    ->ArgNames({"threads", "deposit", "side"})
+    ->ArgsProduct({{1, 2}, {0, 1}, {158}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+// Scaling over N (4 * side^2 liquid particles), one thread, deposition on.
+BENCHMARK(BM_absorption_substep)
+    ->Name("BM_absorption_scaling")
+    ->ArgNames({"threads", "deposit", "side"})
+    ->ArgsProduct({{1}, {1}, {40, 80, 158}})
+    ->Unit(benchmark::kMillisecond)
+    ->Complexity(benchmark::oN);
