@@ -2,10 +2,13 @@
 // explicit and implicit viscosity at 100k particles; whole sub-steps of a scene with elasticity::none
 // against von_mises (the none policy must cost nothing); simulated seconds per wall second of the Pollock
 // blob with explicit against implicit viscosity.
+#include <cstdlib>
+#include <memory>
 #include <random>
 #include <vector>
 
 #include <benchmark/benchmark.h>
+#include <tbb/global_control.h>
 
 #include <paintsph/paintsph.hpp>
 
@@ -14,6 +17,14 @@ using ps::real;
 using ps::vec3;
 
 namespace {
+
+// PAINTSPH_BENCH_THREADS=n limits oneTBB to n threads for the whole program: with n = 1 the CPU time column
+// is the whole cost (Google Benchmark's CPU time counts the calling thread only).
+const std::unique_ptr<tbb::global_control> thread_limit = [] {
+  const char* e = std::getenv("PAINTSPH_BENCH_THREADS");
+  const int n = e ? std::atoi(e) : 0;
+  return n > 0 ? std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(n)) : nullptr;
+}();
 
 // A jittered block of about n binder particles over a plate, with lists and densities, and a shear flow.
 struct bench_scene {

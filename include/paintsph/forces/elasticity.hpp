@@ -70,7 +70,7 @@ namespace elasticity {
 ///
 /// Eq. 4 and 5 both carry m / (rho_i rho_j), so the paper's mu_v is a dynamic viscosity (Pa s) and its mu_e
 /// a modulus (Pa); here they are divided by rho0: nu = 80 / rho0 m^2/s, mu_e = 1000 / rho0 m^2/s^2
-/// (0.08 and 1.0 for rho0 = 1000). Check: the explicit viscous limit 0.125 h^2 / nu at h = 1.13 cm equals the
+/// (0.08 and 1.0 for rho0 = 1000). Check: the classic explicit viscous limit 0.125 h^2 / nu at h = 1.13 cm equals the
 /// paper's dt = 2e-4 s. The paper gives no yield point or decay rate (Table 1's gamma is a surface tension,
 /// 0.028 N/m); gamma = 0.1 and alpha = 1/s are this library's defaults.
 [[nodiscard]] inline fluid_material pollock_binder(real rest_density = 1000) {
