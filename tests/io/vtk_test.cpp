@@ -3,7 +3,6 @@
 #include <cstring>
 #include <fstream>
 #include <map>
-#include <regex>
 
 #include "io_test_util.hpp"
 #include "paintsph/core/error.hpp"
@@ -26,25 +25,32 @@ std::map<std::string, vtu_array> read_vtu(const std::filesystem::path& path, std
   REQUIRE(app != std::string::npos);
   const std::size_t base = s.find('_', app) + 1;
   const std::string head = s.substr(0, app);
-  std::smatch m;
-  REQUIRE(std::regex_search(head, m, std::regex("NumberOfPoints=\"(\\d+)\" NumberOfCells=\"(\\d+)\"")));
-  points = std::stoul(m[1]);
-  CHECK(std::stoul(m[2]) == points);
+  // Attribute value `key="..."` inside [from, to).
+  auto attr = [&](std::size_t from, std::size_t to, const std::string& key) {
+    const std::size_t k = s.find(key + "=\"", from);
+    REQUIRE((k != std::string::npos && k < to));
+    const std::size_t b = k + key.size() + 2, e = s.find('"', b);
+    return s.substr(b, e - b);
+  };
+  const std::size_t piece = head.find("<Piece");
+  REQUIRE(piece != std::string::npos);
+  points = std::stoul(attr(piece, app, "NumberOfPoints"));
+  CHECK(std::stoul(attr(piece, app, "NumberOfCells")) == points);
   CHECK(head.find("header_type=\"UInt64\"") != std::string::npos);
   CHECK(s.rfind("</VTKFile>") != std::string::npos);
   std::map<std::string, vtu_array> out;
-  const std::regex tag("<DataArray type=\"(\\w+)\" Name=\"(\\w+)\" NumberOfComponents=\"(\\d+)\" format=\"appended\" offset=\"(\\d+)\"/>");
-  for (auto it = std::sregex_iterator(head.begin(), head.end(), tag); it != std::sregex_iterator(); ++it) {
-    const auto& t = *it;
+  for (std::size_t t = head.find("<DataArray"); t != std::string::npos; t = head.find("<DataArray", t + 1)) {
+    const std::size_t end = head.find("/>", t);
     vtu_array a;
-    a.type = t[1];
-    a.components = std::stoul(t[3]);
-    const std::size_t off = base + std::stoul(t[4]);
+    a.type = attr(t, end, "type");
+    a.components = std::stoul(attr(t, end, "NumberOfComponents"));
+    CHECK(attr(t, end, "format") == "appended");
+    const std::size_t off = base + std::stoul(attr(t, end, "offset"));
     std::uint64_t n = 0;
     std::memcpy(&n, s.data() + off, 8);
     REQUIRE(off + 8 + n <= s.size());
     a.bytes = s.substr(off + 8, n);
-    out[t[2]] = a;
+    out[attr(t, end, "Name")] = a;
   }
   return out;
 }
