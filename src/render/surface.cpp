@@ -324,6 +324,35 @@ triangle_mesh marching_tetrahedra(const splat::grid3& phi, real iso) {
   mesh.triangles.reserve(total);
   for (const auto& sl : slabs) mesh.triangles.insert(mesh.triangles.end(), sl.begin(), sl.end());
   compute_face_average_normals(mesh);
+
+  // A vertex whose triangles are all degenerate (phi exactly iso at a node puts several vertices on it) gets
+  // no face normal; give it the normalised central-difference gradient of phi at the nearer edge end.
+  if (std::none_of(mesh.normals.begin(), mesh.normals.end(), [](const vec3& n) { return n.isZero(); })) return mesh;
+  auto grad = [&](std::size_t i, std::size_t j, std::size_t k) {
+    auto diff = [&](std::size_t lo_, std::size_t hi_, real span) { return (f[hi_] - f[lo_]) / span; };
+    const std::size_t im = i > 0 ? i - 1 : i, ip = i + 1 < nx ? i + 1 : i;
+    const std::size_t jm = j > 0 ? j - 1 : j, jp = j + 1 < ny ? j + 1 : j;
+    const std::size_t km = k > 0 ? k - 1 : k, kp = k + 1 < nz ? k + 1 : k;
+    return vec3(diff(node(im, j, k), node(ip, j, k), static_cast<real>(ip - im) * h),
+                diff(node(i, jm, k), node(i, jp, k), static_cast<real>(jp - jm) * h),
+                diff(node(i, j, km), node(i, j, kp), static_cast<real>(kp - km) * h));
+  };
+  for (std::size_t k = 0; k < nz; ++k)
+    for (std::size_t j = 0; j < ny; ++j)
+      for (std::size_t i = 0; i < nx; ++i) {
+        const std::size_t v = node(i, j, k);
+        for (int code = 1, slot = 0; code < 8; ++code) {
+          if (((mask[v] >> (code - 1)) & 1) == 0) continue;
+          const std::size_t id = first[v] + static_cast<std::size_t>(slot++);
+          if (!mesh.normals[id].isZero()) continue;
+          const std::size_t oi = i + static_cast<std::size_t>(code & 1), oj = j + static_cast<std::size_t>((code >> 1) & 1),
+                            ok = k + static_cast<std::size_t>((code >> 2) & 1);
+          const bool near_a = std::abs(f[v] - iso) <= std::abs(f[node(oi, oj, ok)] - iso);
+          const vec3 g = near_a ? grad(i, j, k) : grad(oi, oj, ok);
+          const real len = g.norm();
+          if (len > real(0)) mesh.normals[id] = g / len;
+        }
+      }
   return mesh;
 }
 
