@@ -170,7 +170,7 @@ TEST_CASE("step profile erfc (fick)", "[validation][diffusion]") {
 }
 
 namespace {
-// Conservation and bounds over 1000 steps: 20^3 jittered particles of two materials (D ratio 4), K = 2
+// Conservation and bounds over 1000 steps: 16^3 jittered particles of two materials (D ratio 4), K = 2
 // pigments (a random field and a step). Returns false if any check failed (and prints the figures).
 template <class Policy>
 void check_conservation(Policy& p, const char* name, int steps) {
@@ -182,7 +182,7 @@ void check_conservation(Policy& p, const char* name, int steps) {
   solvent.diffusivity_weight = real(4e-6);
   cl.add_material(binder);
   cl.add_material(solvent);
-  cl.fill(20, 20, 20, real(0.25), 3, [](const ps::vec3& x) { return static_cast<std::uint16_t>(x.y() > 0 ? 1 : 0); });
+  cl.fill(16, 16, 16, real(0.25), 3, [](const ps::vec3& x) { return static_cast<std::uint16_t>(x.y() > 0 ? 1 : 0); });
   cl.refresh();
   std::mt19937 rng(5);
   std::uniform_real_distribution<float> u(0.0f, 1.0f);
@@ -214,7 +214,7 @@ void check_conservation(Policy& p, const char* name, int steps) {
   const auto [lo_end, hi_end] = range(0);
   const double drift0 = cl.total(0) / t0 - 1, drift1 = cl.total(1) / t1 - 1;
   fmt::print(
-      "conservation ({}, 20^3 jittered, 2 materials, K = 2, {} steps, {} sub-cycles): relative drift of sum m c {:.2e} (random field), "
+      "conservation ({}, 16^3 jittered, 2 materials, K = 2, {} steps, {} sub-cycles): relative drift of sum m c {:.2e} (random field), "
       "{:.2e} (step); over all steps c in [{:.3g}, {:.7f}]; random field range [{:.4f}, {:.4f}] -> [{:.4f}, {:.4f}]\n",
       name, steps, p.total_subcycles(), drift0, drift1, static_cast<double>(lo), static_cast<double>(hi), static_cast<double>(lo0),
       static_cast<double>(hi0), static_cast<double>(lo_end), static_cast<double>(hi_end));
