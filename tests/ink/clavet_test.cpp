@@ -2,6 +2,10 @@
 #include <catch2/catch.hpp>
 
 #include <fmt/format.h>
+#include <tbb/global_control.h>
+
+#include <utility>
+#include <vector>
 
 #include "paintsph/builder.hpp"
 #include "paintsph/forces/clavet_springs.hpp"
@@ -189,4 +193,25 @@ TEST_CASE("clavet settings: out-of-range values are rejected by build") {
   b.pressure({});
   b.viscosity({.sigma = std::numeric_limits<real>::quiet_NaN()});
   CHECK_THROWS_WITH(b.build(), Catch::Contains("clavet_impulses.sigma"));
+}
+
+TEST_CASE("clavet policies: results are bitwise identical for any thread count") {
+  const real s = real(0.01);
+  auto run = [&](int threads) {
+    tbb::global_control g(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+    auto sim = ps::simulation_builder<spring_policies>{}
+                   .spacing(s)
+                   .jitter(real(0.2), 3)
+                   .add_wall(ps::shapes::box(vec3(-4 * s, -3 * s, -4 * s), vec3(16 * s, 0, 16 * s)))
+                   .add_fluid(ps::fluid_material{}, ps::shapes::box(vec3(0, 0, 0), vec3(12 * s, 4 * s, 12 * s)))
+                   .viscosity({.sigma = 20, .beta = real(0.5), .wall_friction = real(0.5), .wall_drag = 5})
+                   .build();
+    for (int f = 0; f < 6; ++f) (void)sim.advance(real(1) / 60);
+    std::vector<vec3> x(sim.particles().size());
+    for (std::size_t i = 0; i < x.size(); ++i) x[sim.particles().ids()[i]] = sim.particles().positions()[i];
+    return std::make_pair(x, sim.elasticity_policy().spring_count());
+  };
+  const auto one = run(1), four = run(4);
+  CHECK(one.second == four.second);
+  CHECK(one.first == four.first);
 }
