@@ -168,7 +168,7 @@ class simulation_builder {
       for (const vec3& p : w) boundary.add(p, boundary_kind::wall);
     for (std::size_t i = 0; i < paper_pts.size(); ++i)
       for (const vec3& p : paper_pts[i]) boundary.add(p, boundary_kind::paper, static_cast<std::uint16_t>(i));
-    compute_boundary_volumes(boundary, kernel, s.domain);
+    compute_boundary_volumes(boundary, kernel, s.spacing, s.domain);
 
     simulation_type sim(s, std::move(materials), std::move(papers), std::move(fluid), std::move(boundary));
     sim.pressure_ = pressure_;
@@ -207,16 +207,22 @@ class simulation_builder {
   }
 
   template <class Kernel>
-  static void compute_boundary_volumes(boundary_set& b, const Kernel& kernel, const aabb& domain) {
+  static void compute_boundary_volumes(boundary_set& b, const Kernel& kernel, real spacing, const aabb& domain) {
     if (b.size() == 0) return;
     neighbor::uniform_grid g;
     g.index(b.positions, kernel.support(), domain);
     neighbor::neighbor_lists l;
     g.build_self_lists(l);
+    // Akinci's psi = 1 / sum_k W_bk, capped at the volume of a full lattice neighbourhood. Akinci's
+    // formula is meant for a one-particle-thick boundary; on a lattice-sampled thick wall its surface
+    // layer sees only half a neighbourhood and would get up to twice the volume, which makes the fluid
+    // beside the wall read about 3% over rho0. The cap makes a resting fluid next to any lattice-aligned
+    // wall read rho0 exactly (with h = 2 s only the first wall layer is within the support).
+    const real lattice_sum = calibrated_mass(kernel, spacing, real(1));  // = 1 / sum_lattice W
     parallel_for_each(b.size(), [&](std::size_t i) {
       real sum = kernel.value(0);
       for (const std::uint32_t j : l.of(i)) sum += kernel.value((b.positions[i] - b.positions[j]).norm());
-      b.volumes[i] = real(1) / sum;
+      b.volumes[i] = std::min(real(1) / sum, lattice_sum);
     });
   }
 

@@ -107,17 +107,23 @@ class basic_simulation {
     if (!(std::isfinite(frame_dt) && frame_dt > 0)) return r;
     snapshot_ = fluid_;
     snapshot_boundary_ = boundary_;
-    const real t_end = time_ + frame_dt;
-    real t = time_;
-    while (t < t_end - real(1e-7) * frame_dt) {
+    // Time is accumulated in double so that a frame of many sub-steps ends exactly, without a sliver
+    // of a last step (a float clock at t = 2 s has 2e-7 s of rounding).
+    const double t_end = time_ + static_cast<double>(frame_dt);
+    double t = time_;
+    while (t_end - t > 1e-9 * static_cast<double>(frame_dt)) {
       if (r.substeps >= settings_.max_substeps) {
         r.frame_incomplete = true;
         break;
       }
-      real dt = settings_.fixed_dt > 0 ? settings_.fixed_dt : choose_dt(r);
-      if (t + dt > t_end) dt = t_end - t;
-      else if (t + real(1.5) * dt > t_end) dt = (t_end - t) / 2;  // avoid a sliver of a last step
-      substep(dt, t, r);
+      const double remaining = t_end - t;
+      double dt = static_cast<double>(settings_.fixed_dt > 0 ? settings_.fixed_dt : choose_dt(r));
+      if (dt >= remaining * (1 - 1e-6)) {
+        dt = remaining;
+      } else if (1.5 * dt > remaining) {
+        dt = remaining / 2;  // two even steps rather than a full one and a sliver
+      }
+      substep(static_cast<real>(dt), static_cast<real>(t), r);
       if (!state_finite()) {
         fluid_ = snapshot_;
         boundary_ = snapshot_boundary_;
@@ -126,7 +132,7 @@ class basic_simulation {
         return r;
       }
       t += dt;
-      r.simulated += dt;
+      r.simulated += static_cast<real>(dt);
     }
     time_ = t;
     r.particles_left_domain = r.particles_outside > 0;
@@ -134,7 +140,7 @@ class basic_simulation {
   }
 
   /// Simulated time, s.
-  [[nodiscard]] real time() const noexcept { return time_; }
+  [[nodiscard]] real time() const noexcept { return static_cast<real>(time_); }
   /// Fluid particles (read every frame, zero copy; spans valid until the next advance()).
   [[nodiscard]] const particle_set& particles() const noexcept { return fluid_; }
   /// Fluid particles, writable between advance() calls (e.g. to set velocities).
@@ -187,7 +193,7 @@ class basic_simulation {
     if (v2 > 0) dt = std::min(dt, settings_.cfl * h / std::sqrt(v2));
     if (a2 > 0) dt = std::min(dt, settings_.force_factor * std::sqrt(h / std::sqrt(a2)));
     step_report scratch;
-    const context_type ctx = make_context(dt, time_, scratch);
+    const context_type ctx = make_context(dt, static_cast<real>(time_), scratch);
     dt = std::min(dt, pressure_.max_dt(ctx));
     if constexpr (viscosity_type::enabled) dt = std::min(dt, viscosity_.max_dt(ctx));
     if constexpr (elasticity_type::enabled) dt = std::min(dt, elasticity_.max_dt(ctx));
@@ -290,7 +296,7 @@ class basic_simulation {
   elasticity_type elasticity_;
   diffusion_type diffusion_;
   absorption_type absorption_;
-  real time_ = 0;
+  double time_ = 0;
   std::size_t steps_ = 0, outside_ = 0;
 
   template <class>

@@ -10,7 +10,7 @@
 /// Convergence is measured on compression only (each particle's error clamped at >= 0), because the
 /// signed mean is pulled down by under-dense free-surface particles and stops the solver too early.
 /// The loop stops when the MEAN compression is at or under `tolerance` after at least `min_iterations`;
-/// the max is reported as well. Pressure is warm-started from the previous sub-step.
+/// the max is reported as well. Each sub-step starts from zero pressure unless warm_start is set.
 
 #include <algorithm>
 #include <cmath>
@@ -49,12 +49,16 @@ class pcisph {
     real tolerance = real(0.01);       ///< eta: stop when the mean relative compression is <= this, in (0, 1)
     std::size_t min_iterations = 3;    ///< at least this many corrections, in [1, max_iterations]
     std::size_t max_iterations = 100;  ///< cap; the step flags pressure_not_converged when reached, in [1, 10000]
-    bool warm_start = true;            ///< start from the previous sub-step's pressure
+    bool warm_start = false;           ///< start from the previous sub-step's pressure (off: it lets pressure noise
+                                       ///< accumulate across sub-steps, and a resting column never settles)
+    real relaxation = 1;       ///< omega in p += omega * delta * (rho* - rho0), in (0, 1]; 1 is Solenthaler's
+                                       ///< update, which overshoots the short-wavelength modes and diverges slowly
     /// Throws config_error when out of range.
     void validate() const {
       validate::in_range("pcisph.tolerance", tolerance, real(1e-6), real(0.999));
       validate::in_range("pcisph.max_iterations", max_iterations, std::size_t{1}, std::size_t{10000});
       validate::in_range("pcisph.min_iterations", min_iterations, std::size_t{1}, max_iterations);
+      validate::in_range("pcisph.relaxation", relaxation, real(1e-3), real(1));
     }
   };
   settings_type settings;  ///< settings
@@ -82,16 +86,18 @@ class pcisph {
     err_.resize(n);
     if (!settings.warm_start) std::fill(p.begin(), p.end(), real(0));
 
+    // Pressure acceleration at the current positions with the current densities (the symmetric form
+    // p_i/rho_i^2 + p_j/rho_j^2). Walls mirror the particle's own pressure (p_b = p_i): a wall
+    // neighbour then pushes as hard as a fluid neighbour at the same pressure would, so a resting
+    // fluid stays a kernel radius from the wall instead of being squeezed into it.
+    const auto rho = f.densities();
     auto pressure_accel = [&] {
       parallel_for_each(n, [&](std::size_t i) {
-        const real r0i = ctx.rest_density(i);
-        const real pi = p[i] / (r0i * r0i);
+        const real pi = p[i] / (rho[i] * rho[i]);
         vec3 a = vec3::Zero();
-        for (const std::uint32_t j : ctx.fluid_neighbors.of(i)) {
-          const real r0j = ctx.rest_density(j);
-          a -= m[j] * (pi + p[j] / (r0j * r0j)) * ctx.kernel.gradient(x[i] - x[j]);
-        }
-        for (const std::uint32_t k : ctx.boundary_neighbors.of(i)) a -= r0i * b.volumes[k] * pi * ctx.kernel.gradient(x[i] - b.positions[k]);
+        for (const std::uint32_t j : ctx.fluid_neighbors.of(i)) a -= m[j] * (pi + p[j] / (rho[j] * rho[j])) * ctx.kernel.gradient(x[i] - x[j]);
+        const real r0i = ctx.rest_density(i);
+        for (const std::uint32_t k : ctx.boundary_neighbors.of(i)) a -= real(2) * r0i * b.volumes[k] * pi * ctx.kernel.gradient(x[i] - b.positions[k]);
         ap_[i] = a;
       });
     };
@@ -103,10 +109,11 @@ class pcisph {
       parallel_for_each(n, [&](std::size_t i) { xp_[i] = x[i] + dt * (v[i] + dt * (ctx.acceleration[i] + ap_[i])); });
       parallel_for_each(n, [&](std::size_t i) {
         const real r0i = ctx.rest_density(i);
-        real rho = m[i] * w0;
-        for (const std::uint32_t j : ctx.fluid_neighbors.of(i)) rho += m[j] * ctx.kernel.value((xp_[i] - xp_[j]).norm());
-        for (const std::uint32_t k : ctx.boundary_neighbors.of(i)) rho += r0i * b.volumes[k] * ctx.kernel.value((xp_[i] - b.positions[k]).norm());
-        err_[i] = rho - r0i;
+        real rho_pred = m[i] * w0;
+        for (const std::uint32_t j : ctx.fluid_neighbors.of(i)) rho_pred += m[j] * ctx.kernel.value((xp_[i] - xp_[j]).norm());
+        for (const std::uint32_t k : ctx.boundary_neighbors.of(i))
+          rho_pred += r0i * b.volumes[k] * ctx.kernel.value((xp_[i] - b.positions[k]).norm());
+        err_[i] = rho_pred - r0i;
       });
       const auto stats = parallel_reduce_each(
           n, error_stats{},
@@ -125,7 +132,7 @@ class pcisph {
       // Correct the pressure and recompute its acceleration.
       parallel_for_each(n, [&](std::size_t i) {
         const real r0i = ctx.rest_density(i);
-        const real delta = r0i * r0i / (real(2) * dt * dt * m[i] * m[i] * grad_sum_);
+        const real delta = settings.relaxation * r0i * r0i / (real(2) * dt * dt * m[i] * m[i] * grad_sum_);
         p[i] = std::max(real(0), p[i] + delta * err_[i]);
       });
       pressure_accel();

@@ -1,0 +1,90 @@
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "paintsph/pressure/wcsph.hpp"
+#include "paintsph/scenes/scenes.hpp"
+
+namespace ps = paintsph;
+using ps::real;
+
+namespace {
+struct column_errors {
+  double pressure_rms = 0;  // RMS over particles of (p - rho0 g (H - y)), relative to rho0 g H
+  double mean_compression = 0;  // mean of max(0, rho - rho0) / rho0 over all particles
+  double max_compression = 0;
+  std::size_t crossed = 0;  // particles outside the inner tank
+  double kinetic_mid = 0, kinetic_end = 0;
+};
+
+double kinetic_energy(const ps::particle_set& p) {
+  double k = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) k += 0.5 * static_cast<double>(p.masses()[i] * p.velocities()[i].squaredNorm());
+  return k;
+}
+
+template <class Sim>
+column_errors settle(Sim& sim, const ps::scenes::hydrostatic_column& scene, int frames) {
+  column_errors e;
+  const double g = 9.81, rho0 = 1000, H = static_cast<double>(scene.height);
+  const auto tank = scene.tank();
+  for (int f = 0; f < frames; ++f) {
+    const auto r = sim.advance(real(0.1));
+    REQUIRE_FALSE(r.non_finite_state);
+    for (const auto& x : sim.particles().positions()) e.crossed += tank.contains(x) ? 0 : 1;
+    if (f == frames / 2) e.kinetic_mid = kinetic_energy(sim.particles());
+  }
+  e.kinetic_end = kinetic_energy(sim.particles());
+  const auto& p = sim.particles();
+  double sum2 = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double y = static_cast<double>(p.positions()[i].y());
+    const double d = static_cast<double>(p.pressures()[i]) - std::max(0.0, rho0 * g * (H - y));
+    sum2 += d * d;
+  }
+  sim.refresh();  // densities of the final positions
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double c = std::max(0.0, static_cast<double>(p.densities()[i]) - rho0) / rho0;
+    e.mean_compression += c;
+    e.max_compression = std::max(e.max_compression, c);
+  }
+  e.mean_compression /= static_cast<double>(p.size());
+  e.pressure_rms = std::sqrt(sum2 / static_cast<double>(p.size())) / (rho0 * g * H);
+  return e;
+}
+}  // namespace
+
+TEST_CASE("hydrostatic column (PCISPH)", "[validation][pcisph]") {
+  ps::scenes::hydrostatic_column scene;
+  ps::simulation_builder<> b;
+  b.settings({.max_dt = real(0.001)});
+  scene.configure(b);
+  b.pressure({.tolerance = real(0.001)});
+  auto sim = b.build();
+  const auto e = settle(sim, scene, 30);
+  fmt::print("hydrostatic column (PCISPH, eta = 0.1%, {} particles, 3 s): pressure RMS error {:.2f}% of rho0 g H, "
+             "compression mean {:.3f}% max {:.3f}%, wall crossings {}, kinetic energy {:.2e} J at 1.5 s -> {:.2e} J at 3 s\n",
+             sim.particles().size(), 100 * e.pressure_rms, 100 * e.mean_compression, 100 * e.max_compression, e.crossed, e.kinetic_mid,
+             e.kinetic_end);
+  CHECK(e.pressure_rms < 0.05);
+  CHECK(e.mean_compression < 0.001);
+  CHECK(e.crossed == 0);
+  CHECK(e.kinetic_end < e.kinetic_mid);
+}
+
+TEST_CASE("hydrostatic column (WCSPH)", "[validation][wcsph]") {
+  ps::scenes::hydrostatic_column scene;
+  ps::simulation_builder<ps::policies<ps::neighbor::uniform_grid, ps::pressure::wcsph>> b;
+  scene.configure(b);
+  b.pressure({.speed_of_sound = 30});
+  auto sim = b.build();
+  const auto e = settle(sim, scene, 30);
+  fmt::print("hydrostatic column (WCSPH, c = 30 m/s, {} particles, 3 s): pressure RMS error {:.2f}% of rho0 g H, "
+             "compression mean {:.3f}% max {:.3f}%, wall crossings {}, kinetic energy {:.2e} J -> {:.2e} J\n",
+             sim.particles().size(), 100 * e.pressure_rms, 100 * e.mean_compression, 100 * e.max_compression, e.crossed, e.kinetic_mid,
+             e.kinetic_end);
+  CHECK(e.pressure_rms < 0.05);
+  CHECK(e.crossed == 0);
+}
