@@ -84,14 +84,15 @@ std::vector<double> front_radii(const diffusion_cloud& cl, int bins) {
     });
     return den > 0 ? num / den : 0.0;
   };
-  const double ds = 0.05 * static_cast<double>(s), r_max = 25 * static_cast<double>(s);
+  const double ds = 0.1 * static_cast<double>(s), r_max = 25 * static_cast<double>(s),
+               r_min = 5 * static_cast<double>(s);  // c > 0.5 inside r_min
   std::vector<double> r(static_cast<std::size_t>(bins), 0.0);
   for (int b = 0; b < bins; ++b) {
     const double th = 2 * std::numbers::pi * (b + 0.5) / bins;
     for (int layer = -1; layer <= 1; ++layer) {
       const real z = static_cast<real>(layer * 1.5 * static_cast<double>(s));
-      double prev = 1, pr = 0, found = r_max;
-      for (double rr = ds; rr < r_max; rr += ds) {
+      double prev = 1, pr = r_min - ds, found = r_max;
+      for (double rr = r_min; rr < r_max; rr += ds) {
         const double c = field(ps::vec3(static_cast<real>(rr * std::cos(th)), static_cast<real>(rr * std::sin(th)), z));
         if (c < 0.5) {
           found = pr + (rr - pr) * (prev - 0.5) / (prev - c);
