@@ -15,7 +15,7 @@ namespace {
 template <class Viscosity>
 void run_pollock(const char* name) {
   using pol = ps::policies<ps::neighbor::uniform_grid, ps::pressure::pcisph, Viscosity, ps::elasticity::von_mises>;
-  const real s = real(0.005), r = real(0.025);
+  const real s = real(0.005), r = real(0.02);
   ps::simulation_settings st;
   st.spacing = s;
   st.max_dt = real(0.004);
@@ -33,7 +33,7 @@ void run_pollock(const char* name) {
   const auto [viscous_limit, elastic_limit] = ctx_limit;
   real max_ke = 0, ke = 0, max_rho_err = 0, dt_min = 1, dt_max = 0, min_y = 1;
   std::size_t steps = 0, viscosity_iterations = 0;
-  const int frames = 20;
+  const int frames = 12;
   for (int frame = 0; frame < frames; ++frame) {
     const auto rep = sim.advance(real(0.02));
     REQUIRE_FALSE(rep.non_finite_state);

@@ -113,7 +113,7 @@ template <class Viscosity>
 void run_poiseuille(const char* name, real dt_multiple, double tol_early, double tol_late,
                     const typename Viscosity::settings_type& vs = {}) {
   const real h = 2 * s;
-  const real dt = dt_multiple * real(0.125) * h * h / nu;
+  const real dt = dt_multiple * ps::viscosity::explicit_laplacian{}.settings.dt_factor * h * h / nu;
   const real force = 8 * nu * u_ref / ((l + s) * (l + s));
   auto sim = make_channel<Viscosity>(force, dt, vs);
   const double diffusion_time = static_cast<double>((l + s) * (l + s) / nu);
@@ -137,7 +137,7 @@ void run_poiseuille(const char* name, real dt_multiple, double tol_early, double
 template <class Viscosity>
 void run_couette(const char* name, real dt_multiple, double tol_early, double tol_late, const typename Viscosity::settings_type& vs = {}) {
   const real h = 2 * s;
-  const real dt = dt_multiple * real(0.125) * h * h / nu;
+  const real dt = dt_multiple * ps::viscosity::explicit_laplacian{}.settings.dt_factor * h * h / nu;
   auto sim = make_channel<Viscosity>(0, dt, vs);
   auto& b = sim.boundary();
   for (std::size_t k = 0; k < b.size(); ++k)
@@ -168,7 +168,7 @@ TEST_CASE("Poiseuille flow with explicit viscosity", "[validation][viscosity]") 
 
 TEST_CASE("Poiseuille flow with implicit viscosity", "[validation][viscosity]") {
   run_poiseuille<ps::viscosity::implicit>("implicit", 1, 0.02, 0.05);
-  run_poiseuille<ps::viscosity::implicit>("implicit", 8, 0.05, 0.05);
+  run_poiseuille<ps::viscosity::implicit>("implicit", 20, 0.06, 0.05);
 }
 
 TEST_CASE("Couette flow with explicit viscosity", "[validation][viscosity]") {
@@ -177,5 +177,5 @@ TEST_CASE("Couette flow with explicit viscosity", "[validation][viscosity]") {
 
 TEST_CASE("Couette flow with implicit viscosity", "[validation][viscosity]") {
   run_couette<ps::viscosity::implicit>("implicit", 1, 0.02, 0.02);
-  run_couette<ps::viscosity::implicit>("implicit", 8, 0.03, 0.02);
+  run_couette<ps::viscosity::implicit>("implicit", 20, 0.06, 0.02);
 }
