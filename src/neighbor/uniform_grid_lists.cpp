@@ -254,7 +254,7 @@ void uniform_grid::fill_lists(const sorted_queries& q, bool exclude_self, neighb
           for (std::size_t i = b * chunk; i < ke; ++i) {
             const std::uint32_t id = q.id[i];
             const std::uint32_t len = out.offsets[id + 1] - out.offsets[id];
-            std::memcpy(out.indices.data() + out.offsets[id], src, len * sizeof(std::uint32_t));
+            if (len > 0) std::memcpy(out.indices.data() + out.offsets[id], src, len * sizeof(std::uint32_t));  // data() may be null
             src += len;
           }
         }
