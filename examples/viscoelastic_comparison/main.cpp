@@ -11,6 +11,7 @@
 //     --frames   number of frames (default 45)
 //     --fps      frames per simulated second (default 30)
 //     --spacing  particle spacing in m (default 0.004)
+//     --no-gradient-correction   raw Eq. A.4 velocity gradient (elasticity::von_mises setting)
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
@@ -34,6 +35,7 @@ struct options {
   int frames = 45;
   double fps = 30;
   double spacing = 0.004;
+  bool correction = true;
 };
 
 options parse(int argc, char** argv) {
@@ -55,8 +57,10 @@ options parse(int argc, char** argv) {
       o.fps = std::stod(value());
     else if (a == "--spacing")
       o.spacing = std::stod(value());
+    else if (a == "--no-gradient-correction")
+      o.correction = false;
     else {
-      fmt::print(stderr, "usage: viscoelastic_comparison [--out DIR] [--frames N] [--fps F] [--spacing S]\n");
+      fmt::print(stderr, "usage: viscoelastic_comparison [--out DIR] [--frames N] [--fps F] [--spacing S] [--no-gradient-correction]\n");
       std::exit(a == "--help" || a == "-h" ? 0 : 2);
     }
   }
@@ -128,8 +132,11 @@ int main(int argc, char** argv) {
   st.max_dt = real(0.004);
   const real half = real(1.5) * gap + real(0.03);
   st.domain = ps::aabb{vec3(-half - real(0.05), -real(0.04), -real(0.12)), vec3(half + real(0.05), drop + 2 * r + real(0.1), real(0.12))};
+  ps::elasticity::von_mises::settings_type es;
+  es.gradient_correction = opt.correction;
   auto sim = ps::simulation_builder<pol>{}
                  .settings(st)
+                 .elasticity(es)
                  .add_fluid(red, ps::shapes::sphere(vec3(-gap, drop + r, 0), r))
                  .add_fluid(green, ps::shapes::sphere(vec3(0, drop + r, 0), r))
                  .add_fluid(yellow, ps::shapes::sphere(vec3(gap, drop + r, 0), r))
