@@ -134,8 +134,19 @@ TEST_CASE("rigid translation and rotation give zero strain rate and zero elastic
     worst_rate = std::max(worst_rate, frob(d.matrix()) / omega.norm());
     worst_force = std::max(worst_force, fx.accel[i].norm());
   }
-  // Scale of the force a strain of |omega| dt would make: mu_e |omega| dt / h.
-  const real force_scale = real(1000) * omega.norm() * dt / fx.kernel.support();
+  // Force scale: the largest elastic acceleration of the same block after one step of a pure shear of the
+  // same rate (u_x = |omega| y), i.e. what a real deformation of that rate produces.
+  real force_scale = 0;
+  {
+    fixture sh(block(10, 10, 10, s, jitter, 7), s, binder(1000));
+    mat3 g = mat3::Zero();
+    g(0, 1) = omega.norm();
+    set_linear(sh, vec3::Zero(), g);
+    el::von_mises vs;
+    auto c2 = sh.context(dt);
+    vs.apply(c2);
+    for (const auto& acc : sh.accel) force_scale = std::max(force_scale, acc.norm());
+  }
   INFO("jitter " << jitter << ": max |D| / |omega| = " << worst_rate << ", max |a| / scale = " << worst_force / force_scale);
   CHECK(worst_rate < 1e-5);
   CHECK(worst_force / force_scale < 1e-5);

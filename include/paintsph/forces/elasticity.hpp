@@ -30,6 +30,8 @@
 #include <cstdint>
 #include <vector>
 
+#include <Eigen/Eigenvalues>
+
 #include "paintsph/core/materials.hpp"
 #include "paintsph/core/parallel.hpp"
 #include "paintsph/policies.hpp"
@@ -96,10 +98,14 @@ class von_mises {
     bool deviatoric_force = true;          ///< force from eps' only (volumetric part left to the pressure solver)
     bool wall_coupling = true;             ///< walls enter grad u (with their velocity) and take the elastic reaction
     real dt_factor = real(0.25);           ///< elastic limit dt <= dt_factor h / sqrt(mu_e_max) (h = support), in (0, 2]
+    /// Monaghan (2000) artificial stress epsilon against the tensile instability: pairs add
+    /// m_j (R_i + R_j) (W_ij / W(s))^4 . grad W_ij, R = -epsilon * (tensile principal part of s); 0 = off, in [0, 1]
+    real artificial_stress = real(0.3);
     /// Throws config_error when out of range.
     void validate() const {
       validate::in_range("elasticity.min_correction_det", min_correction_det, real(1e-6), real(1));
       validate::in_range("elasticity.dt_factor", dt_factor, real(1e-4), real(2));
+      validate::in_range("elasticity.artificial_stress", artificial_stress, real(0), real(1));
     }
   };
   settings_type settings;  ///< settings
@@ -192,6 +198,9 @@ class von_mises {
     const auto eps = f.strains();
     const auto& b = ctx.boundary;
     stress_.resize(n);
+    art_.resize(n);
+    const real art = settings.artificial_stress;
+    const real inv_w_s = art > 0 ? real(1) / ctx.kernel.value(ctx.spacing) : real(0);
     if (binder_.size() != n) {
       binder_.resize(n);
       for (std::size_t i = 0; i < n; ++i) binder_[i] = ctx.materials[mat[i]].elasticity > 0 ? 1 : 0;
@@ -201,10 +210,19 @@ class von_mises {
       const fluid_material& mm = ctx.materials[mat[i]];
       if (!binder_[i]) {
         stress_[i].setZero();
+        art_[i].setZero();
         return;
       }
       const sym3 e = dev ? deviator(eps[i]) : eps[i];
       stress_[i] = (mm.elasticity / mm.rest_density) * e.matrix();
+      if (art > 0) {
+        // Tensile (positive) principal parts only, scaled by -epsilon.
+        const Eigen::SelfAdjointEigenSolver<mat3> es(stress_[i]);
+        const vec3 lam = es.eigenvalues().cwiseMax(real(0)) * (-art);
+        art_[i] = es.eigenvectors() * lam.asDiagonal() * es.eigenvectors().transpose();
+      } else {
+        art_[i].setZero();
+      }
     });
     const bool walls = settings.wall_coupling;
     parallel_for_each(n, [&](std::size_t i) {
@@ -212,7 +230,14 @@ class von_mises {
       const bool bi = binder_[i] != 0;
       for (const std::uint32_t j : ctx.fluid_neighbors.of(i)) {
         if (!bi && !binder_[j]) continue;
-        a.noalias() += m[j] * ((stress_[i] + stress_[j]) * ctx.kernel.gradient(x[i] - x[j]));
+        const vec3 d = x[i] - x[j];
+        const vec3 gw = ctx.kernel.gradient(d);
+        a.noalias() += m[j] * ((stress_[i] + stress_[j]) * gw);
+        if (art > 0) {
+          const real q = ctx.kernel.value(d.norm()) * inv_w_s;
+          const real q2 = q * q;
+          a.noalias() += (m[j] * q2 * q2) * ((art_[i] + art_[j]) * gw);
+        }
       }
       if (bi && walls) {
         vec3 gs = vec3::Zero();
@@ -235,7 +260,7 @@ class von_mises {
   }
 
   std::vector<mat3> grad_;
-  std::vector<mat3> stress_;
+  std::vector<mat3> stress_, art_;
   std::vector<std::uint8_t> binder_;
 };
 
