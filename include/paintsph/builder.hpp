@@ -18,7 +18,9 @@ PAINTSPH_NAMESPACE_BEGIN
 
 namespace detail {
 template <class T>
-concept has_validate = requires(const T t) { t.validate(); };
+concept has_validate = requires(const T t) {
+  t.validate();
+};
 template <class T>
 void validate_settings(const T& s) {
   if constexpr (has_validate<T>) s.validate();
@@ -44,13 +46,26 @@ class simulation_builder {
   using simulation_type = basic_simulation<P>;  ///< what build() returns
 
   /// Particle spacing, m.
-  simulation_builder& spacing(real s) { settings_.spacing = s; return *this; }
+  simulation_builder& spacing(real s) {
+    settings_.spacing = s;
+    return *this;
+  }
   /// Kernel support over spacing, dimensionless.
-  simulation_builder& smoothing_ratio(real r) { settings_.smoothing_ratio = r; return *this; }
+  simulation_builder& smoothing_ratio(real r) {
+    settings_.smoothing_ratio = r;
+    return *this;
+  }
   /// Gravity, m/s^2.
-  simulation_builder& gravity(const vec3& g) { settings_.gravity = g; return *this; }
+  simulation_builder& gravity(const vec3& g) {
+    settings_.gravity = g;
+    return *this;
+  }
   /// Simulation box, m (default: fitted around all shapes with a margin).
-  simulation_builder& domain(const aabb& d) { settings_.domain = d; domain_set_ = true; return *this; }
+  simulation_builder& domain(const aabb& d) {
+    settings_.domain = d;
+    domain_set_ = true;
+    return *this;
+  }
   /// Replaces all scene settings (spacing, dt limits, ...). A domain in `s` with hi > lo is used as given.
   simulation_builder& settings(const simulation_settings& s) {
     settings_ = s;
@@ -58,9 +73,17 @@ class simulation_builder {
     return *this;
   }
   /// Number of pigments K carried by every fluid particle (default: the longest material concentration list).
-  simulation_builder& pigments(std::size_t k) { pigments_ = k; pigments_set_ = true; return *this; }
+  simulation_builder& pigments(std::size_t k) {
+    pigments_ = k;
+    pigments_set_ = true;
+    return *this;
+  }
   /// Lattice jitter as a fraction of the spacing, in [0, 0.5), and its random seed.
-  simulation_builder& jitter(real j, std::uint32_t seed = 1) { jitter_ = j; seed_ = seed; return *this; }
+  simulation_builder& jitter(real j, std::uint32_t seed = 1) {
+    jitter_ = j;
+    seed_ = seed;
+    return *this;
+  }
   /// Adds fluid of material m filling shape s, moving at velocity v (m/s).
   simulation_builder& add_fluid(fluid_material m, shape s, const vec3& v = vec3::Zero()) {
     fluids_.push_back({std::move(m), std::move(s), v});
@@ -68,22 +91,40 @@ class simulation_builder {
   }
   /// Adds a static wall filling shape s (use shapes::container for a tank). Give walls two or more
   /// spacings of thickness so that the fluid near them sees a full kernel support.
-  simulation_builder& add_wall(shape s) { walls_.push_back(std::move(s)); return *this; }
+  simulation_builder& add_wall(shape s) {
+    walls_.push_back(std::move(s));
+    return *this;
+  }
   /// Adds an absorbing sheet of paper material m filling shape s (it is also a wall).
   simulation_builder& add_paper(paper_material m, shape s) {
     papers_.push_back({std::move(m), std::move(s)});
     return *this;
   }
   /// Settings of the pressure policy.
-  simulation_builder& pressure(const typename P::pressure_type::settings_type& s) { pressure_.settings = s; return *this; }
+  simulation_builder& pressure(const typename P::pressure_type::settings_type& s) {
+    pressure_.settings = s;
+    return *this;
+  }
   /// Settings of the viscosity policy.
-  simulation_builder& viscosity(const typename P::viscosity_type::settings_type& s) { viscosity_.settings = s; return *this; }
+  simulation_builder& viscosity(const typename P::viscosity_type::settings_type& s) {
+    viscosity_.settings = s;
+    return *this;
+  }
   /// Settings of the elasticity policy.
-  simulation_builder& elasticity(const typename P::elasticity_type::settings_type& s) { elasticity_.settings = s; return *this; }
+  simulation_builder& elasticity(const typename P::elasticity_type::settings_type& s) {
+    elasticity_.settings = s;
+    return *this;
+  }
   /// Settings of the diffusion policy.
-  simulation_builder& diffusion(const typename P::diffusion_type::settings_type& s) { diffusion_.settings = s; return *this; }
+  simulation_builder& diffusion(const typename P::diffusion_type::settings_type& s) {
+    diffusion_.settings = s;
+    return *this;
+  }
   /// Settings of the absorption policy.
-  simulation_builder& absorption(const typename P::absorption_type::settings_type& s) { absorption_.settings = s; return *this; }
+  simulation_builder& absorption(const typename P::absorption_type::settings_type& s) {
+    absorption_.settings = s;
+    return *this;
+  }
 
   /// Validates everything and builds the simulation. Throws config_error.
   [[nodiscard]] simulation_type build() const {
@@ -123,7 +164,8 @@ class simulation_builder {
     std::vector<std::vector<vec3>> fluid_pts(fluids_.size());
     aabb all = fluids_.front().region.bounds;
     for (std::size_t i = 0; i < fluids_.size(); ++i) {
-      fluid_pts[i] = sample_checked("fluid[" + std::to_string(i) + "]", fluids_[i].region, s.spacing, jitter_, seed_ + static_cast<std::uint32_t>(i));
+      fluid_pts[i] =
+          sample_checked("fluid[" + std::to_string(i) + "]", fluids_[i].region, s.spacing, jitter_, seed_ + static_cast<std::uint32_t>(i));
       all = all.merged(fluids_[i].region.bounds);
     }
     std::vector<std::vector<vec3>> wall_pts(walls_.size()), paper_pts(papers_.size());
@@ -144,7 +186,8 @@ class simulation_builder {
     if (!(s.domain.hi.array() > s.domain.lo.array()).all())
       throw config_error("settings.domain", "a box with hi <= lo on some axis", "hi > lo on every axis");
     if (neighbor::uniform_grid::cells_needed(s.domain, s.support()) > neighbor::max_cells)
-      throw config_error("settings.domain", fmt::format("extent ({}, {}, {}) m", s.domain.size().x(), s.domain.size().y(), s.domain.size().z()),
+      throw config_error("settings.domain",
+                         fmt::format("extent ({}, {}, {}) m", s.domain.size().x(), s.domain.size().y(), s.domain.size().z()),
                          fmt::format("at most {} grid cells of the support {} m", neighbor::max_cells, s.support()));
 
     const typename P::kernel_type kernel(s.support());

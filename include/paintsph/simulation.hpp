@@ -38,17 +38,17 @@ struct policies {
 
 /// Scene-wide settings (units in each comment). The builder fills and validates them.
 struct simulation_settings {
-  real spacing = real(0.01);                   ///< particle spacing s, m, in [1e-6, 10]
-  real smoothing_ratio = 2;                    ///< kernel support h / s, in [1.2, 4]
-  vec3 gravity = vec3(0, real(-9.81), 0);      ///< m/s^2, each component finite
-  aabb domain;                                 ///< simulation box, m; left empty, the builder fits it around the shapes
-  real cfl = real(0.2);                        ///< CFL limit dt <= cfl * h / v_max (h = support), in (0, 1]
-  real force_factor = real(0.25);              ///< force limit dt <= force_factor * sqrt(h / |a|_max), in (0, 1]
-  real min_dt = real(1e-6);                    ///< smallest sub-step, s, in (0, max_dt]
-  real max_dt = real(0.005);                   ///< largest sub-step, s, in [min_dt, 1]
-  real fixed_dt = 0;                           ///< if > 0, every sub-step is this long (no adaptivity), s, in [0, 1]
-  std::size_t max_substeps = 20000;            ///< per advance() call; reaching it sets frame_incomplete, in [1, 1e7]
-  std::size_t reorder_interval = 25;           ///< sort particles into cell order every this many sub-steps (0 = never)
+  real spacing = real(0.01);               ///< particle spacing s, m, in [1e-6, 10]
+  real smoothing_ratio = 2;                ///< kernel support h / s, in [1.2, 4]
+  vec3 gravity = vec3(0, real(-9.81), 0);  ///< m/s^2, each component finite
+  aabb domain;                             ///< simulation box, m; left empty, the builder fits it around the shapes
+  real cfl = real(0.2);                    ///< CFL limit dt <= cfl * h / v_max (h = support), in (0, 1]
+  real force_factor = real(0.25);          ///< force limit dt <= force_factor * sqrt(h / |a|_max), in (0, 1]
+  real min_dt = real(1e-6);                ///< smallest sub-step, s, in (0, max_dt]
+  real max_dt = real(0.005);               ///< largest sub-step, s, in [min_dt, 1]
+  real fixed_dt = 0;                       ///< if > 0, every sub-step is this long (no adaptivity), s, in [0, 1]
+  std::size_t max_substeps = 20000;        ///< per advance() call; reaching it sets frame_incomplete, in [1, 1e7]
+  std::size_t reorder_interval = 25;       ///< sort particles into cell order every this many sub-steps (0 = never)
 
   /// Kernel support h, m.
   [[nodiscard]] real support() const noexcept { return smoothing_ratio * spacing; }
@@ -68,22 +68,22 @@ struct simulation_settings {
 
 /// A simulation composed of the policies in P (a policies<...> bundle).
 template <class P = policies<>>
-  requires neighbor::neighbor_search<typename P::neighbor_type> && sph_kernel<typename P::kernel_type> &&
-           pressure_policy<typename P::pressure_type, step_context<typename P::kernel_type>> &&
-           step_policy<typename P::viscosity_type, step_context<typename P::kernel_type>> &&
-           step_policy<typename P::elasticity_type, step_context<typename P::kernel_type>> &&
-           step_policy<typename P::diffusion_type, step_context<typename P::kernel_type>> &&
-           step_policy<typename P::absorption_type, step_context<typename P::kernel_type>>
+requires neighbor::neighbor_search<typename P::neighbor_type> && sph_kernel<typename P::kernel_type> &&
+    pressure_policy<typename P::pressure_type, step_context<typename P::kernel_type>> &&
+    step_policy<typename P::viscosity_type, step_context<typename P::kernel_type>> &&
+    step_policy<typename P::elasticity_type, step_context<typename P::kernel_type>> &&
+    step_policy<typename P::diffusion_type, step_context<typename P::kernel_type>> &&
+    step_policy<typename P::absorption_type, step_context<typename P::kernel_type>>
 class basic_simulation {
  public:
-  using policies_type = P;                                     ///< the bundle
-  using kernel_type = typename P::kernel_type;                 ///< smoothing kernel
-  using context_type = step_context<kernel_type>;              ///< what policies see
-  using pressure_type = typename P::pressure_type;             ///< pressure slot
-  using viscosity_type = typename P::viscosity_type;           ///< viscosity slot
-  using elasticity_type = typename P::elasticity_type;         ///< elasticity slot
-  using diffusion_type = typename P::diffusion_type;           ///< diffusion slot
-  using absorption_type = typename P::absorption_type;         ///< absorption slot
+  using policies_type = P;                              ///< the bundle
+  using kernel_type = typename P::kernel_type;          ///< smoothing kernel
+  using context_type = step_context<kernel_type>;       ///< what policies see
+  using pressure_type = typename P::pressure_type;      ///< pressure slot
+  using viscosity_type = typename P::viscosity_type;    ///< viscosity slot
+  using elasticity_type = typename P::elasticity_type;  ///< elasticity slot
+  using diffusion_type = typename P::diffusion_type;    ///< diffusion slot
+  using absorption_type = typename P::absorption_type;  ///< absorption slot
 
   /// Use simulation_builder; this constructor takes already validated parts.
   basic_simulation(simulation_settings s, std::vector<fluid_material> materials, std::vector<paper_material> papers, particle_set fluid,
@@ -161,12 +161,12 @@ class basic_simulation {
   [[nodiscard]] const neighbor::neighbor_lists& fluid_neighbors() const noexcept { return ff_; }
   /// Policy objects, to read their state or change their settings between advance() calls.
   [[nodiscard]] pressure_type& pressure_policy() noexcept { return pressure_; }
-  [[nodiscard]] viscosity_type& viscosity_policy() noexcept { return viscosity_; }    ///< viscosity slot
-  [[nodiscard]] elasticity_type& elasticity_policy() noexcept { return elasticity_; } ///< elasticity slot
-  [[nodiscard]] diffusion_type& diffusion_policy() noexcept { return diffusion_; }    ///< diffusion slot
-  [[nodiscard]] absorption_type& absorption_policy() noexcept { return absorption_; } ///< absorption slot
-  [[nodiscard]] const absorption_type& absorption_policy() const noexcept { return absorption_; } ///< read-only
-  [[nodiscard]] const diffusion_type& diffusion_policy() const noexcept { return diffusion_; }    ///< read-only
+  [[nodiscard]] viscosity_type& viscosity_policy() noexcept { return viscosity_; }                 ///< viscosity slot
+  [[nodiscard]] elasticity_type& elasticity_policy() noexcept { return elasticity_; }              ///< elasticity slot
+  [[nodiscard]] diffusion_type& diffusion_policy() noexcept { return diffusion_; }                 ///< diffusion slot
+  [[nodiscard]] absorption_type& absorption_policy() noexcept { return absorption_; }              ///< absorption slot
+  [[nodiscard]] const absorption_type& absorption_policy() const noexcept { return absorption_; }  ///< read-only
+  [[nodiscard]] const diffusion_type& diffusion_policy() const noexcept { return diffusion_; }     ///< read-only
 
   /// Recomputes neighbour lists and densities for the current positions (done by every sub-step; call it
   /// to read consistent densities after editing particles).
@@ -178,16 +178,17 @@ class basic_simulation {
  private:
   // A context for the current state (dt set by the caller).
   context_type make_context(real dt, real t, step_report& r) {
-    return context_type{fluid_, boundary_, ff_, fb_, materials_, papers_, kernel_, accel_, remove_, dt, settings_.spacing, t, settings_.gravity, r};
+    return context_type{fluid_, boundary_,         ff_, fb_, materials_, papers_, kernel_, accel_, remove_, dt, settings_.spacing,
+                        t,      settings_.gravity, r};
   }
 
   real choose_dt(step_report& r) {
     const real h = kernel_.support();
     const auto v = fluid_.velocities();
-    const real v2 = parallel_reduce_each(v.size(), real(0), [&](std::size_t i) { return v[i].squaredNorm(); },
-                                         [](real a, real b) { return std::max(a, b); });
-    real a2 = parallel_reduce_each(accel_.size(), real(0), [&](std::size_t i) { return accel_[i].squaredNorm(); },
-                                   [](real a, real b) { return std::max(a, b); });
+    const real v2 = parallel_reduce_each(
+        v.size(), real(0), [&](std::size_t i) { return v[i].squaredNorm(); }, [](real a, real b) { return std::max(a, b); });
+    real a2 = parallel_reduce_each(
+        accel_.size(), real(0), [&](std::size_t i) { return accel_[i].squaredNorm(); }, [](real a, real b) { return std::max(a, b); });
     a2 = std::max(a2, settings_.gravity.squaredNorm());
     real dt = settings_.max_dt;
     if (v2 > 0) dt = std::min(dt, settings_.cfl * h / std::sqrt(v2));
@@ -277,8 +278,8 @@ class basic_simulation {
   bool state_finite() const {
     const auto x = fluid_.positions();
     const auto v = fluid_.velocities();
-    return parallel_reduce_each(x.size(), true, [&](std::size_t i) { return all_finite(x[i]) && all_finite(v[i]); },
-                                [](bool a, bool b) { return a && b; });
+    return parallel_reduce_each(
+        x.size(), true, [&](std::size_t i) { return all_finite(x[i]) && all_finite(v[i]); }, [](bool a, bool b) { return a && b; });
   }
 
   simulation_settings settings_;

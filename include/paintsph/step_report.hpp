@@ -19,18 +19,18 @@ struct step_report {
   bool frame_incomplete = false;        ///< stopped at settings.max_substeps before reaching the frame end
 
   // ---- statistics ----
-  std::size_t substeps = 0;              ///< sub-steps taken
-  std::size_t pressure_iterations = 0;   ///< pressure solver iterations, summed over sub-steps
-  std::size_t max_pressure_iterations = 0; ///< most iterations in one sub-step
-  std::size_t viscosity_iterations = 0;  ///< implicit viscosity solver iterations, summed (0 for explicit)
-  real max_density_error = 0;            ///< largest compression (rho - rho0)/rho0 of any particle, any sub-step
-  real mean_density_error = 0;           ///< largest over sub-steps of the mean compression max(0, rho - rho0)/rho0
+  std::size_t substeps = 0;                        ///< sub-steps taken
+  std::size_t pressure_iterations = 0;             ///< pressure solver iterations, summed over sub-steps
+  std::size_t max_pressure_iterations = 0;         ///< most iterations in one sub-step
+  std::size_t viscosity_iterations = 0;            ///< implicit viscosity solver iterations, summed (0 for explicit)
+  real max_density_error = 0;                      ///< largest compression (rho - rho0)/rho0 of any particle, any sub-step
+  real mean_density_error = 0;                     ///< largest over sub-steps of the mean compression max(0, rho - rho0)/rho0
   real dt_min = std::numeric_limits<real>::max();  ///< smallest sub-step, s
-  real dt_max = 0;                       ///< largest sub-step, s
-  real dt = 0;                           ///< last sub-step, s
-  real simulated = 0;                    ///< simulated time advanced, s
-  std::size_t particles_outside = 0;     ///< fluid particles outside the domain at the end
-  std::size_t absorbed = 0;              ///< particles absorbed into paper (removed) during this call
+  real dt_max = 0;                                 ///< largest sub-step, s
+  real dt = 0;                                     ///< last sub-step, s
+  real simulated = 0;                              ///< simulated time advanced, s
+  std::size_t particles_outside = 0;               ///< fluid particles outside the domain at the end
+  std::size_t absorbed = 0;                        ///< particles absorbed into paper (removed) during this call
 
   /// True when any flag is set.
   [[nodiscard]] bool any_flag() const noexcept {

@@ -12,12 +12,15 @@ shape box(const vec3& lo, const vec3& hi) {
 }
 
 shape sphere(const vec3& centre, real radius) {
-  return {"sphere", aabb{centre - vec3::Constant(radius), centre + vec3::Constant(radius)},
-          [centre, radius](const vec3& p) { return (p - centre).squaredNorm() <= radius * radius; }, {}};
+  return {"sphere",
+          aabb{centre - vec3::Constant(radius), centre + vec3::Constant(radius)},
+          [centre, radius](const vec3& p) { return (p - centre).squaredNorm() <= radius * radius; },
+          {}};
 }
 
 shape cylinder(const vec3& base_centre, real radius, real height) {
-  return {"cylinder", aabb{base_centre - vec3(radius, 0, radius), base_centre + vec3(radius, height, radius)},
+  return {"cylinder",
+          aabb{base_centre - vec3(radius, 0, radius), base_centre + vec3(radius, height, radius)},
           [base_centre, radius, height](const vec3& p) {
             const vec3 d = p - base_centre;
             return d.y() >= 0 && d.y() <= height && d.x() * d.x() + d.z() * d.z() <= radius * radius;
@@ -50,11 +53,12 @@ shape container(const vec3& lo, const vec3& hi, real wall, bool open_top) {
   const vec3 olo = lo - vec3::Constant(wall);
   vec3 ohi = hi + vec3::Constant(wall);
   if (open_top) ohi.y() = hi.y();
-  return {"container", aabb{olo, ohi},
+  return {"container",
+          aabb{olo, ohi},
           [lo, hi, olo, ohi, open_top](const vec3& p) {
             const bool in_outer = (p.array() >= olo.array()).all() && (p.array() <= ohi.array()).all();
-            const bool in_inner = p.x() > lo.x() && p.x() < hi.x() && p.z() > lo.z() && p.z() < hi.z() && p.y() > lo.y() &&
-                                  (open_top || p.y() < hi.y());
+            const bool in_inner =
+                p.x() > lo.x() && p.x() < hi.x() && p.z() > lo.z() && p.z() < hi.z() && p.y() > lo.y() && (open_top || p.y() < hi.y());
             return in_outer && !in_inner;
           },
           {}};

@@ -19,14 +19,14 @@ enum class boundary_kind : std::uint8_t { wall = 0, paper = 1 };
 /// Structure-of-arrays boundary storage. Boundaries are static unless a user moves them (then set their
 /// velocity so viscous coupling sees the motion, e.g. a Couette plate).
 struct boundary_set {
-  std::vector<vec3> positions;          ///< m
-  std::vector<vec3> velocities;         ///< m/s (used by viscous coupling; positions are not integrated)
-  std::vector<real> volumes;            ///< Akinci psi, m^3
-  std::vector<boundary_kind> kinds;     ///< wall or paper
-  std::vector<std::uint16_t> papers;    ///< index into the paper materials (paper particles only)
-  std::vector<real> deposited;          ///< pigment deposited on each particle, kg, pigment_count per particle
-  std::vector<real> wetness;            ///< liquid volume held by each paper particle, m^3
-  std::size_t pigment_count = 0;        ///< K
+  std::vector<vec3> positions;        ///< m
+  std::vector<vec3> velocities;       ///< m/s (used by viscous coupling; positions are not integrated)
+  std::vector<real> volumes;          ///< Akinci psi, m^3
+  std::vector<boundary_kind> kinds;   ///< wall or paper
+  std::vector<std::uint16_t> papers;  ///< index into the paper materials (paper particles only)
+  std::vector<real> deposited;        ///< pigment deposited on each particle, kg, pigment_count per particle
+  std::vector<real> wetness;          ///< liquid volume held by each paper particle, m^3
+  std::size_t pigment_count = 0;      ///< K
 
   /// Number of boundary particles.
   [[nodiscard]] std::size_t size() const noexcept { return positions.size(); }

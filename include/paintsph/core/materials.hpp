@@ -20,19 +20,19 @@ PAINTSPH_NAMESPACE_BEGIN
 /// Newtonian liquid mu = rho0 * nu; they are kept separate so a scene can exaggerate the flow viscosity
 /// (as the paper does) without changing how fast the liquid soaks into paper.
 struct fluid_material {
-  std::string name = "water";            ///< label for reports and file output
-  real rest_density = 1000;              ///< rho0, kg/m^3, in [1, 1e5]
-  real kinematic_viscosity = real(1e-6); ///< nu, m^2/s, in [0, 1e3]
-  real elasticity = 0;                   ///< mu_e of Eq. 5, m^2/s^2 (a shear-wave speed squared), in [0, 1e7]; > 0 marks binder
-  real yield_strain = real(0.1);         ///< von Mises yield point gamma (Eq. A.6), dimensionless, in [0, 1e3]
-  real elastic_decay = 1;                ///< plastic flow rate alpha (Eq. A.6), 1/s, in [0, 1e6]
-  real diffusivity = real(1e-9);         ///< Fick D for constant-diffusivity policies, m^2/s, in [0, 1]
-  real diffusivity_weight = 0;           ///< omega_D of Eq. 8 (curvature-based D), m, in [0, 1]
-  real surface_tension = real(0.0728);   ///< gamma, N/m, in [0, 1]
-  real dynamic_viscosity = real(1e-3);   ///< mu for absorption, Pa s, in [1e-6, 1e6]
-  real absorbable_fraction = 1;          ///< share of the liquid volume paper can absorb, dimensionless, in [0, 1]; the
-                                         ///< rest (binder) stays on the sheet as residue (absorption/lucas_washburn.hpp)
-  std::vector<real> concentrations;      ///< initial pigment concentrations, one per pigment, each in [0, 1]
+  std::string name = "water";             ///< label for reports and file output
+  real rest_density = 1000;               ///< rho0, kg/m^3, in [1, 1e5]
+  real kinematic_viscosity = real(1e-6);  ///< nu, m^2/s, in [0, 1e3]
+  real elasticity = 0;                    ///< mu_e of Eq. 5, m^2/s^2 (a shear-wave speed squared), in [0, 1e7]; > 0 marks binder
+  real yield_strain = real(0.1);          ///< von Mises yield point gamma (Eq. A.6), dimensionless, in [0, 1e3]
+  real elastic_decay = 1;                 ///< plastic flow rate alpha (Eq. A.6), 1/s, in [0, 1e6]
+  real diffusivity = real(1e-9);          ///< Fick D for constant-diffusivity policies, m^2/s, in [0, 1]
+  real diffusivity_weight = 0;            ///< omega_D of Eq. 8 (curvature-based D), m, in [0, 1]
+  real surface_tension = real(0.0728);    ///< gamma, N/m, in [0, 1]
+  real dynamic_viscosity = real(1e-3);    ///< mu for absorption, Pa s, in [1e-6, 1e6]
+  real absorbable_fraction = 1;           ///< share of the liquid volume paper can absorb, dimensionless, in [0, 1]; the
+                                          ///< rest (binder) stays on the sheet as residue (absorption/lucas_washburn.hpp)
+  std::vector<real> concentrations;       ///< initial pigment concentrations, one per pigment, each in [0, 1]
 
   /// Throws config_error for any field out of range; `where` prefixes field names (e.g. "fluid[0]").
   void validate(const std::string& where) const {
@@ -53,12 +53,12 @@ struct fluid_material {
 
 /// An absorbing sheet: paper or canvas (Lucas-Washburn, Eq. 9-10).
 struct paper_material {
-  std::string name = "paper";        ///< label
-  real capillary_radius = real(1e-6);///< r_c, m, in [0, 1e-3]; 0 means the sheet absorbs nothing (canvas, sealed)
-  real slip = 0;                     ///< slip length epsilon of Eq. 9, m, in [0, 1e-3]
-  real contact_angle = 0;            ///< theta, rad, in [0, pi/2]
-  real thickness = real(2e-4);       ///< sheet thickness, m, in (0, 0.1]
-  real porosity = real(0.5);         ///< void fraction, dimensionless, in (0, 1]
+  std::string name = "paper";          ///< label
+  real capillary_radius = real(1e-6);  ///< r_c, m, in [0, 1e-3]; 0 means the sheet absorbs nothing (canvas, sealed)
+  real slip = 0;                       ///< slip length epsilon of Eq. 9, m, in [0, 1e-3]
+  real contact_angle = 0;              ///< theta, rad, in [0, pi/2]
+  real thickness = real(2e-4);         ///< sheet thickness, m, in (0, 0.1]
+  real porosity = real(0.5);           ///< void fraction, dimensionless, in (0, 1]
   /// Optional absorbency texture: multipliers of the absorption rate d(l^2)/dt, dimensionless, each in
   /// [0, 10] (0 = a sealed spot). Row-major, `absorbency_columns` values per row along +x, rows along +z,
   /// tiled over the sheet with period (columns, rows) * absorbency_cell from the world origin. Empty = 1

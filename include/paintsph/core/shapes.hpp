@@ -14,10 +14,10 @@ PAINTSPH_NAMESPACE_BEGIN
 
 /// A region of space: an inside test over a bounding box, or an explicit list of points.
 struct shape {
-  std::string name = "shape";                     ///< label used in error messages
-  aabb bounds;                                    ///< bounding box, m
-  std::function<bool(const vec3&)> inside;        ///< inside test (unused when points is non-empty)
-  std::vector<vec3> points;                       ///< explicit particle positions, m (sampling skipped when non-empty)
+  std::string name = "shape";               ///< label used in error messages
+  aabb bounds;                              ///< bounding box, m
+  std::function<bool(const vec3&)> inside;  ///< inside test (unused when points is non-empty)
+  std::vector<vec3> points;                 ///< explicit particle positions, m (sampling skipped when non-empty)
 };
 
 namespace shapes {

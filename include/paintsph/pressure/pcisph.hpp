@@ -51,7 +51,7 @@ class pcisph {
     std::size_t max_iterations = 100;  ///< cap; the step flags pressure_not_converged when reached, in [1, 10000]
     bool warm_start = false;           ///< start from the previous sub-step's pressure (off: it lets pressure noise
                                        ///< accumulate across sub-steps, and a resting column never settles)
-    real relaxation = 1;       ///< omega in p += omega * delta * (rho* - rho0), in (0, 1]; 1 is Solenthaler's
+    real relaxation = 1;               ///< omega in p += omega * delta * (rho* - rho0), in (0, 1]; 1 is Solenthaler's
                                        ///< update, which overshoots the short-wavelength modes and diverges slowly
     /// Throws config_error when out of range.
     void validate() const {
@@ -95,9 +95,11 @@ class pcisph {
       parallel_for_each(n, [&](std::size_t i) {
         const real pi = p[i] / (rho[i] * rho[i]);
         vec3 a = vec3::Zero();
-        for (const std::uint32_t j : ctx.fluid_neighbors.of(i)) a -= m[j] * (pi + p[j] / (rho[j] * rho[j])) * ctx.kernel.gradient(x[i] - x[j]);
+        for (const std::uint32_t j : ctx.fluid_neighbors.of(i))
+          a -= m[j] * (pi + p[j] / (rho[j] * rho[j])) * ctx.kernel.gradient(x[i] - x[j]);
         const real r0i = ctx.rest_density(i);
-        for (const std::uint32_t k : ctx.boundary_neighbors.of(i)) a -= real(2) * r0i * b.volumes[k] * pi * ctx.kernel.gradient(x[i] - b.positions[k]);
+        for (const std::uint32_t k : ctx.boundary_neighbors.of(i))
+          a -= real(2) * r0i * b.volumes[k] * pi * ctx.kernel.gradient(x[i] - b.positions[k]);
         ap_[i] = a;
       });
     };
@@ -121,7 +123,9 @@ class pcisph {
             const real e = std::max(real(0), err_[i]) / ctx.rest_density(i);
             return error_stats{e, e};
           },
-          [](error_stats a, error_stats c) { return error_stats{std::max(a.max, c.max), a.sum + c.sum}; });
+          [](error_stats a, error_stats c) {
+            return error_stats{std::max(a.max, c.max), a.sum + c.sum};
+          });
       res.max_error = stats.max;
       res.mean_error = stats.sum / static_cast<real>(n);
       if (res.iterations >= settings.min_iterations && res.mean_error <= settings.tolerance) break;

@@ -53,9 +53,12 @@ class wcsph {
     parallel_for_each(n, [&](std::size_t i) {
       const real pi = p[i] / (rho[i] * rho[i]);
       vec3 a = vec3::Zero();
-      for (const std::uint32_t j : ctx.fluid_neighbors.of(i)) a -= m[j] * (pi + p[j] / (rho[j] * rho[j])) * ctx.kernel.gradient(x[i] - x[j]);
+      for (const std::uint32_t j : ctx.fluid_neighbors.of(i))
+        a -= m[j] * (pi + p[j] / (rho[j] * rho[j])) * ctx.kernel.gradient(x[i] - x[j]);
       const real r0i = ctx.rest_density(i);
-      for (const std::uint32_t k : ctx.boundary_neighbors.of(i)) a -= r0i * b.volumes[k] * pi * ctx.kernel.gradient(x[i] - b.positions[k]);
+      // Walls mirror the particle's pressure (p_b = p_i), as in pcisph.
+      for (const std::uint32_t k : ctx.boundary_neighbors.of(i))
+        a -= real(2) * r0i * b.volumes[k] * pi * ctx.kernel.gradient(x[i] - b.positions[k]);
       ctx.acceleration[i] += a;
     });
     struct stats {
@@ -67,7 +70,9 @@ class wcsph {
           const real e = std::max(real(0), rho[i] / ctx.rest_density(i) - real(1));
           return stats{e, e};
         },
-        [](stats a, stats c) { return stats{std::max(a.max, c.max), a.sum + c.sum}; });
+        [](stats a, stats c) {
+          return stats{std::max(a.max, c.max), a.sum + c.sum};
+        });
     res.max_error = s.max;
     res.mean_error = s.sum / static_cast<real>(n);
     return res;

@@ -11,10 +11,10 @@ namespace scenes {
 
 /// Water at rest in a closed-bottom, open-top tank (validation: hydrostatic pressure).
 struct hydrostatic_column {
-  real spacing = real(0.01);   ///< m
-  real width = real(0.1);      ///< tank inner width along x and z, m
-  real height = real(0.2);     ///< fill height H, m
-  real wall_layers = 3;        ///< wall thickness in spacings
+  real spacing = real(0.01);  ///< m
+  real width = real(0.1);     ///< tank inner width along x and z, m
+  real height = real(0.2);    ///< fill height H, m
+  real wall_layers = 3;       ///< wall thickness in spacings
   /// Kinematic viscosity, m^2/s. Water's 1e-6 is far below what a 1 cm particle resolves; a numerical
   /// viscosity of this size damps the lattice's settling so the column comes to rest within seconds.
   real viscosity = real(2e-3);
@@ -37,12 +37,12 @@ struct hydrostatic_column {
 
 /// Martin & Moyce dam break: a water column a wide and 2a high (n^2 = 2) released at one end of a tank.
 struct dam_break {
-  real spacing = real(0.01);  ///< m
-  real a = real(0.1);         ///< column width, m (the column is 2a high)
+  real spacing = real(0.01);     ///< m
+  real a = real(0.1);            ///< column width, m (the column is 2a high)
   real tank_length = real(0.9);  ///< m, along x (9 a: the reference data reach z = 8 a)
-  real depth = real(0.1);     ///< tank extent along z, m
-  real wall_layers = 3;       ///< wall thickness in spacings
-  real viscosity = real(1e-4);  ///< kinematic viscosity, m^2/s (numerical damping at this resolution)
+  real depth = real(0.1);        ///< tank extent along z, m
+  real wall_layers = 3;          ///< wall thickness in spacings
+  real viscosity = real(1e-4);   ///< kinematic viscosity, m^2/s (numerical damping at this resolution)
 
   /// Inner tank box, m.
   [[nodiscard]] aabb tank() const { return {vec3::Zero(), vec3(tank_length, real(2.5) * a, depth)}; }
@@ -51,9 +51,11 @@ struct dam_break {
   template <class P>
   simulation_builder<P>& configure(simulation_builder<P>& b) const {
     const aabb t = tank();
+    fluid_material water;
+    water.kinematic_viscosity = viscosity;
     b.spacing(spacing)
         .add_wall(shapes::container(t.lo, t.hi, wall_layers * spacing))
-        .add_fluid(fluid_material{.kinematic_viscosity = viscosity}, shapes::box(t.lo, vec3(a, 2 * a, depth)));
+        .add_fluid(water, shapes::box(t.lo, vec3(a, 2 * a, depth)));
     return b;
   }
 

@@ -1,0 +1,113 @@
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <limits>
+
+#include "paintsph/builder.hpp"
+
+namespace ps = paintsph;
+using Catch::Matchers::Contains;
+using ps::real;
+
+namespace {
+ps::simulation_builder<> small_scene() {
+  ps::simulation_builder<> b;
+  b.spacing(real(0.01))
+      .add_wall(ps::shapes::container(ps::vec3::Zero(), ps::vec3(real(0.1), real(0.1), real(0.1)), real(0.03)))
+      .add_fluid(ps::fluid_material{}, ps::shapes::box(ps::vec3::Zero(), ps::vec3(real(0.05), real(0.05), real(0.05))));
+  return b;
+}
+const real not_a_number = std::numeric_limits<real>::quiet_NaN();
+}  // namespace
+
+TEST_CASE("builder builds a valid scene", "[builder]") {
+  auto sim = small_scene().build();
+  CHECK(sim.particles().size() == 125);
+  CHECK(sim.boundary().size() > 0);
+  // A resting lattice reads rho0 in its interior (calibrated mass).
+  const auto x = sim.particles().positions();
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    if (x[i].x() > 0.015f && x[i].x() < 0.035f && x[i].y() > 0.015f && x[i].y() < 0.035f && x[i].z() > 0.015f && x[i].z() < 0.035f)
+      CHECK(sim.particles().densities()[i] == Approx(1000).epsilon(1e-4));
+  }
+}
+
+TEST_CASE("builder rejects a NaN setting and names it", "[builder]") {
+  auto b = small_scene();
+  b.spacing(not_a_number);
+  CHECK_THROWS_WITH(b.build(), Contains("settings.spacing") && Contains("nan") && Contains("[1e-06, 10]"));
+  ps::fluid_material m;
+  m.rest_density = not_a_number;
+  auto b2 = small_scene();
+  b2.add_fluid(m, ps::shapes::box(ps::vec3(real(0.06), 0, 0), ps::vec3(real(0.09), real(0.03), real(0.03))));
+  CHECK_THROWS_WITH(b2.build(), Contains("fluid[1].rest_density"));
+  auto b3 = small_scene();
+  b3.gravity(ps::vec3(0, not_a_number, 0));
+  CHECK_THROWS_WITH(b3.build(), Contains("settings.gravity"));
+}
+
+TEST_CASE("builder rejects a negative spacing", "[builder]") {
+  auto b = small_scene();
+  b.spacing(real(-0.01));
+  CHECK_THROWS_AS(b.build(), ps::config_error);
+  CHECK_THROWS_WITH(b.build(), Contains("settings.spacing = -0.01"));
+}
+
+TEST_CASE("builder rejects zero particles", "[builder]") {
+  ps::simulation_builder<> none;
+  CHECK_THROWS_WITH(none.build(), Contains("builder.fluids"));
+  // A thin spherical shell whose radius falls between lattice points holds none of them.
+  ps::shape shell{"shell",
+                  ps::aabb{ps::vec3::Constant(real(-0.1)), ps::vec3::Constant(real(0.1))},
+                  [](const ps::vec3& p) { return std::abs(p.norm() - real(0.0502)) < real(1e-5); },
+                  {}};
+  ps::simulation_builder<> b;
+  b.spacing(real(0.01)).add_fluid(ps::fluid_material{}, shell);
+  CHECK_THROWS_WITH(b.build(), Contains("fluid[0]") && Contains("0 particles"));
+}
+
+TEST_CASE("builder rejects fluid outside the domain", "[builder]") {
+  auto b = small_scene();
+  b.domain(ps::aabb{ps::vec3::Constant(real(-0.05)), ps::vec3::Constant(real(0.03))});
+  CHECK_THROWS_WITH(b.build(), Contains("fluid[0].shape") && Contains("inside settings.domain"));
+}
+
+TEST_CASE("builder rejects a spacing larger than a shape", "[builder]") {
+  ps::simulation_builder<> b;
+  b.spacing(real(0.02)).add_fluid(ps::fluid_material{}, ps::shapes::box(ps::vec3::Zero(), ps::vec3(real(0.1), real(0.01), real(0.1))));
+  CHECK_THROWS_WITH(b.build(), Contains("fluid[0] (box)") && Contains("smallest extent 0.01 m") && Contains("at least the spacing 0.02 m"));
+}
+
+TEST_CASE("builder rejects more concentrations than pigments", "[builder]") {
+  auto b = small_scene();
+  ps::fluid_material m;
+  m.concentrations = {real(0.5), real(0.5)};
+  b.add_fluid(m, ps::shapes::box(ps::vec3(real(0.06), 0, 0), ps::vec3(real(0.09), real(0.03), real(0.03)))).pigments(1);
+  CHECK_THROWS_WITH(b.build(), Contains("fluid[1].concentrations") && Contains("at most pigments = 1"));
+}
+
+TEST_CASE("builder rejects out-of-range policy settings", "[builder]") {
+  auto b = small_scene();
+  b.pressure({.tolerance = real(2)});
+  CHECK_THROWS_WITH(b.build(), Contains("pcisph.tolerance"));
+}
+
+TEST_CASE("shapes sample a lattice inside box, sphere, cylinder and their union", "[shapes]") {
+  const real s = real(0.01);
+  CHECK(ps::shapes::sample(ps::shapes::box(ps::vec3::Zero(), ps::vec3(real(0.1), real(0.05), real(0.02))), s).size() == 10 * 5 * 2);
+  const auto sphere = ps::shapes::sample(ps::shapes::sphere(ps::vec3::Zero(), real(0.1)), s);
+  // The lattice count approximates the volume over s^3 (4/3 pi 10^3 = 4189).
+  CHECK(static_cast<double>(sphere.size()) == Approx(4188.8).epsilon(0.02));
+  const auto cyl = ps::shapes::sample(ps::shapes::cylinder(ps::vec3::Zero(), real(0.05), real(0.1)), s);
+  CHECK(static_cast<double>(cyl.size()) == Approx(3.14159 * 25 * 10).epsilon(0.05));
+  const auto u = ps::shapes::union_of({ps::shapes::box(ps::vec3::Zero(), ps::vec3::Constant(real(0.05))),
+                                       ps::shapes::box(ps::vec3(real(0.02), 0, 0), ps::vec3(real(0.07), real(0.05), real(0.05)))});
+  CHECK(ps::shapes::sample(u, s).size() == 7 * 5 * 5);
+  // Jitter moves particles by at most jitter * spacing per axis, reproducibly.
+  const auto a = ps::shapes::sample(ps::shapes::box(ps::vec3::Zero(), ps::vec3::Constant(real(0.05))), s, real(0.2), 7);
+  const auto b = ps::shapes::sample(ps::shapes::box(ps::vec3::Zero(), ps::vec3::Constant(real(0.05))), s, real(0.2), 7);
+  const auto lattice = ps::shapes::sample(ps::shapes::box(ps::vec3::Zero(), ps::vec3::Constant(real(0.05))), s);
+  REQUIRE(a.size() == lattice.size());
+  CHECK(a == b);
+  for (std::size_t i = 0; i < a.size(); ++i) CHECK((a[i] - lattice[i]).cwiseAbs().maxCoeff() <= real(0.2) * s * real(1.0001));
+}
