@@ -27,18 +27,6 @@ void validate_settings(const T& s) {
 }
 }  // namespace detail
 
-/// Particle mass that makes a resting lattice of this spacing read exactly rho0 with this kernel, kg.
-/// (The plain rho0 * s^3 reads about 0.3% high with the cubic spline at h = 2 s.)
-template <class Kernel>
-[[nodiscard]] real calibrated_mass(const Kernel& k, real spacing, real rest_density) {
-  const int n = static_cast<int>(std::ceil(k.support() / spacing)) + 1;
-  double sum = 0;
-  for (int z = -n; z <= n; ++z)
-    for (int y = -n; y <= n; ++y)
-      for (int x = -n; x <= n; ++x) sum += static_cast<double>(k.value((vec3(real(x), real(y), real(z)) * spacing).norm()));
-  return static_cast<real>(static_cast<double>(rest_density) / sum);
-}
-
 /// Builder of basic_simulation<P>.
 template <class P = policies<>>
 class simulation_builder {

@@ -9,10 +9,12 @@
 #include <vector>
 
 #include "paintsph/core/boundary_set.hpp"
+#include "paintsph/core/error.hpp"
 #include "paintsph/core/kernels.hpp"
 #include "paintsph/core/materials.hpp"
 #include "paintsph/core/parallel.hpp"
 #include "paintsph/core/particle_set.hpp"
+#include "paintsph/core/validate.hpp"
 #include "paintsph/forces/viscosity.hpp"
 #include "paintsph/neighbor/uniform_grid.hpp"
 #include "paintsph/policies.hpp"
@@ -167,6 +169,38 @@ class basic_simulation {
   [[nodiscard]] absorption_type& absorption_policy() noexcept { return absorption_; }              ///< absorption slot
   [[nodiscard]] const absorption_type& absorption_policy() const noexcept { return absorption_; }  ///< read-only
   [[nodiscard]] const diffusion_type& diffusion_policy() const noexcept { return diffusion_; }     ///< read-only
+
+  /// Adds fluid particles of an existing material at run time (emitters, pours), between advance()
+  /// calls. Each gets the material's calibrated mass and initial concentrations, velocity `v` (m/s), a
+  /// new stable id, and zero strain and penetration. Throws config_error, leaving the particles as they
+  /// were, when the material index is unknown or a position is non-finite or outside the domain.
+  /// Returns the index of the first new particle.
+  std::size_t add_particles(std::uint16_t material, std::span<const vec3> positions, const vec3& v = vec3::Zero()) {
+    if (material >= materials_.size())
+      throw config_error("add_particles.material", std::to_string(material), fmt::format("an index below {}", materials_.size()));
+    validate::finite("add_particles.velocity", v);
+    for (const vec3& p : positions) {
+      validate::finite("add_particles.positions", p);
+      if (!settings_.domain.contains(p))
+        throw config_error("add_particles.positions", fmt::format("({}, {}, {}) m", p.x(), p.y(), p.z()), "a point inside settings.domain");
+    }
+    const fluid_material& m = materials_[material];
+    const real mass = particle_mass(material);
+    const std::size_t first = fluid_.size();
+    fluid_.reserve(first + positions.size());
+    for (const vec3& p : positions) {
+      const std::size_t i = fluid_.add(p, mass, material);
+      fluid_.velocities()[i] = v;
+      const auto c = fluid_.concentration(i);
+      for (std::size_t q = 0; q < m.concentrations.size() && q < c.size(); ++q) c[q] = m.concentrations[q];
+    }
+    return first;
+  }
+
+  /// Mass of one particle of a material: rho0 calibrated so a resting lattice reads rho0, kg.
+  [[nodiscard]] real particle_mass(std::uint16_t material) const {
+    return calibrated_mass(kernel_, settings_.spacing, materials_.at(material).rest_density);
+  }
 
   /// Recomputes neighbour lists and densities for the current positions (done by every sub-step; call it
   /// to read consistent densities after editing particles).

@@ -111,3 +111,32 @@ TEST_CASE("shapes sample a lattice inside box, sphere, cylinder and their union"
   CHECK(a == b);
   for (std::size_t i = 0; i < a.size(); ++i) CHECK((a[i] - lattice[i]).cwiseAbs().maxCoeff() <= real(0.2) * s * real(1.0001));
 }
+
+TEST_CASE("add_particles emits particles at run time with every field set", "[simulation][emitter]") {
+  ps::fluid_material ink;
+  ink.concentrations = {real(0.25), real(0.75)};
+  ps::simulation_builder<> b;
+  b.spacing(real(0.01))
+      .domain(ps::aabb{ps::vec3::Constant(real(-0.2)), ps::vec3::Constant(real(0.2))})
+      .add_fluid(ps::fluid_material{}, ps::shapes::box(ps::vec3::Zero(), ps::vec3::Constant(real(0.03))))
+      .add_fluid(ink, ps::shapes::box(ps::vec3(real(0.05), 0, 0), ps::vec3(real(0.08), real(0.03), real(0.03))));
+  auto sim = b.build();
+  const std::size_t before = sim.particles().size();
+  const ps::particle_id last_id = sim.particles().ids()[before - 1];
+  const std::vector<ps::vec3> nozzle{ps::vec3(0, real(0.1), 0), ps::vec3(real(0.01), real(0.1), 0)};
+  const std::size_t first = sim.add_particles(1, nozzle, ps::vec3(0, -1, 0));
+  REQUIRE(sim.particles().size() == before + 2);
+  CHECK(first == before);
+  for (std::size_t i = first; i < first + 2; ++i) {
+    CHECK(sim.particles().ids()[i] > last_id);
+    CHECK(sim.particles().materials()[i] == 1);
+    CHECK(sim.particles().masses()[i] == sim.particle_mass(1));
+    CHECK(sim.particles().velocities()[i] == ps::vec3(0, -1, 0));
+    CHECK(sim.particles().concentration(i)[1] == real(0.75));
+  }
+  CHECK_THROWS_WITH(sim.add_particles(7, nozzle), Contains("add_particles.material"));
+  const std::vector<ps::vec3> outside{ps::vec3(0, real(5), 0)};
+  CHECK_THROWS_WITH(sim.add_particles(0, outside), Contains("add_particles.positions"));
+  CHECK(sim.particles().size() == before + 2);  // a rejected call adds nothing
+  CHECK_FALSE(sim.advance(real(0.01)).non_finite_state);
+}

@@ -17,10 +17,10 @@ PAINTSPH_NAMESPACE_BEGIN
 /// What a kernel policy provides. r is a distance in m, d a difference vector x_i - x_j in m.
 template <class K>
 concept sph_kernel = requires(const K k, real r, const vec3& d) {
-  { k.support() } -> std::convertible_to<real>;        // h, m
-  { k.value(r) } -> std::convertible_to<real>;         // W(r), 1/m^3
-  { k.derivative(r) } -> std::convertible_to<real>;    // dW/dr, 1/m^4
-  { k.gradient(d) } -> std::convertible_to<vec3>;      // grad_i W(x_i - x_j), 1/m^4
+  { k.support() } -> std::convertible_to<real>;      // h, m
+  { k.value(r) } -> std::convertible_to<real>;       // W(r), 1/m^3
+  { k.derivative(r) } -> std::convertible_to<real>;  // dW/dr, 1/m^4
+  { k.gradient(d) } -> std::convertible_to<vec3>;    // grad_i W(x_i - x_j), 1/m^4
 };
 
 namespace kernels {
@@ -29,8 +29,7 @@ namespace kernels {
 class cubic_spline {
  public:
   /// @param h support radius, m (> 0)
-  explicit cubic_spline(real h) noexcept
-      : h_(h), inv_h_(real(1) / h), sigma_(real(8) / (std::numbers::pi_v<real> * h * h * h)) {}
+  explicit cubic_spline(real h) noexcept : h_(h), inv_h_(real(1) / h), sigma_(real(8) / (std::numbers::pi_v<real> * h * h * h)) {}
 
   /// Support radius h, m.
   [[nodiscard]] real support() const noexcept { return h_; }
@@ -69,8 +68,7 @@ class cubic_spline {
 class wendland_c2 {
  public:
   /// @param h support radius, m (> 0)
-  explicit wendland_c2(real h) noexcept
-      : h_(h), inv_h_(real(1) / h), sigma_(real(21) / (real(2) * std::numbers::pi_v<real> * h * h * h)) {}
+  explicit wendland_c2(real h) noexcept : h_(h), inv_h_(real(1) / h), sigma_(real(21) / (real(2) * std::numbers::pi_v<real> * h * h * h)) {}
 
   /// Support radius h, m.
   [[nodiscard]] real support() const noexcept { return h_; }
@@ -108,5 +106,17 @@ static_assert(sph_kernel<cubic_spline>);
 static_assert(sph_kernel<wendland_c2>);
 
 }  // namespace kernels
+
+/// Particle mass that makes a resting lattice of this spacing read exactly rho0 with this kernel, kg.
+/// (The plain rho0 * s^3 reads about 0.3% high with the cubic spline at h = 2 s.)
+template <class Kernel>
+[[nodiscard]] real calibrated_mass(const Kernel& k, real spacing, real rest_density) {
+  const int n = static_cast<int>(std::ceil(k.support() / spacing)) + 1;
+  double sum = 0;
+  for (int z = -n; z <= n; ++z)
+    for (int y = -n; y <= n; ++y)
+      for (int x = -n; x <= n; ++x) sum += static_cast<double>(k.value((vec3(real(x), real(y), real(z)) * spacing).norm()));
+  return static_cast<real>(static_cast<double>(rest_density) / sum);
+}
 
 PAINTSPH_NAMESPACE_END
