@@ -41,6 +41,10 @@ endif()
 set(_sub_args -DPAINTSPH_DOUBLE=${_other_double} -DPAINTSPH_WERROR=${PAINTSPH_WERROR}
   -DPAINTSPH_SANITIZE=${PAINTSPH_SANITIZE} -DPAINTSPH_NATIVE=${PAINTSPH_NATIVE})
 string(REPLACE ";" "|" _sub_args "${_sub_args}")  # a ; would split the add_test argument
-add_test(NAME "consumer: add_subdirectory (other precision)"
-  COMMAND ${CMAKE_COMMAND} ${_common} -DMODE=add_subdirectory "-DSUB_ARGS=${_sub_args}" -P ${_script})
-set_tests_properties("consumer: add_subdirectory (other precision)" PROPERTIES TIMEOUT 900 COST 2000)
+# It compiles the whole library a second time, so the sanitizer pass (which follows a Release pass that
+# runs it) leaves it out to keep CI short.
+if(NOT PAINTSPH_SANITIZE)
+  add_test(NAME "consumer: add_subdirectory (other precision)"
+    COMMAND ${CMAKE_COMMAND} ${_common} -DMODE=add_subdirectory "-DSUB_ARGS=${_sub_args}" -P ${_script})
+  set_tests_properties("consumer: add_subdirectory (other precision)" PROPERTIES TIMEOUT 900 COST 2000)
+endif()

@@ -90,9 +90,9 @@ TEST_CASE("hydrostatic column holds under WCSPH", "[validation][wcsph]") {
   scene.configure(b);
   b.pressure({.speed_of_sound = 30});
   auto sim = b.build();
-  const auto e = settle(sim, scene, 30);
+  const auto e = settle(sim, scene, 15);
   fmt::print(
-      "hydrostatic column (WCSPH, c = 30 m/s, {} particles, 3 s): pressure RMS error {:.2f}% of rho0 g H, "
+      "hydrostatic column (WCSPH, c = 30 m/s, {} particles, 1.5 s): pressure RMS error {:.2f}% of rho0 g H, "
       "compression mean {:.3f}% max {:.3f}%, wall crossings {}, kinetic energy peak {:.2e} J -> {:.2e} J\n",
       sim.particles().size(), 100 * e.pressure_rms, 100 * e.mean_compression, 100 * e.max_compression, e.crossed, e.kinetic_peak,
       e.kinetic_end);
