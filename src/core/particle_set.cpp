@@ -39,7 +39,8 @@ std::size_t particle_set::remove_if(std::span<const std::uint8_t> remove) {
     std::size_t w = 0;
     for (std::size_t i = 0; i < n; ++i) {
       if (remove[i] != 0) continue;
-      if (w != i) std::copy_n(v.begin() + static_cast<std::ptrdiff_t>(i * stride), stride, v.begin() + static_cast<std::ptrdiff_t>(w * stride));
+      if (w != i)
+        std::copy_n(v.begin() + static_cast<std::ptrdiff_t>(i * stride), stride, v.begin() + static_cast<std::ptrdiff_t>(w * stride));
       ++w;
     }
     v.resize(w * stride);

@@ -41,7 +41,8 @@ TEMPLATE_TEST_CASE("kernel gradient is antisymmetric", "[kernels]", ps::kernels:
   }
 }
 
-TEMPLATE_TEST_CASE("kernel support is compact and values are non-negative", "[kernels]", ps::kernels::cubic_spline, ps::kernels::wendland_c2) {
+TEMPLATE_TEST_CASE("kernel support is compact and values are non-negative", "[kernels]", ps::kernels::cubic_spline,
+                   ps::kernels::wendland_c2) {
   const real h = real(0.02);
   const TestType k(h);
   for (int s = 0; s <= 400; ++s) {
@@ -56,11 +57,13 @@ TEMPLATE_TEST_CASE("kernel support is compact and values are non-negative", "[ke
   CHECK(k.gradient(ps::vec3::Zero()).isZero());
 }
 
-TEMPLATE_TEST_CASE("kernel derivative matches a finite difference of the value", "[kernels]", ps::kernels::cubic_spline, ps::kernels::wendland_c2) {
+TEMPLATE_TEST_CASE("kernel derivative matches a finite difference of the value", "[kernels]", ps::kernels::cubic_spline,
+                   ps::kernels::wendland_c2) {
   const TestType k(real(1));
   for (double r = 0.05; r < 0.95; r += 0.05) {
     const double e = 1e-3;
-    const double fd = (static_cast<double>(k.value(static_cast<real>(r + e))) - static_cast<double>(k.value(static_cast<real>(r - e)))) / (2 * e);
+    const double fd =
+        (static_cast<double>(k.value(static_cast<real>(r + e))) - static_cast<double>(k.value(static_cast<real>(r - e)))) / (2 * e);
     CHECK(static_cast<double>(k.derivative(static_cast<real>(r))) == Approx(fd).margin(2e-3 * std::abs(static_cast<double>(k.value(0)))));
   }
 }

@@ -19,8 +19,7 @@ class config_error : public std::invalid_argument {
   /// @param value  the rejected value, as text
   /// @param valid  the valid range or rule, as text
   config_error(std::string field, std::string value, std::string valid)
-      : std::invalid_argument(fmt::format("{} = {} is invalid; expected {}", field, value, valid)),
-        field_(std::move(field)) {}
+      : std::invalid_argument(fmt::format("{} = {} is invalid; expected {}", field, value, valid)), field_(std::move(field)) {}
   /// The dotted name of the offending setting.
   [[nodiscard]] const std::string& field() const noexcept { return field_; }
 

@@ -27,8 +27,7 @@ struct sym3 {
   }
   /// The symmetric part of m, (m + m^T) / 2.
   [[nodiscard]] static sym3 symmetric_part(const mat3& m) noexcept {
-    return {m(0, 0), m(1, 1), m(2, 2), real(0.5) * (m(0, 1) + m(1, 0)), real(0.5) * (m(0, 2) + m(2, 0)),
-            real(0.5) * (m(1, 2) + m(2, 1))};
+    return {m(0, 0), m(1, 1), m(2, 2), real(0.5) * (m(0, 1) + m(1, 0)), real(0.5) * (m(0, 2) + m(2, 0)), real(0.5) * (m(1, 2) + m(2, 1))};
   }
 };
 

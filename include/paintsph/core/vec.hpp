@@ -34,9 +34,7 @@ struct aabb {
   vec3 hi = vec3::Zero();  ///< upper corner, m
 
   /// True when p lies inside or on the box.
-  [[nodiscard]] bool contains(const vec3& p) const noexcept {
-    return (p.array() >= lo.array()).all() && (p.array() <= hi.array()).all();
-  }
+  [[nodiscard]] bool contains(const vec3& p) const noexcept { return (p.array() >= lo.array()).all() && (p.array() <= hi.array()).all(); }
   /// Box extent hi - lo, m.
   [[nodiscard]] vec3 size() const noexcept { return hi - lo; }
   /// True when hi >= lo on every axis.
@@ -44,9 +42,7 @@ struct aabb {
   /// The smallest box holding both.
   [[nodiscard]] aabb merged(const aabb& o) const noexcept { return {lo.cwiseMin(o.lo), hi.cwiseMax(o.hi)}; }
   /// This box grown by m on every side.
-  [[nodiscard]] aabb inflated(real m) const noexcept {
-    return {lo - vec3::Constant(m), hi + vec3::Constant(m)};
-  }
+  [[nodiscard]] aabb inflated(real m) const noexcept { return {lo - vec3::Constant(m), hi + vec3::Constant(m)}; }
 };
 
 PAINTSPH_NAMESPACE_END
