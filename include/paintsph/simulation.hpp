@@ -45,7 +45,7 @@ struct simulation_settings {
   vec3 gravity = vec3(0, real(-9.81), 0);  ///< m/s^2, each component finite
   aabb domain;                             ///< simulation box, m; left empty, the builder fits it around the shapes
   real cfl = real(0.2);                    ///< CFL limit dt <= cfl * h / v_max (h = support), in (0, 1]
-  real force_factor = real(0.25);          ///< force limit dt <= force_factor * sqrt(h / |a|_max), in (0, 1]
+  real force_factor = real(0.1);           ///< force limit dt <= force_factor * sqrt(h / |a|_max), in (0, 1]
   real min_dt = real(1e-6);                ///< smallest sub-step, s, in (0, max_dt]
   real max_dt = real(0.005);               ///< largest sub-step, s, in [min_dt, 1]
   real fixed_dt = 0;                       ///< if > 0, every sub-step is this long (no adaptivity), s, in [0, 1]
