@@ -6,9 +6,11 @@
 /// readable "constraints not satisfied" error naming the slot. A policy with `enabled == false` is never
 /// called: the simulation skips it with `if constexpr`, so it costs nothing.
 
+#include <algorithm>
 #include <concepts>
 
 #include "paintsph/core/kernels.hpp"
+#include "paintsph/core/parallel.hpp"
 #include "paintsph/step_context.hpp"
 
 PAINTSPH_NAMESPACE_BEGIN
@@ -20,6 +22,26 @@ struct pressure_result {
   real mean_error = 0;         ///< mean relative compression over all fluid particles
   bool converged = true;       ///< error under the tolerance within the iteration cap
 };
+
+/// Fills r.max_error and r.mean_error from each particle's relative density error e(i), counting
+/// compression only (clamped at >= 0), with a deterministic reduction. Shared by the pressure solvers.
+template <class F>
+void measure_compression(std::size_t n, F&& e, pressure_result& r) {
+  struct stats {
+    real max = 0, sum = 0;
+  };
+  const auto s = parallel_reduce_each(
+      n, stats{},
+      [&](std::size_t i) {
+        const real c = std::max(real(0), e(i));
+        return stats{c, c};
+      },
+      [](stats a, stats b) {
+        return stats{std::max(a.max, b.max), a.sum + b.sum};
+      });
+  r.max_error = s.max;
+  r.mean_error = n > 0 ? s.sum / static_cast<real>(n) : real(0);
+}
 
 /// The canonical context the concepts are checked against.
 using canonical_context = step_context<kernels::cubic_spline>;

@@ -117,17 +117,8 @@ class pcisph {
           rho_pred += r0i * b.volumes[k] * ctx.kernel.value((xp_[i] - b.positions[k]).norm());
         err_[i] = rho_pred - r0i;
       });
-      const auto stats = parallel_reduce_each(
-          n, error_stats{},
-          [&](std::size_t i) {
-            const real e = std::max(real(0), err_[i]) / ctx.rest_density(i);
-            return error_stats{e, e};
-          },
-          [](error_stats a, error_stats c) {
-            return error_stats{std::max(a.max, c.max), a.sum + c.sum};
-          });
-      res.max_error = stats.max;
-      res.mean_error = stats.sum / static_cast<real>(n);
+      measure_compression(
+          n, [&](std::size_t i) { return err_[i] / ctx.rest_density(i); }, res);
       if (res.iterations >= settings.min_iterations && res.mean_error <= settings.tolerance) break;
       if (res.iterations >= settings.max_iterations) {
         res.converged = false;
@@ -153,9 +144,6 @@ class pcisph {
   }
 
  private:
-  struct error_stats {
-    real max = 0, sum = 0;
-  };
   real grad_sum_ = 0, spacing_ = 0, support_ = 0;
   std::vector<vec3> xp_, ap_;
   std::vector<real> err_;

@@ -61,20 +61,8 @@ class wcsph {
         a -= real(2) * r0i * b.volumes[k] * pi * ctx.kernel.gradient(x[i] - b.positions[k]);
       ctx.acceleration[i] += a;
     });
-    struct stats {
-      real max = 0, sum = 0;
-    };
-    const auto s = parallel_reduce_each(
-        n, stats{},
-        [&](std::size_t i) {
-          const real e = std::max(real(0), rho[i] / ctx.rest_density(i) - real(1));
-          return stats{e, e};
-        },
-        [](stats a, stats c) {
-          return stats{std::max(a.max, c.max), a.sum + c.sum};
-        });
-    res.max_error = s.max;
-    res.mean_error = s.sum / static_cast<real>(n);
+    measure_compression(
+        n, [&](std::size_t i) { return rho[i] / ctx.rest_density(i) - real(1); }, res);
     return res;
   }
 
