@@ -5,7 +5,7 @@
 set -euo pipefail
 
 # git: scripts/test.sh checks the formatting of the files git tracks.
-packages=(g++ make cmake ninja-build pkg-config git libeigen3-dev libtbb-dev catch2 libbenchmark-dev libfmt-dev libpng-dev
+packages=(g++ make cmake ninja-build pkg-config git libeigen3-dev libtbb-dev catch2 libbenchmark-dev libfmt-dev libpng-dev nlohmann-json3-dev
   clang-format)
 if [[ "${1:-}" == "--plots" ]]; then packages+=(python3 python3-matplotlib); fi
 
