@@ -7,10 +7,13 @@
 // Cost: wall time of the apply() calls (10 flow steps of 0.45 s, sub-cycled inside).
 //
 // Output CSV on stdout: method,layout,parameter,ms_per_step,error,N,threads,total_ms,subcycles
-//   parameter = particle spacing in m. Usage: diffusion_sweep [--quick] > docs/images/diffusion_convergence.csv
+//   parameter = particle spacing in m. Usage: diffusion_sweep [--quick] [--out FILE.csv] (without --out the CSV goes
+//   to stdout: diffusion_sweep > docs/images/diffusion_convergence.csv).
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <memory>
 #include <vector>
 
@@ -97,7 +100,24 @@ double l2_error(const diffusion_cloud& cl, Ref&& reference) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
+  bool quick = false;
+  std::FILE* out = stdout;
+  for (int a = 1; a < argc; ++a) {
+    if (std::strcmp(argv[a], "--quick") == 0) {
+      quick = true;
+    } else if (std::strcmp(argv[a], "--out") == 0 && a + 1 < argc) {
+      const std::filesystem::path path = argv[++a];
+      if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
+      out = std::fopen(path.string().c_str(), "w");
+      if (out == nullptr) {
+        fmt::print(stderr, "diffusion_sweep: cannot write {}\n", path.string());
+        return 1;
+      }
+    } else {
+      fmt::print(stderr, "usage: diffusion_sweep [--quick] [--out FILE.csv]\n");
+      return 2;
+    }
+  }
   const int threads = tbb::info::default_concurrency();
   std::vector<double> spacings = {0.03, 0.024, 0.02, 0.015, 0.012, 0.01, 0.0075};
   double ref_spacing = 0.006;
@@ -122,7 +142,7 @@ int main(int argc, char** argv) {
                ref_spacing, refs[l]->fluid.size(), r.total_ms);
   }
 
-  fmt::print("method,layout,parameter,ms_per_step,error,N,threads,total_ms,subcycles\n");
+  fmt::print(out, "method,layout,parameter,ms_per_step,error,N,threads,total_ms,subcycles\n");
   for (const double sp : spacings) {
     for (const real jit : {real(0), jitter}) {
       const char* layout = jit > 0 ? "jittered" : "lattice";
@@ -130,19 +150,20 @@ int main(int argc, char** argv) {
         auto cl = make_cloud(sp, jit);
         ps::diffusion::fick f;
         const result r = run(f, *cl);
-        fmt::print("fick,{},{},{:.4f},{:.6e},{},{},{:.3f},{}\n", layout, sp, r.total_ms / steps, l2_error(*cl, exact), cl->fluid.size(),
-                   threads, r.total_ms, r.subcycles);
+        fmt::print(out, "fick,{},{},{:.4f},{:.6e},{},{},{:.3f},{}\n", layout, sp, r.total_ms / steps, l2_error(*cl, exact),
+                   cl->fluid.size(), threads, r.total_ms, r.subcycles);
       }
       {
         const diffusion_cloud& ref = *refs[jit > 0 ? 1 : 0];
         auto cl = make_cloud(sp, jit);
         auto c = curvature_policy();
         const result r = run(c, *cl);
-        fmt::print("curvature_fick,{},{},{:.4f},{:.6e},{},{},{:.3f},{}\n", layout, sp, r.total_ms / steps,
+        fmt::print(out, "curvature_fick,{},{},{:.4f},{:.6e},{},{},{:.3f},{}\n", layout, sp, r.total_ms / steps,
                    l2_error(*cl, [&](const ps::vec3& x) { return sample(ref, x); }), cl->fluid.size(), threads, r.total_ms, r.subcycles);
       }
-      std::fflush(stdout);
+      std::fflush(out);
     }
   }
+  if (out != stdout) std::fclose(out);
   return 0;
 }

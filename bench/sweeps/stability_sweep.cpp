@@ -13,11 +13,13 @@
 // explicit and with implicit viscosity. The adaptive sub-step of the same scene is run too (mode
 // "adaptive", k = its median sub-step / dt_limit, with its own stable flag), for the chart's marker.
 //
-//   stability_sweep [out.csv]     (default out/stability_sweep.csv); prints the CSV as well. The chart:
-//   python3 bench/plots/stability.py out.csv docs/images/
+//   stability_sweep [--quick] [--out FILE.csv]   (default out/stability_sweep.csv; a bare FILE.csv works too);
+//   prints the CSV as well. --quick: k in {0.5, 1, 2, 4, 16}, nu in {0.001, 0.08, 0.3}, mu_e in {1, 100, 1000}
+//   (same columns, about half the runs). The chart: python3 bench/plots/stability.py out.csv docs/images/
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -121,13 +123,33 @@ outcome run(const ps::fluid_material& mat, real fixed_dt) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const std::filesystem::path path = argc > 1 ? argv[1] : "out/stability_sweep.csv";
+  bool quick = false;
+  std::filesystem::path path = "out/stability_sweep.csv";
+  for (int a = 1; a < argc; ++a) {
+    if (std::strcmp(argv[a], "--quick") == 0)
+      quick = true;
+    else if (std::strcmp(argv[a], "--out") == 0 && a + 1 < argc)
+      path = argv[++a];
+    else if (argv[a][0] != '-')
+      path = argv[a];
+    else {
+      fmt::print(stderr, "usage: stability_sweep [--quick] [--out FILE.csv]\n");
+      return 2;
+    }
+  }
   if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
   auto csv = fmt::output_file(path.string());
   const std::string header = "sweep,policy,mode,nu,mu_e,dt_limit,k,dt,stable,reason,steps,simulated,energy_ratio,max_density_error";
   csv.print("{}\n", header);
   fmt::print("{}\n", header);
-  const std::vector<real> ks{real(0.25), real(0.5), real(1), real(1.5), real(2), real(4), real(8), real(16), real(32)};
+  std::vector<real> ks{real(0.25), real(0.5), real(1), real(1.5), real(2), real(4), real(8), real(16), real(32)};
+  std::vector<real> nus{real(0.001), real(0.01), real(0.08), real(0.3)};
+  std::vector<real> mus{real(1), real(10), real(100), real(1000), real(3000)};
+  if (quick) {
+    ks = {real(0.5), real(1), real(2), real(4), real(16)};
+    nus = {real(0.001), real(0.08), real(0.3)};
+    mus = {real(1), real(100), real(1000)};
+  }
 
   auto emit = [&](const char* name, const char* pname, const char* mode, const ps::fluid_material& mat, real dt_limit, double k, double dt,
                   const outcome& o) {
@@ -154,13 +176,13 @@ int main(int argc, char** argv) {
     }
   };
 
-  for (const real nu : {real(0.001), real(0.01), real(0.08), real(0.3)}) {
+  for (const real nu : nus) {
     ps::fluid_material m;
     m.name = "viscous";
     m.kinematic_viscosity = nu;
     sweep("viscosity", m, ps::viscosity::explicit_laplacian{}.settings.dt_factor * h * h / nu);
   }
-  for (const real mu : {real(1), real(10), real(100), real(1000), real(3000)}) {
+  for (const real mu : mus) {
     ps::fluid_material m = ps::elasticity::pollock_binder();
     m.kinematic_viscosity = real(0.001);
     m.elasticity = mu;
