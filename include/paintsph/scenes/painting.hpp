@@ -153,7 +153,7 @@ inline void add_liquid(const particle_set& fluid, const std::vector<real>& per_p
   src.uniform_volume = 1;
   std::vector<std::uint8_t> skip;
   if (std::isfinite(view.max_height)) {
-    skip.resize(fluid.size());
+    skip.assign(fluid.size(), std::uint8_t{0});
     for (std::size_t i = 0; i < fluid.size(); ++i) skip[i] = fluid.positions()[i].y() - view.grid.surface_y > view.max_height ? 1 : 0;
     src.skip = skip;
   }
