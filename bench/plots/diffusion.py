@@ -2,12 +2,15 @@
 """Convergence chart of pigment diffusion from bench/sweeps/diffusion_sweep's CSV.
 
 Usage (Debian python3 with python3-matplotlib): /usr/bin/python3 bench/plots/diffusion.py [docs/images/diffusion_convergence.csv] [docs/images/diffusion_convergence.png]
+Either argument may be a folder instead (then diffusion_convergence.csv is read from it / diffusion_convergence.png
+written into it), as scripts/regenerate_charts.sh calls every plot: diffusion.py <csv folder> <png folder>.
 
 Left: error against particle spacing (log-log) with the least-squares order of convergence of each series.
 Right: error against cost (wall ms of the whole run to t = 4.5 s). Prints the fitted orders.
 """
 import csv
 import math
+import os
 import sys
 from collections import defaultdict
 
@@ -29,6 +32,10 @@ def fit_order(xs, ys):
 def main():
     src = sys.argv[1] if len(sys.argv) > 1 else "docs/images/diffusion_convergence.csv"
     dst = sys.argv[2] if len(sys.argv) > 2 else "docs/images/diffusion_convergence.png"
+    if os.path.isdir(src):
+        src = os.path.join(src, "diffusion_convergence.csv")
+    if os.path.isdir(dst):
+        dst = os.path.join(dst, "diffusion_convergence.png")
     series = defaultdict(list)
     threads = set()
     with open(src, newline="") as f:
