@@ -1,0 +1,206 @@
+// logo_into_solvent: the paper's Figure 8 (Lee et al. 2013, §6). The letters of the project's logo
+// ("PSPH", examples/logo_into_solvent/logo.png, drawn by make_logo.py) fall one after another into a pool of
+// solvent over absorbent paper; their pigment diffuses into the solvent (curvature-based Fick, Eq. 8) and the
+// paper takes up what reaches it. The scene is scenes::logo_into_solvent (include/paintsph/scenes/logo.hpp),
+// the one tests/scenes/logo_test.cpp checks.
+//
+//   logo_into_solvent [--spacing m] [--duration s] [--fps n] [--out folder] [--threads n] [--full]
+// Defaults: spacing 1.2 mm (about 7k solvent, 1.7k paint, 6k paper and wall particles), 1.2 s, 30 fps,
+// out/logo_into_solvent. --full: spacing 0.7 mm (about the paper's 9,006 paint, 37,180 solvent and 23,028
+// paper particles), 2 s.
+//
+// Writes into the output folder:
+//   side_NNNN.png   side view per frame (looking along -z): pigment by Kubelka-Munk, the solvent as grey
+//   paper_NNNN.png  the paper from above (pigment it took up), every 10th frame and the last
+//   summary.json    particle counts, wall time per frame by stage, solver statistics, conservation errors
+//
+// The README animation and still (not part of the build; ffmpeg is the Debian package):
+//   examples/logo_into_solvent/make_animation.sh out/logo_into_solvent
+// which runs
+//   ffmpeg -y -framerate 15 -i side_%04d.png -vf "scale=iw*2:ih*2:flags=neighbor,split[a][b];
+//          [a]palettegen=max_colors=96[p];[b][p]paletteuse=dither=bayer" -loop 0 docs/images/logo_into_solvent.gif
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include <paintsph/io/png.hpp>
+#include <paintsph/scenes/logo.hpp>
+#include <paintsph/scenes/painting.hpp>
+
+#include "example_cli.hpp"
+
+#ifndef PAINTSPH_LOGO_MASK
+#define PAINTSPH_LOGO_MASK "examples/logo_into_solvent/logo.png"
+#endif
+
+namespace ps = paintsph;
+using ps::real;
+using ps::vec3;
+
+namespace {
+
+// Each map cell becomes a square of `scale` pixels.
+ps::image upscale(const ps::image& in, std::size_t scale) {
+  ps::image out(in.width() * scale, in.height() * scale);
+  for (std::size_t y = 0; y < out.height(); ++y)
+    for (std::size_t x = 0; x < out.width(); ++x) out.at(x, y) = in.at(x / scale, y / scale);
+  return out;
+}
+
+// Share of pixels that differ from the background colour of the corner pixel (0 = blank).
+double coverage(const ps::image& img) {
+  const ps::rgba8 bg = img.at(0, 0);
+  std::size_t n = 0;
+  for (const auto& p : img.pixels()) n += (std::abs(p.r - bg.r) + std::abs(p.g - bg.g) + std::abs(p.b - bg.b) > 12) ? 1 : 0;
+  return static_cast<double>(n) / static_cast<double>(std::max<std::size_t>(img.pixels().size(), 1));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  example::options o;
+  o.spacing = 1.2e-3;
+  o.duration = 1.2;
+  o.fps = 30;
+  o.out = "out/logo_into_solvent";
+  o.full_spacing = 0.7e-3;
+  o.full_duration = 2.0;
+  example::parse(argc, argv, "logo_into_solvent", o);
+  const auto threads = example::limit_threads(o);
+  try {
+    std::filesystem::create_directories(o.out);
+    ps::scenes::logo_into_solvent scene;
+    scene.mask = PAINTSPH_LOGO_MASK;
+    scene.spacing = static_cast<real>(o.spacing);
+    example::stage_clock clock;
+    const auto t_setup = std::chrono::steady_clock::now();
+    ps::simulation_builder<ps::scenes::logo_policies> builder;
+    scene.configure(builder);
+    auto sim = builder.build();
+    const double setup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_setup).count();
+
+    const auto& bnd = sim.boundary();
+    std::size_t paper_n = 0;
+    for (std::size_t q = 0; q < bnd.size(); ++q) paper_n += bnd.kinds[q] == ps::boundary_kind::paper ? 1 : 0;
+    std::size_t solvent_n = 0;
+    for (const auto m : sim.particles().materials()) solvent_n += m == 0 ? 1 : 0;
+    fmt::print("logo_into_solvent: {} letters, {} paint particles, {} solvent, {} paper + {} wall particles, spacing {:.2f} mm, {:.2f} s\n",
+               scene.letters.size(), scene.paint_particles(), solvent_n, paper_n, bnd.size() - paper_n, o.spacing * 1e3, o.duration);
+
+    ps::scenes::painting_totals expected = ps::scenes::measure_totals(sim);
+    const real s = scene.spacing, w = static_cast<real>(scene.wall_layers) * s;
+    ps::scenes::side_view_settings view;
+    view.lo = vec3(-w - s, -static_cast<real>(scene.paper_layers) * s - s, 0);  // z: cut away the front wall
+    real top = scene.wall_height;
+    for (const auto& l : scene.letters)
+      for (const vec3& p : l.positions) top = std::max(top, p.y());
+    view.hi = vec3(scene.width() + w + s, top + 2 * s, scene.depth());
+    view.pixel = real(2.5e-4);
+    view.support = sim.settings().support();
+    view.pigments = scene.km_pigments();
+    view.full_liquid = scene.depth();
+    // A letter seen through its whole thickness is a KM layer of thickness ~2.
+    view.thickness_scale = real(2) / (scene.binder_density * scene.concentration * scene.letter_thickness);
+    ps::render::km_settings paper_km;
+    paper_km.pigments = scene.km_pigments();
+    // One full particle layer's pigment settled on a cell is a KM layer of thickness ~4.
+    paper_km.thickness_scale = real(4) / (scene.binder_density * scene.concentration * s);
+
+    const auto frames = static_cast<std::size_t>(std::ceil(o.duration * o.fps - 1e-9));
+    example::solver_totals solver;
+    double max_pigment_error = 0, max_liquid_error = 0, side_coverage = 0, paper_coverage = 0;
+    std::size_t flagged_frames = 0;
+    const auto t0 = std::chrono::steady_clock::now();
+    ps::scenes::conservation_error last_error;
+    for (std::size_t f = 1; f <= frames; ++f) {
+      const auto tf = std::chrono::steady_clock::now();
+      clock.time("emit", [&] { scene.release(sim, &expected); });
+      ps::step_report r;
+      clock.time("simulation", [&] { r = sim.advance(static_cast<real>(1.0 / o.fps)); });
+      solver.add(r);
+      flagged_frames += r.any_flag() ? 1 : 0;
+      clock.time("conservation", [&] {
+        last_error = ps::scenes::compare_totals(ps::scenes::measure_totals(sim), expected);
+        max_pigment_error = std::max(max_pigment_error, last_error.pigment);
+        max_liquid_error = std::max(max_liquid_error, last_error.liquid_volume);
+      });
+      ps::image side, paper;
+      const bool paper_frame = f % 10 == 0 || f == frames;
+      clock.time("render", [&] {
+        side = ps::scenes::side_view(sim, view);
+        if (paper_frame) paper = upscale(ps::scenes::render_painting(ps::scenes::paper_pigment(sim), paper_km), 6);
+      });
+      clock.time("output", [&] {
+        ps::io::write_png(o.out / fmt::format("side_{:04d}.png", f), side);
+        if (paper_frame) ps::io::write_png(o.out / fmt::format("paper_{:04d}.png", f), paper);
+      });
+      if (f == frames) {
+        side_coverage = coverage(side);
+        paper_coverage = coverage(paper);
+      }
+      const auto now = std::chrono::steady_clock::now();
+      example::progress(f, frames, static_cast<double>(sim.time()), r, std::chrono::duration<double, std::milli>(now - tf).count(),
+                        std::chrono::duration<double>(now - t0).count(), sim.particles().size());
+    }
+    const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+    // Pigment carried by solvent particles and taken up by the paper, as shares of all pigment.
+    const auto& fl = sim.particles();
+    double in_solvent = 0, in_paint = 0;
+    for (std::size_t i = 0; i < fl.size(); ++i) {
+      double c = 0;
+      for (const real v : fl.concentration(i)) c += static_cast<double>(v);
+      (fl.materials()[i] == 0 ? in_solvent : in_paint) += static_cast<double>(fl.masses()[i]) * c;
+    }
+    double on_paper = 0;
+    const auto& pm = sim.absorption_policy().map();
+    if (pm.valid())
+      for (std::size_t q = 0; q < pm.pigment_count(); ++q) on_paper += pm.total_pigment(q);
+    double all_pigment = 0;
+    for (const double v : expected.pigment) all_pigment += v;
+    const auto& ab = sim.absorption_policy().statistics();
+
+    nlohmann::json j;
+    j["scene"] = "logo_into_solvent (Lee et al. 2013, Figure 8)";
+    j["spacing_m"] = o.spacing;
+    j["duration_s"] = o.duration;
+    j["fps"] = o.fps;
+    j["frames"] = frames;
+    j["full"] = o.full;
+    j["threads"] = o.threads;
+    j["particles"] = {
+        {"letters", scene.letters.size()}, {"paint", scene.paint_particles()}, {"solvent_initial", solvent_n}, {"paper", paper_n},
+        {"wall", bnd.size() - paper_n},    {"fluid_final", fl.size()},         {"absorbed", ab.absorbed}};
+    j["wall_time_s"] = {{"setup", setup_s}, {"run", wall_s}};
+    j["wall_time_per_frame_s"] = clock.per_frame(frames);
+    j["solver"] = solver.to_json();
+    j["flagged_frames"] = flagged_frames;
+    j["diffusion_subcycles"] = sim.diffusion_policy().total_subcycles();
+    j["conservation"] = {{"pigment_max_relative_error", max_pigment_error},
+                         {"liquid_volume_max_relative_error", max_liquid_error},
+                         {"pigment_final_relative_error", last_error.pigment},
+                         {"liquid_volume_final_relative_error", last_error.liquid_volume}};
+    j["pigment_share"] = {{"solvent", in_solvent / all_pigment}, {"paint", in_paint / all_pigment}, {"paper", on_paper / all_pigment}};
+    j["absorption"] = {{"absorbed_volume_m3", ab.absorbed_volume}, {"deposited_pigment_kg", ab.deposited_pigment}};
+    j["image_coverage"] = {{"side", side_coverage}, {"paper", paper_coverage}};
+    example::write_summary(o.out / "summary.json", j);
+    fmt::print(
+        "pigment: {:.1f}% in solvent, {:.1f}% in paint, {:.2f}% on paper; conservation (max relative error): pigment {:.2e}, liquid "
+        "{:.2e}\n",
+        100 * in_solvent / all_pigment, 100 * in_paint / all_pigment, 100 * on_paper / all_pigment, max_pigment_error, max_liquid_error);
+    fmt::print("{} frames in {:.1f} s ({:.2f} s per frame); {} flagged frames; wrote {}\n", frames, wall_s,
+               wall_s / static_cast<double>(frames), flagged_frames, (o.out / "summary.json").string());
+    return flagged_frames == 0 ? 0 : 1;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "logo_into_solvent: {}\n", e.what());
+    return 1;
+  }
+}
