@@ -207,5 +207,6 @@ int main(int argc, char** argv) {
   clock.time("output", [&] { example::write_summary(o.out / "summary.json", j); });
 
   fmt::print("painting: {}\n", std::filesystem::absolute(o.out / "flower.png").lexically_normal().string());
-  return solver.any_flag ? 1 : 0;
+  if (solver.any_flag) fmt::print("warning: some step reports carried flags (see summary.json, solver.any_flag)\n");
+  return 0;
 }

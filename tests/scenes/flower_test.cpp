@@ -111,6 +111,39 @@ TEST_CASE("flower", "[scenes]") {
   CHECK(painted_share < 0.8);
   CHECK(black == 0);
 
+  // Wet-in-wet: the petals' rose pigment diffused into the wash around them; the dry paper stayed clean.
+  std::size_t n = 0;
+  const auto cls = paper_scene.lattice_classes(n);
+  const real half = paper_scene.size / 2;
+  double rose[ps::scenes::flower_class_count] = {}, all_pigment = 0, on_dry = 0;
+  std::size_t cells[ps::scenes::flower_class_count] = {};
+  const std::size_t k = paper.pigment.components();
+  for (int iv = 0; iv < paper.pigment.height(); ++iv)
+    for (int iu = 0; iu < paper.pigment.width(); ++iu) {
+      const ps::vec3 x = paper.pigment.node_position(iu, iv);
+      double sum = 0;
+      for (std::size_t q = 0; q < k; ++q) sum += static_cast<double>(paper.pigment.at(iu, iv, q));
+      all_pigment += sum;
+      const auto i = static_cast<long>(std::floor((x.x() + half) / paper_scene.spacing));
+      const auto j = static_cast<long>(std::floor((x.z() + half) / paper_scene.spacing));
+      const auto c = i >= 0 && j >= 0 && i < static_cast<long>(n) && j < static_cast<long>(n)
+                         ? cls[static_cast<std::size_t>(j) * n + static_cast<std::size_t>(i)]
+                         : ps::scenes::flower_class::paper;
+      const auto ci = static_cast<std::size_t>(c);
+      rose[ci] += static_cast<double>(paper.pigment.at(iu, iv, 0));
+      ++cells[ci];
+      if (c == ps::scenes::flower_class::paper) on_dry += sum;
+    }
+  const auto mean = [&](ps::scenes::flower_class c) {
+    const auto ci = static_cast<std::size_t>(c);
+    return cells[ci] > 0 ? rose[ci] / static_cast<double>(cells[ci]) : 0.0;
+  };
+  const double petal_rose = mean(ps::scenes::flower_class::petal), wash_rose = mean(ps::scenes::flower_class::wash);
+  fmt::print("flower: rose pigment per cell {:.3e} kg/m^2 on petals, {:.3e} on the wash ({:.0f}%); {:.2f}% of all pigment on dry paper\n",
+             petal_rose, wash_rose, 100 * wash_rose / petal_rose, 100 * on_dry / all_pigment);
+  CHECK(wash_rose > 0.1 * petal_rose);
+  CHECK(on_dry < 0.05 * all_pigment);
+
   // Flat: almost everything soaked in; what stands is a small fraction of a spacing and of the canvas's paint.
   CHECK(paper.fluid_left * 20 < paper.fluid0);
   CHECK(paper.max_height < 0.5 * s);
