@@ -76,8 +76,8 @@ struct logo_into_solvent {
   real mask_threshold = real(0.5);      ///< ink value (1 - luminance) above which a pixel is paint, in [0, 1)
   real spacing = real(1.2e-3);          ///< particle spacing, m, in [1e-4, 0.01]
   real pool_width = real(0.070);        ///< tank inner extent along x, m (rounded to whole spacings)
-  real pool_depth = real(0.014);        ///< tank inner extent along z, m (rounded to whole spacings)
-  real solvent_height = real(0.013);    ///< solvent fill height above the paper, m
+  real pool_depth = real(0.018);        ///< tank inner extent along z, m (rounded to whole spacings)
+  real solvent_height = real(0.010);    ///< solvent fill height above the paper, m
   real wall_height = real(0.024);       ///< side wall height above the paper, m
   std::size_t wall_layers = 2;          ///< side wall thickness, particles, in [2, 8]
   std::size_t paper_layers = 2;         ///< paper sheet thickness, particles, in [2, 8]
@@ -91,7 +91,7 @@ struct logo_into_solvent {
 
   // Materials (paper values mapped to SI, see the file comment).
   real binder_viscosity = real(0.04);    ///< paint nu, m^2/s (paper mu_v = 40 Pa s / rho0)
-  real solvent_viscosity = real(0.005);  ///< solvent nu, m^2/s (Table 1 solvent mu_v = 5 Pa s / rho0)
+  real solvent_viscosity = real(1e-4);   ///< solvent nu, m^2/s (Table 1 solvent mu_v = 5 Pa s / rho0)
   real binder_weight = real(2e-9);       ///< paint omega_D, m^3/s (paper 0.002)
   real solvent_weight = real(1e-8);      ///< solvent omega_D, m^3/s (paper 0.01)
   real binder_density = 1000;            ///< paint rho0, kg/m^3
