@@ -29,7 +29,6 @@ double kinetic_energy(const ps::particle_set& p) {
 template <class Sim>
 column_errors settle(Sim& sim, const ps::scenes::hydrostatic_column& scene, int frames) {
   column_errors e;
-  const double g = 9.81, rho0 = 1000, H = static_cast<double>(scene.height);
   const auto tank = scene.tank();
   for (int f = 0; f < frames; ++f) {
     e.last = sim.advance(real(0.1));
@@ -38,21 +37,11 @@ column_errors settle(Sim& sim, const ps::scenes::hydrostatic_column& scene, int 
     e.kinetic_peak = std::max(e.kinetic_peak, kinetic_energy(sim.particles()));
   }
   e.kinetic_end = kinetic_energy(sim.particles());
-  const auto& p = sim.particles();
-  double sum2 = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const double y = static_cast<double>(p.positions()[i].y());
-    const double d = static_cast<double>(p.pressures()[i]) - std::max(0.0, rho0 * g * (H - y));
-    sum2 += d * d;
-  }
-  sim.refresh();  // densities of the final positions
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const double c = std::max(0.0, static_cast<double>(p.densities()[i]) - rho0) / rho0;
-    e.mean_compression += c;
-    e.max_compression = std::max(e.max_compression, c);
-  }
-  e.mean_compression /= static_cast<double>(p.size());
-  e.pressure_rms = std::sqrt(sum2 / static_cast<double>(p.size())) / (rho0 * g * H);
+  // The known-answer measurement is the scene's, shared with bench/sweeps/pressure_sweep and resolution_sweep.
+  const auto m = scene.measure(sim);
+  e.pressure_rms = m.pressure_rms;
+  e.mean_compression = m.mean_compression;
+  e.max_compression = m.max_compression;
   return e;
 }
 }  // namespace

@@ -3,6 +3,11 @@
 /// The shared scenes: the same builders feed the validation tests, the examples and the benchmarks, so
 /// the scene that is validated is the scene that is benchmarked and shown.
 
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+
 #include "paintsph/builder.hpp"
 
 PAINTSPH_NAMESPACE_BEGIN
@@ -33,7 +38,55 @@ struct hydrostatic_column {
         .add_fluid(water, shapes::box(t.lo, vec3(width, height, width)));
     return b;
   }
+
+  /// The known-answer errors of a column (computed in double whatever the build's precision).
+  struct errors {
+    double pressure_rms = 0;      ///< RMS over particles of p - rho0 g max(0, H - y), relative to rho0 g H
+    double mean_compression = 0;  ///< mean over particles of max(0, rho - rho0) / rho0
+    double max_compression = 0;   ///< largest max(0, rho - rho0) / rho0 of any particle
+    std::size_t outside = 0;      ///< fluid particles outside the inner tank
+  };
+
+  /// Measures the column against p = rho0 g (H - y) (rho0 = 1000 kg/m^3, g = 9.81 m/s^2). The pressure is
+  /// the one the last sub-step solved; the densities are recomputed (`sim.refresh()`) at the final
+  /// positions, so `sim` is not const. Shared by the validation test and the sweeps.
+  template <class Sim>
+  [[nodiscard]] errors measure(Sim& sim) const {
+    errors e;
+    const double g = 9.81, rho0 = 1000, h = static_cast<double>(height);
+    const aabb t = tank();
+    const auto& p = sim.particles();
+    double sum2 = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const double y = static_cast<double>(p.positions()[i].y());
+      const double d = static_cast<double>(p.pressures()[i]) - std::max(0.0, rho0 * g * (h - y));
+      sum2 += d * d;
+      e.outside += t.contains(p.positions()[i]) ? 0 : 1;
+    }
+    sim.refresh();  // densities of the final positions
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const double c = std::max(0.0, static_cast<double>(p.densities()[i]) - rho0) / rho0;
+      e.mean_compression += c;
+      e.max_compression = std::max(e.max_compression, c);
+    }
+    const double n = static_cast<double>(std::max<std::size_t>(p.size(), 1));
+    e.mean_compression /= n;
+    e.pressure_rms = std::sqrt(sum2 / n) / (rho0 * g * h);
+    return e;
+  }
 };
+
+/// Martin & Moyce (1952), n^2 = 2, a = 2.25 in (digitized): pairs of dimensionless time T = t sqrt(2 g / a)
+/// and front position Z = z / a (reference/validation.md).
+inline constexpr std::array<std::array<double, 2>, 9> martin_moyce{{{0.832, 1.217},
+                                                                    {1.219, 1.474},
+                                                                    {1.997, 2.292},
+                                                                    {2.547, 2.995},
+                                                                    {3.345, 4.134},
+                                                                    {4.034, 4.944},
+                                                                    {4.418, 5.881},
+                                                                    {5.091, 6.980},
+                                                                    {5.685, 7.945}}};
 
 /// Martin & Moyce dam break: a water column a wide and 2a high (n^2 = 2) released at one end of a tank.
 struct dam_break {
@@ -64,6 +117,42 @@ struct dam_break {
     real xmax = 0;
     for (const auto& x : p.positions()) xmax = std::max(xmax, x.x());
     return xmax + spacing / 2;
+  }
+
+  /// Simulated time of the dimensionless time T = t sqrt(2 g / a) (g = 9.81 m/s^2), s.
+  [[nodiscard]] double time_of(double T) const { return T / std::sqrt(2 * 9.81 / static_cast<double>(a)); }
+
+  /// Relative deviation (Z_sim - Z_ref) / Z_ref of the front Z_sim = front(p) / a from a reference Z_ref.
+  [[nodiscard]] double front_deviation(const particle_set& p, double z_ref) const {
+    return (static_cast<double>(front(p)) / static_cast<double>(a) - z_ref) / z_ref;
+  }
+
+  /// Front error against Martin & Moyce: the mean and max |deviation| over the table's T values.
+  struct front_errors {
+    double mean_abs = 0;   ///< mean of |front_deviation| over the rows seen
+    double max_abs = 0;    ///< largest |front_deviation|
+    std::size_t rows = 0;  ///< table rows seen
+    double sum_abs_ = 0;   ///< running sum (internal)
+    /// Adds one row's deviation.
+    void add(double deviation) {
+      sum_abs_ += std::abs(deviation);
+      max_abs = std::max(max_abs, std::abs(deviation));
+      mean_abs = sum_abs_ / static_cast<double>(++rows);
+    }
+  };
+
+  /// Runs `sim` (freshly built from this scene) through the Martin & Moyce times and returns the front
+  /// errors; `at_row(T, Z_ref, deviation, report)` is called after each advance (for printing or checks).
+  template <class Sim, class F>
+  front_errors compare_martin_moyce(Sim& sim, F&& at_row) const {
+    front_errors e;
+    for (const auto& [T, Z] : martin_moyce) {
+      const auto r = sim.advance(static_cast<real>(time_of(T)) - sim.time());
+      const double dev = front_deviation(sim.particles(), Z);
+      e.add(dev);
+      at_row(T, Z, dev, r);
+    }
+    return e;
   }
 };
 
