@@ -14,24 +14,25 @@
 ///
 /// ## Table 1 mapped to SI (see docs/architecture.md, "Scene parameter mapping")
 ///
-/// | Table 1 | binder | solvent | here |
-/// |---|---|---|---|
-/// | mu_v | 10 | 5 | kinematic_viscosity = mu_v / rho0 = 0.01, 0.005 m^2/s (Eq. 4 carries m/(rho_i rho_j), so mu_v is a dynamic viscosity,
-/// Pa s; the Pollock binder is mapped the same way) | | mu_e | 0 | 0 | elasticity = 0 (no elasticity policy) | | omega_D | 0.038 | 0.05 |
-/// diffusivity_weight = omega_D * omega_scale (omega_scale = 1e-7 m^3/s per paper unit) | | r_c | 0 | 2.5e-4 | paper capillary_radius
-/// = 2.5e-4 m (Table 1; the text's 2.5e-5 is the other candidate) | | gamma | 0.028 | 0.07275 | surface_tension, N/m, as given |
+/// - mu_v (binder 10, solvent 5): kinematic_viscosity = mu_v / rho0 = 0.01 and 0.005 m^2/s. Eq. 4 carries
+///   m/(rho_i rho_j), so mu_v is a dynamic viscosity in Pa s; the Pollock binder is mapped the same way.
+/// - mu_e (0, 0): no elasticity policy.
+/// - omega_D (0.038, 0.05): diffusivity_weight = omega_D * omega_scale, omega_scale = 1e-7 m^3/s per paper unit.
+/// - r_c (binder 0, solvent 2.5e-4): the paper's capillary_radius = 2.5e-4 m (Table 1; the text says 2.5e-5).
+/// - gamma (0.028, 0.07275): surface_tension, N/m, as given.
 ///
 /// Absorption (Eq. 9) needs a dynamic viscosity mu of each liquid, which Table 1 does not list apart from
 /// mu_v. We use mu = mu_v (Pa s) for both flow and absorption, which is what a Newtonian liquid has
 /// (mu = rho0 nu). With r_c = 2.5e-4 m Eq. 9 gives d(l^2)/dt = gamma r_c / (2 mu) = 1.8e-6 m^2/s for the
-/// solvent and 3.5e-7 m^2/s for the binder, so a particle layer of 0.5 mm soaks in within about a second:
-/// the scene dries within the few seconds we simulate. The text's r_c = 2.5e-5 m would make it ten times
+/// solvent and 3.5e-7 m^2/s for the binder; a particle is absorbed at l = f s / porosity, so at s = 0.35 mm
+/// the wash soaks in after about 0.2 s and the paint after about 0.8 s (0.4 s and 1.6 s at 0.5 mm): the
+/// scene dries within the few seconds we simulate. The text's r_c = 2.5e-5 m would make it ten times
 /// slower (tens of simulated seconds), so we take Table 1's value. Table 1's binder r_c = 0 would leave the
 /// binder standing as a layer forever (our r_c belongs to the paper, not the liquid); a watercolor binder is
 /// gum arabic in water, so we let `binder_absorbable_fraction` of it soak in and keep the rest as residue.
 ///
 /// Policies (flower::policies_type): PCISPH pressure, implicit viscosity (the explicit viscous limit
-/// 0.05 h^2/nu is 2e-5 s at these viscosities, 50 times below the force limit), no elasticity,
+/// 0.05 h^2/nu is 2.5e-6 s at 0.35 mm spacing, 300 times below the force limit), no elasticity,
 /// curvature_fick diffusion (Eq. 8), lucas_washburn absorption.
 
 #include <algorithm>
@@ -104,7 +105,7 @@ struct flower {
 
   // --- geometry --------------------------------------------------------------------------------------
   std::filesystem::path mask;    ///< the mask PNG (examples/flower/flower_mask.png); required
-  real spacing = real(5e-4);     ///< particle spacing, m, in [1e-5, 0.01]
+  real spacing = real(3.5e-4);   ///< particle spacing, m, in [1e-5, 0.01] (the demo value)
   real size = real(0.04);        ///< edge of the square the mask covers on the paper, m, > 2 spacings
   real margin = real(0.004);     ///< paper beyond the mask on every side, m, >= 0
   std::size_t paper_layers = 3;  ///< paper thickness in particle layers, in [1, 8]
