@@ -3,7 +3,7 @@
 // poured and dripped from moving nozzles onto a canvas that absorbs nothing.
 //
 //   pollock [--spacing m] [--duration s] [--fps n] [--out folder] [--threads n] [--full]
-//     defaults: 2.5 mm spacing, 2 s, 30 fps, out/pollock; --full: 1.25 mm, 3 s (about 50,000 particles)
+//     defaults: 2.5 mm spacing, 2 s, 30 fps, out/pollock; --full: 1.25 mm, 2 s (about 55,000 particles)
 //
 // Writes into --out: canvas_NNNN.png (Kubelka–Munk image of the canvas from above, every frame),
 // paint_NNNN.ply (surface mesh of the paint, every 15th frame and the last), summary.json.
@@ -43,7 +43,7 @@ int main(int argc, char** argv) {
   o.fps = 30;
   o.out = "out/pollock";
   o.full_spacing = 0.00125;
-  o.full_duration = 3.0;
+  o.full_duration = 2.0;
   example::parse(argc, argv, "pollock", o);
   const auto threads = example::limit_threads(o);
 
@@ -126,6 +126,11 @@ int main(int argc, char** argv) {
   const double per_render = clock.total("render") / nf, per_output = clock.total("output") / nf;
   fmt::print("\n{} paint particles ({} primed + {} emitted) + {} canvas particles = {} in all\n", paint_particles, primed,
              paint_particles - primed, canvas_particles, paint_particles + canvas_particles);
+  double asked = 0;
+  for (const auto& n : scene.nozzles()) asked += n.requested_volume();
+  const double emitted_volume = static_cast<double>(paint_particles - primed) * std::pow(o.spacing, 3);
+  fmt::print("nozzles emitted {:.3e} m^3 of the {:.3e} m^3 asked for ({:.0f}%; a nozzle waits while the stream under it is held back)\n",
+             emitted_volume, asked, 100 * emitted_volume / asked);
   fmt::print(
       "wall time per frame: simulation {:.3f} s (paper: 57 s), surface {:.3f} s per meshed frame (paper: surfaces + "
       "pigment fields 61 s), K-M render {:.3f} s, file output {:.3f} s; total {:.1f} s\n",
@@ -147,6 +152,7 @@ int main(int argc, char** argv) {
                     {"paint_emitted", paint_particles - primed},
                     {"canvas", canvas_particles},
                     {"total", paint_particles + canvas_particles}};
+  j["nozzles"] = {{"emitted_volume_m3", emitted_volume}, {"requested_volume_m3", asked}};
   j["frames"] = frames;
   j["meshes"] = meshes;
   j["wall_time_s"] = wall;

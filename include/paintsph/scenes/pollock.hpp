@@ -61,14 +61,14 @@ struct pollock {
   real canvas_depth = real(0.12);           ///< canvas extent along z, m, in [10, 1000] spacings
   int canvas_layers = 2;                    ///< canvas thickness in particle layers, in [2, 6]
   real nozzle_height = real(0.05);          ///< nozzle exits above the canvas surface, m, in [5 spacings, 1]
-  real nozzle_radius = real(0.005);         ///< exit disc radius, m, in [0.5 spacing, 0.05]
+  real nozzle_radius = real(0.00375);       ///< exit disc radius, m, in [0.5 spacing, 0.05]
   real exit_speed = real(0.4);              ///< speed of the paint leaving a nozzle, m/s, in [0.01, 5]
-  real pour_rate = real(3e-5);              ///< volume rate of one nozzle while pouring, m^3/s, in [0, 1e-3]
+  real pour_rate = real(1.8e-5);            ///< volume rate of one nozzle while pouring, m^3/s, in [0, 1e-3]
   real drip_fraction = real(0.2);           ///< rate while dripping, as a fraction of pour_rate, in [0, 1]
   real period = real(1);                    ///< pour-then-drip cycle, s, in [0.05, 100]
   real pour_share = real(0.65);             ///< pouring part of each cycle, in [0, 1]
-  real sweep = real(0.7);                   ///< path amplitude as a fraction of the canvas half-extent, in [0, 0.9]
-  real path_frequency = real(4);            ///< angular frequency of the nozzle paths, rad/s, in [0, 100]
+  real sweep = real(0.6);                   ///< path amplitude as a fraction of the canvas half-extent, in [0, 0.9]
+  real path_frequency = real(6);            ///< angular frequency of the nozzle paths, rad/s, in [0, 100]
   real pigment_concentration = real(0.25);  ///< pigment mass fraction of each colour's paint, in (0, 1]
   real diffusivity_weight = real(1e-9);     ///< omega_D of Eq. 8, m^3/s (Table 1's 0.001 read in cm^3/s), in [0, 1]
   real max_diffusivity = real(1e-6);        ///< clamp of Eq. 8's D, m^2/s, in [1e-15, 1]
@@ -213,11 +213,12 @@ struct pollock {
   /// The nozzles (empty before the first emit()).
   [[nodiscard]] std::span<const nozzle> nozzles() const noexcept { return nozzles_; }
 
-  /// The top-down view of the canvas: cells of half a spacing, liquid up to 0.4 nozzle_height above the
-  /// canvas (paint still falling from the nozzles is left out).
+  /// The top-down view of the canvas: cells of half a spacing, splat support 1.5 spacings, liquid up to
+  /// 0.4 nozzle_height above the canvas (paint still falling from the nozzles is left out).
   template <class Sim>
   [[nodiscard]] painting_view view(const Sim& sim) const {
     painting_view v = view_of_paper(sim, real(0.5) * spacing);
+    v.support = real(1.5) * spacing;  // crisper than the simulation's h = 2 spacings, still smooth on half-spacing cells
     v.max_height = real(0.4) * nozzle_height;
     return v;
   }
