@@ -8,7 +8,8 @@
 // frame by stage, solver statistics, conservation errors and standing heights.
 //
 //   flower [--spacing m] [--duration s] [--fps n] [--out folder] [--threads n] [--full]
-//          (default 0.35 mm over a 4 cm flower, 2 s, 10 fps, out/flower; --full: 0.25 mm, 6 cm)
+//          (default 0.35 mm over a 4 cm flower, 2 s, 10 fps, out/flower; --full: 0.25 mm over 6 cm, 1.5 s:
+//          about 21k liquid and 235k paper particles, several minutes)
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -107,7 +108,7 @@ int main(int argc, char** argv) {
   o.fps = 10;
   o.out = "out/flower";
   o.full_spacing = 2.5e-4;
-  o.full_duration = 2;
+  o.full_duration = 1.5;
   example::parse(argc, argv, "flower", o);
   const auto threads = example::limit_threads(o);
 
