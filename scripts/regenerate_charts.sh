@@ -1,13 +1,16 @@
 #!/usr/bin/env bash
 # Regenerates every sweep CSV and chart in docs/images/ (issue 10): one command, under 15 minutes on 2 cores.
 #
-#   scripts/regenerate_charts.sh            from the repository root or anywhere
+#   scripts/regenerate_charts.sh [--full]   from the repository root or anywhere
+#
+# --full runs the sweeps at their full size (no --quick): the size of the committed stability_sweep and
+# diffusion_convergence figures that docs/validation.md quotes; it takes longer (not timed against the budget).
 #
 # Stages (each prints its wall time):
 #   1. deps       scripts/install_deps.sh --plots, only when Debian's python3 cannot import matplotlib
 #   2. build      build/sweeps (Release, float) with only the bench/sweeps programs, and build/sweeps-double
 #                 (Release, -DPAINTSPH_DOUBLE=ON) with only pressure_sweep and resolution_sweep
-#   3. sweeps     every bench/sweeps program with --quick --out <csv>; the float CSVs are <name>.csv
+#   3. sweeps     every bench/sweeps program with --quick --out <csv> (--full: without --quick); the float CSVs are <name>.csv
 #                 (diffusion_sweep: diffusion_convergence.csv, diffusion_stability_sweep: diffusion_stability.csv),
 #                 the double ones <name>_double.csv
 #   4. plots      every bench/plots/*.py as: python3 bench/plots/X.py <csv folder> <png folder>
@@ -17,6 +20,16 @@
 # Environment: JOBS (build jobs, default 2), PYTHON (default /usr/bin/python3, Debian's, which has
 # python3-matplotlib), OUT (default docs/images).
 set -uo pipefail
+
+size=(--quick)
+case "${1:-}" in
+  "") ;;
+  --full) size=() ;;
+  *)
+    echo "usage: scripts/regenerate_charts.sh [--full]" >&2
+    exit 2
+    ;;
+esac
 
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$root" || exit 1
@@ -31,11 +44,25 @@ declare -a summary=()
 
 now() { date +%s.%N; }
 since() { awk -v a="$1" -v b="$(now)" 'BEGIN { printf "%.1f", b - a }'; }
-stage_done() {  # name start
-  local s
+# cpu_now = CPU seconds (user + system) of all finished child processes so far: bash's `times`, run in this
+# shell (not in a $(...) subshell, which would count its own children only), second line.
+cpu_file=$(mktemp)
+trap 'rm -f "$cpu_file"' EXIT
+cpu_now=0
+read_cpu() {
+  times >"$cpu_file"
+  cpu_now=$(tail -1 "$cpu_file" | awk '{ s = 0; for (i = 1; i <= NF; ++i) { split($i, p, "m"); s += p[1] * 60 + p[2] } printf "%.1f", s }')
+}
+read_cpu
+cpu_mark=$cpu_now
+stage_done() {  # name start: prints the stage's wall time and the CPU time its processes used
+  local s c
   s=$(since "$2")
-  summary+=("$(printf '%-34s %8s s' "$1" "$s")")
-  echo "== $1: ${s} s (load average: $(cut -d' ' -f1-3 /proc/loadavg))"
+  read_cpu
+  c=$(awk -v a="$cpu_mark" -v b="$cpu_now" 'BEGIN { printf "%.1f", b - a }')
+  cpu_mark=$cpu_now
+  summary+=("$(printf '%-58s %8s s wall %8s s CPU' "$1" "$s" "$c")")
+  echo "== $1: ${s} s wall, ${c} s CPU (load average: $(cut -d' ' -f1-3 /proc/loadavg))"
 }
 
 csv_name() {  # program -> CSV file name
@@ -46,7 +73,7 @@ csv_name() {  # program -> CSV file name
   esac
 }
 
-echo "== paintsph: regenerating the sweep charts into $out (load average: $(cut -d' ' -f1-3 /proc/loadavg), $(nproc) cores)"
+echo "== paintsph: regenerating the sweep charts into $out (${size[*]:-full size}; load average: $(cut -d' ' -f1-3 /proc/loadavg), $(nproc) cores)"
 
 # ---- 1. dependencies
 t=$(now)
@@ -109,7 +136,7 @@ run_sweep() {  # dir program csv
     return
   fi
   t0=$(now)
-  if "$dir/bench/$prog" --quick --out "$csv_dir/$csv" >"$csv_dir/$csv.stdout" 2>"$csv_dir/$csv.stderr"; then
+  if "$dir/bench/$prog" "${size[@]}" --out "$csv_dir/$csv" >"$csv_dir/$csv.stdout" 2>"$csv_dir/$csv.stderr"; then
     cp "$csv_dir/$csv" "$out/$csv"
     stage_done "run $prog ($(basename "$dir")) -> $csv" "$t0"
   else
@@ -135,7 +162,8 @@ for p in bench/plots/*.py; do
 done
 
 echo
-echo "== summary (wall time per stage)"
+echo "== summary (wall time per stage; CPU = user + system seconds of the stage's processes, all threads)"
 printf '%s\n' "${summary[@]}"
-echo "== total: $(since "$t_all") s, load average at the end: $(cut -d' ' -f1-3 /proc/loadavg)"
+read_cpu
+echo "== total: $(since "$t_all") s wall, ${cpu_now} s CPU, load average at the end: $(cut -d' ' -f1-3 /proc/loadavg)"
 exit $status

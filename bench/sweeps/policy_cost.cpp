@@ -4,7 +4,7 @@
 // Scene: the geometry of scenes::dam_break (column a = 0.1 m wide, 2a high, 0.1 m deep, in its 0.9 m tank with
 // 3-layer walls) at spacing 1 cm: 2,000 fluid particles; PCISPH (default settings); fixed sub-step 5e-4 s, below
 // every policy's own limit here, so all variants take the same sub-steps. Each sample builds the scene (not
-// timed), takes 5 untimed sub-steps, then times `substeps` sub-steps (200; 100 with --quick) with std::clock
+// timed), takes 5 untimed sub-steps, then times `substeps` sub-steps (200; 80 with --quick) with std::clock
 // (process CPU time, all threads) and steady_clock (wall). Scenes (the material is the only difference):
 //   water    nu = 1e-4 m^2/s, no pigment, no elasticity, no paper
 //   binder   water with mu_e = 10 m^2/s^2 (von Mises yield 0.1, decay 1 /s): what elasticity needs
@@ -19,14 +19,15 @@
 // two scenes are the same computation.
 //
 // The machine is shared and noisy, so repetitions are interleaved (rep 1 runs every variant, then rep 2, ...,
-// in a rotated order) and each variant's ratio is taken against its baseline of the same repetition.
+// in a rotated order) and each variant's ratio is taken against its baseline of the same repetition; the chart
+// also compares the best-of-R CPU times (other processes only ever add time, so the minimum repeats best).
 // CSV (one row per variant and repetition):
 //   scene,slot,policy,use,rep,wall_ms_per_substep,cpu_ms_per_substep,wall_ms_per_sim_s,substeps,N,N_boundary,threads,
 //   ratio_wall,ratio_cpu,absorbed,contacts
 //   (absorbed: particles absorbed in the timed sub-steps; contacts: lucas_washburn's liquid particles in contact with
 //   absorbing paper in the last sub-step, which shows the policy had work to do)
 //   policy_cost [--quick] [--out FILE.csv] [--threads N] [--reps R]   (defaults out/policy_cost.csv, 1 thread,
-//   R = 7, 4 with --quick). Chart: python3 bench/plots/policy_cost.py <csv folder> docs/images/
+//   R = 7, 6 with --quick). Chart: python3 bench/plots/policy_cost.py <csv folder> docs/images/
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -161,8 +162,8 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  if (reps == 0) reps = quick ? 4 : 7;
-  const int substeps = quick ? 100 : 200;
+  if (reps == 0) reps = quick ? 6 : 7;
+  const int substeps = quick ? 80 : 200;
   tbb::global_control gc(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
 
   using vnone = ps::viscosity::none;
