@@ -10,11 +10,13 @@
 ///    so its mu_v is a dynamic viscosity (Pa s) and its mu_e a modulus (Pa); divided by rho0 = 1000 kg/m^3:
 ///    kinematic_viscosity 0.08 m^2/s, elasticity 1.0 m^2/s^2 (80 Pa s is in the range of real acrylic
 ///    paint, 10-100 Pa s). dynamic_viscosity (absorption only) = rho0 nu = 80 Pa s for consistency.
-///  - omega_D = 0.001 -> diffusivity_weight 1e-9 m^3/s: the paper gives no unit. Eq. 8 needs m^3/s for D in
-///    m^2/s; read literally, 0.001 m^3/s with curvatures -lap c/|grad c| ~ 1/h ~ 100 /m would give
-///    D ~ 0.1 m^2/s and mix the colours across the canvas in milliseconds, while Figure 6 keeps them
-///    distinct. Read in cm^3/s (x 1e-6) it gives D ~ 1e-7 m^2/s, under a millimetre of spreading per second.
-///    max_diffusivity (the clamp of Eq. 8, which also sets the diffusion sub-cycles) is 1e-6 m^2/s.
+///  - omega_D = 0.001 -> diffusivity_weight = omega_D x 1e-7 m^3/s = 1e-10 m^3/s, the scale the flower scene
+///    uses (flower::omega_scale), so the two scenes keep Table 1's ratios (the flower's binder diffuses 38 times
+///    faster). The paper gives no unit; Eq. 8 needs m^3/s for D in m^2/s, and read literally 0.001 m^3/s with
+///    curvatures -lap c/|grad c| ~ 1/h ~ 100 /m would give D ~ 0.1 m^2/s, mixing the colours across the
+///    canvas in milliseconds, while Figure 6 keeps them distinct. Here D ~ 1e-8 m^2/s: pigment moves about a
+///    tenth of a millimetre per second and the colours stay apart. max_diffusivity (the clamp of Eq. 8, which
+///    also sets the diffusion sub-cycles) is 1e-6 m^2/s.
 ///  - gamma = 0.028 N/m -> surface_tension 0.028 (already SI). The library has no surface-tension force; gamma
 ///    only enters Lucas-Washburn absorption, which r_c = 0 switches off.
 ///  - r_c = 0 -> the canvas is a paper_material with capillary_radius 0 and the scene runs with
@@ -70,7 +72,7 @@ struct pollock {
   real sweep = real(0.6);                   ///< path amplitude as a fraction of the canvas half-extent, in [0, 0.9]
   real path_frequency = real(6);            ///< angular frequency of the nozzle paths, rad/s, in [0, 100]
   real pigment_concentration = real(0.25);  ///< pigment mass fraction of each colour's paint, in (0, 1]
-  real diffusivity_weight = real(1e-9);     ///< omega_D of Eq. 8, m^3/s (Table 1's 0.001 read in cm^3/s), in [0, 1]
+  real diffusivity_weight = real(1e-10);    ///< omega_D of Eq. 8, m^3/s (Table 1's 0.001 x 1e-7 m^3/s), in [0, 1]
   real max_diffusivity = real(1e-6);        ///< clamp of Eq. 8's D, m^2/s, in [1e-15, 1]
   /// Colours, one nozzle and one pigment each: names of render::pigments presets (1 to 8 of them).
   std::vector<std::string> colours{"ivory black", "cadmium yellow", "alizarin crimson"};
