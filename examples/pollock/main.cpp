@@ -99,7 +99,8 @@ int main(int argc, char** argv) {
     clock.time("render", [&] {
       const auto view = scene.view(sim);
       const ps::splat::map2 pigment = ps::scenes::pigment_map(sim, view);
-      img = enlarge(ps::scenes::render_painting(pigment, km), std::max<std::size_t>(1, 480 / static_cast<std::size_t>(pigment.width())));
+      img = enlarge(ps::scenes::render_painting(pigment, km),
+                    (480 + static_cast<std::size_t>(pigment.width()) - 1) / static_cast<std::size_t>(pigment.width()));
       if (f == frames) {
         const ps::splat::map2 height = ps::scenes::height_map(sim, view);
         for (const real h : height.values()) max_height = std::max(max_height, static_cast<double>(h));
