@@ -5,7 +5,7 @@
 // the one tests/scenes/logo_test.cpp checks.
 //
 //   logo_into_solvent [--spacing m] [--duration s] [--fps n] [--out folder] [--threads n] [--full]
-// Defaults: spacing 1.2 mm (about 7k solvent, 1.7k paint, 6k paper and wall particles), 1.2 s, 30 fps,
+// Defaults: spacing 1.2 mm (7.0k solvent, 1.6k paint, 8.5k paper and wall particles), 1.2 s, 30 fps,
 // out/logo_into_solvent. --full: spacing 0.7 mm (about the paper's 9,006 paint, 37,180 solvent and 23,028
 // paper particles), 2 s.
 //
@@ -14,11 +14,13 @@
 //   paper_NNNN.png  the paper from above (pigment it took up), every 10th frame and the last
 //   summary.json    particle counts, wall time per frame by stage, solver statistics, conservation errors
 //
-// The README animation and still (not part of the build; ffmpeg is the Debian package):
-//   examples/logo_into_solvent/make_animation.sh out/logo_into_solvent
-// which runs
-//   ffmpeg -y -framerate 15 -i side_%04d.png -vf "scale=iw*2:ih*2:flags=neighbor,split[a][b];
-//          [a]palettegen=max_colors=96[p];[b][p]paletteuse=dither=bayer" -loop 0 docs/images/logo_into_solvent.gif
+// The README animation and still (not part of the build or the tests; ffmpeg is the Debian package):
+//   examples/logo_into_solvent/make_animation.sh out/logo_into_solvent docs/images
+// which makes the GIF with
+//   ffmpeg -framerate 15 -i side_%04d.png -vf "scale=iw*2:ih*2:flags=neighbor,split[a][b];
+//          [a]palettegen=max_colors=96:stats_mode=full[p];[b][p]paletteuse=dither=bayer:bayer_scale=3"
+//          -loop 0 docs/images/logo_into_solvent.gif
+// and the still by stacking the last side view over the last paper image.
 
 #include <algorithm>
 #include <chrono>
@@ -111,8 +113,8 @@ int main(int argc, char** argv) {
     view.thickness_scale = real(2) / (scene.binder_density * scene.concentration * scene.letter_thickness);
     ps::render::km_settings paper_km;
     paper_km.pigments = scene.km_pigments();
-    // One full particle layer's pigment settled on a cell is a KM layer of thickness ~4.
-    paper_km.thickness_scale = real(4) / (scene.binder_density * scene.concentration * s);
+    // A tenth of one particle layer's pigment settled on a cell is a KM layer of thickness ~1.
+    paper_km.thickness_scale = real(10) / (scene.binder_density * scene.concentration * s);
 
     const auto frames = static_cast<std::size_t>(std::ceil(o.duration * o.fps - 1e-9));
     example::solver_totals solver;

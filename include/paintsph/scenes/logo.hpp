@@ -16,9 +16,12 @@
 ///
 /// Parameter mapping (paper -> SI; docs/architecture.md, "Scene parameter mapping"):
 /// - mu_v = 40 (the paint): Eq. 4 carries m / (rho_i rho_j), so mu_v is a dynamic viscosity, Pa s, as in
-///   elasticity::pollock_binder(); nu = mu_v / rho0 = 0.04 m^2/s. The paper gives no solvent viscosity for
-///   Figure 8; the Table 1 solvent's mu_v = 5 gives nu = 5e-3 m^2/s. Both are far above water's 1e-6, which
-///   is also below what particles of a millimetre resolve (scenes.hpp). Viscous only: mu_e = 0.
+///   elasticity::pollock_binder(); nu = mu_v / rho0 = 0.04 m^2/s. Viscous only: mu_e = 0 (elasticity::none).
+///   The paper gives no solvent viscosity for Figure 8. Table 1's solvent (mu_v = 5, nu = 5e-3 m^2/s) made the
+///   pool so viscous that the letters stopped flat on its surface (measured: the letters' bottoms never went
+///   more than about 2 mm below it); nu = 1e-4 m^2/s, the numerical viscosity examples/drop_on_paper uses for
+///   water at this resolution, lets them plunge and keeps their shapes. Water's 1e-6 is below what particles
+///   of a millimetre resolve (scenes.hpp).
 /// - omega_D = 0.01 (solvent), 0.002 (binder): Eq. 8's weight has units m^3/s (D = omega kappa, kappa in 1/m);
 ///   the paper states no unit. omega_SI = omega_paper * 1e-6 m^3/s (the paper's values read as cm^3/s), which
 ///   gives D ~ 1e-6 .. 1e-5 m^2/s at millimetre fronts (kappa ~ 1/h): pigment spreads a few millimetres in a
@@ -26,15 +29,19 @@
 ///   5:1 ratio of the paper is kept. Real pigment in water (~1e-9 m^2/s) would not move in the animation.
 /// - r_c = 2.5e-4 (solvent), read as metres (the valid range is [0, 1e-3] m): capillaries of 0.25 mm, wide for
 ///   real paper (1-10 um), so the solvent in contact soaks in within a few sub-steps until the sheet's pores
-///   are full (thickness 0.2 mm, porosity 0.5: 0.1 mm of liquid). The binder is not absorbed (the paper's r_c
+///   are full (thickness 0.2 mm, porosity 0.5: 0.1 mm of liquid). The solvent soaks in with water's
+///   mu = 1e-3 Pa s (with mu = mu_v = 5 Pa s, as the flower scene reads Table 1, a particle would need
+///   about 3 s at 1.2 mm spacing). The binder is not absorbed (the paper's r_c
 ///   is a property of each liquid, ours of the sheet; absorbable_fraction = 0 stands for r_c = 0): it only
 ///   settles pigment onto the paper it touches (absorption::lucas_washburn, contact deposition).
 /// - gamma: the Table 1 values, 0.07275 N/m (solvent) and 0.028 N/m (binder).
-/// - Densities: solvent 1000 kg/m^3; paint 1000 kg/m^3 as in the paper (binder_density; a heavier paint
-///   sinks to the paper).
+/// - Densities: the paper gives none; both 1000 kg/m^3. A heavier paint (1300 kg/m^3, tried with the Table 1
+///   solvent) did not sink either and halved the pigment that reached the solvent within 1.2 s (9.6% against
+///   20%): the SPH density sum across a density jump pushes the two liquids apart.
 /// - Particle counts: the paper's run has 9,006 paint, 37,180 solvent and 23,028 paper particles; at
-///   spacing 0.7 mm these dimensions give about 8.5k, 37k and 24k (all boundary particles counted as
-///   "paper"). The defaults (1.2 mm) are about a fifth of that.
+///   spacing 0.7 mm (examples/logo_into_solvent --full) these dimensions give 9,074 paint, 36,400 solvent and
+///   23,920 boundary particles (6,240 paper + 17,680 wall; we count all of them against the paper's "paper").
+///   The defaults (1.2 mm) have about a fifth of the fluid particles.
 
 #include <algorithm>
 #include <cmath>
@@ -72,26 +79,26 @@ struct logo_letter {
 
 /// Figure 8: a logo falling letter by letter into solvent over paper (see the file comment).
 struct logo_into_solvent {
-  std::filesystem::path mask;           ///< logo PNG (dark = paint); examples/logo_into_solvent/logo.png
-  real mask_threshold = real(0.5);      ///< ink value (1 - luminance) above which a pixel is paint, in [0, 1)
-  real spacing = real(1.2e-3);          ///< particle spacing, m, in [1e-4, 0.01]
-  real pool_width = real(0.070);        ///< tank inner extent along x, m (rounded to whole spacings)
-  real pool_depth = real(0.018);        ///< tank inner extent along z, m (rounded to whole spacings)
-  real solvent_height = real(0.010);    ///< solvent fill height above the paper, m
-  real wall_height = real(0.024);       ///< side wall height above the paper, m
-  std::size_t wall_layers = 2;          ///< side wall thickness, particles, in [2, 8]
-  std::size_t paper_layers = 2;         ///< paper sheet thickness, particles, in [2, 8]
-  real logo_width = real(0.060);        ///< width of the whole mask image in the scene, m (height follows its aspect)
-  real letter_thickness = real(0.008);  ///< slab thickness of each letter along z, m (at least one layer)
-  real drop_gap = real(0.003);          ///< gap between a letter's lowest particle and the solvent top at release, m
-  real drop_speed = 0;                  ///< downward speed at release, m/s, >= 0
-  real release_interval = real(0.2);    ///< time between two letters, s, > 0
-  std::size_t max_pigments = 4;         ///< pigment components K = min(letters, this), in [1, 8]
-  real concentration = real(0.25);      ///< pigment mass fraction of the paint, in (0, 1]
+  std::filesystem::path mask;            ///< logo PNG (dark = paint); examples/logo_into_solvent/logo.png
+  real mask_threshold = real(0.5);       ///< ink value (1 - luminance) above which a pixel is paint, in [0, 1)
+  real spacing = real(1.2e-3);           ///< particle spacing, m, in [1e-4, 0.01]
+  real pool_width = real(0.070);         ///< tank inner extent along x, m (rounded to whole spacings)
+  real pool_depth = real(0.018);         ///< tank inner extent along z, m (rounded to whole spacings)
+  real solvent_height = real(0.010);     ///< solvent fill height above the paper, m
+  real wall_height = real(0.024);        ///< side wall height above the paper, m
+  std::size_t wall_layers = 2;           ///< side wall thickness, particles, in [2, 8]
+  std::size_t paper_layers = 2;          ///< paper sheet thickness, particles, in [2, 8]
+  real logo_width = real(0.060);         ///< width of the whole mask image in the scene, m (height follows its aspect)
+  real letter_thickness = real(0.0094);  ///< slab thickness of each letter along z, m (at least one layer)
+  real drop_gap = real(0.003);           ///< gap between a letter's lowest particle and the solvent top at release, m
+  real drop_speed = 0;                   ///< downward speed at release, m/s, >= 0
+  real release_interval = real(0.2);     ///< time between two letters, s, > 0
+  std::size_t max_pigments = 4;          ///< pigment components K = min(letters, this), in [1, 8]
+  real concentration = real(0.25);       ///< pigment mass fraction of the paint, in (0, 1]
 
   // Materials (paper values mapped to SI, see the file comment).
   real binder_viscosity = real(0.04);    ///< paint nu, m^2/s (paper mu_v = 40 Pa s / rho0)
-  real solvent_viscosity = real(1e-4);   ///< solvent nu, m^2/s (Table 1 solvent mu_v = 5 Pa s / rho0)
+  real solvent_viscosity = real(1e-4);   ///< solvent nu, m^2/s (numerical; Table 1 solvent 5e-3 stopped the letters)
   real binder_weight = real(2e-9);       ///< paint omega_D, m^3/s (paper 0.002)
   real solvent_weight = real(1e-8);      ///< solvent omega_D, m^3/s (paper 0.01)
   real binder_density = 1000;            ///< paint rho0, kg/m^3
