@@ -20,7 +20,7 @@
 #include <fmt/format.h>
 #include <tbb/info.h>
 
-#include "../../tests/diffusion/diffusion_fixture.hpp"
+#include "../common/gaussian_diffusion.hpp"
 #include "paintsph/diffusion/curvature_fick.hpp"
 #include "paintsph/diffusion/fick.hpp"
 
@@ -30,47 +30,9 @@ using ps::real;
 
 namespace {
 
-constexpr double box = 0.36;     // cube side, m
-constexpr double sigma0 = 0.03;  // m
-constexpr double d_fick = 1e-4;  // m^2/s
-constexpr double t_end = sigma0 * sigma0 / (2 * d_fick);
-constexpr int steps = 10;
-
-double exact(const ps::vec3& x) {
-  const double s2 = sigma0 * sigma0 + 2 * d_fick * t_end;
-  return std::pow(sigma0 * sigma0 / s2, 1.5) * std::exp(-static_cast<double>(x.squaredNorm()) / (2 * s2));
-}
-
-std::unique_ptr<diffusion_cloud> make_cloud(double spacing, real jitter) {
-  auto cl = std::make_unique<diffusion_cloud>(static_cast<real>(spacing), 1);
-  ps::fluid_material m;
-  m.diffusivity = static_cast<real>(d_fick);
-  m.diffusivity_weight = real(2e-6);  // m^3/s
-  cl->add_material(m);
-  const int n = static_cast<int>(std::lround(box / spacing));
-  cl->fill(n, n, n, jitter, 17, [](const ps::vec3&) { return std::uint16_t{0}; });
-  cl->refresh();
-  for (std::size_t i = 0; i < cl->fluid.size(); ++i)
-    cl->fluid.concentration(i)[0] =
-        static_cast<real>(std::exp(-static_cast<double>(cl->fluid.positions()[i].squaredNorm()) / (2 * sigma0 * sigma0)));
-  return cl;
-}
-
-struct result {
-  double total_ms = 0;
-  std::size_t subcycles = 0;
-};
-
-template <class Policy>
-result run(Policy& p, diffusion_cloud& cl) {
-  const auto t0 = std::chrono::steady_clock::now();
-  for (int k = 0; k < steps; ++k) {
-    auto ctx = cl.context(static_cast<real>(t_end / steps));
-    p.apply(ctx);
-  }
-  const auto t1 = std::chrono::steady_clock::now();
-  return {std::chrono::duration<double, std::milli>(t1 - t0).count(), p.total_subcycles()};
-}
+// The case (cube, Gaussian, exact solution, cloud, timed run, L2 error) is shared with resolution_sweep.
+using namespace paintsph_bench::gaussian;
+using result = run_result;
 
 // Shepard interpolation of the reference cloud's field at x.
 double sample(const diffusion_cloud& ref, const ps::vec3& x) {
@@ -82,19 +44,6 @@ double sample(const diffusion_cloud& ref, const ps::vec3& x) {
     den += w;
   });
   return den > 0 ? num / den : 0.0;
-}
-
-template <class Ref>
-double l2_error(const diffusion_cloud& cl, Ref&& reference) {
-  double e2 = 0, r2 = 0;
-  for (std::size_t i = 0; i < cl.fluid.size(); ++i) {
-    const double v = static_cast<double>(cl.fluid.masses()[i] / cl.fluid.densities()[i]);
-    const double r = reference(cl.fluid.positions()[i]);
-    const double d = static_cast<double>(cl.fluid.concentration(i)[0]) - r;
-    e2 += v * d * d;
-    r2 += v * r * r;
-  }
-  return std::sqrt(e2 / r2);
 }
 
 }  // namespace
