@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <ctime>
+#include <filesystem>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -45,6 +46,8 @@ class csv_sink {
  public:
   csv_sink(const std::string& path, std::string_view header) {
     if (!path.empty()) {
+      const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+      if (!parent.empty()) std::filesystem::create_directories(parent);
       file_ = std::fopen(path.c_str(), "w");
       if (file_ == nullptr) throw std::runtime_error("cannot open " + path + " for writing");
     }
