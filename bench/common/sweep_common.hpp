@@ -34,7 +34,7 @@ struct sweep_options {
       } else if (a == "--out" && i + 1 < argc) {
         o.out = argv[++i];
       } else {
-        throw std::invalid_argument(fmt::format("{}: unknown flag {} (flags: --quick | --full, --out FILE.csv)", program, a));
+        throw std::invalid_argument(fmt::format("unknown flag {} (usage: {} [--quick | --full] [--out FILE.csv])", a, program));
       }
     }
     return o;
