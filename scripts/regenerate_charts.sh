@@ -111,11 +111,16 @@ build_dir() {  # dir extra-cmake-args... -- targets...
   }
   stage_done "configure $dir" "$t0"
   t0=$(now)
-  # -k 0: build every target that compiles even if another one does not.
+  # -k 0: build every target that compiles even if another one does not. The second pass is a no-op unless a
+  # source or header changed during the first (a shared working tree): then it rebuilds what is stale, so a
+  # library object and a program never disagree on a header (that mix crashed a sweep once).
   cmake --build "$dir" -j "$jobs" --target "$@" -- -k 0 >>"$log" 2>&1
+  cmake --build "$dir" -j "$jobs" --target "$@" -- -k 0 >"$log.pass2" 2>&1
+  cat "$log.pass2" >>"$log"
+  if grep -q 'Building' "$log.pass2"; then echo "paintsph: sources changed during the build of $dir; rebuilt what was stale"; fi
   local tgt
   for tgt in "$@"; do
-    if [[ -x $dir/bench/$tgt ]] && ! grep -Eq "FAILED: (bench/CMakeFiles/$tgt\.dir/|bench/$tgt\$)" "$log"; then
+    if [[ -x $dir/bench/$tgt ]] && ! grep -Eq "FAILED: (bench/CMakeFiles/$tgt\.dir/|bench/$tgt\$)" "$log.pass2"; then
       built["$dir/$tgt"]=1
     else
       echo "paintsph: $tgt did not build in $dir (see $log): skipped" >&2
