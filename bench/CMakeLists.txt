@@ -21,16 +21,18 @@ endforeach()
 
 # scene_runner: steps per second and a state hash per scene (bench/scenes/scene_runner.cpp). Every line of
 # scene_hashes.txt for this build's precision becomes a test that runs the scene at 1 and 2 threads and
-# compares the hash with the committed one. The hashes are for g++ on x86-64 without -march=native: with
-# PAINTSPH_NATIVE the compiler may contract a*b+c into FMA instructions and change the bits, so those
-# builds (and other compilers) do not register the tests.
+# compares the hash with the committed one. The hashes are for g++ on x86-64 without -march=native. With
+# PAINTSPH_NATIVE on a CPU with FMA, g++ contracts a*b+c into fused multiply-adds and every hash changes
+# (measured; with -ffp-contract=off added to CMAKE_CXX_FLAGS the native build gives the committed bits), so
+# native builds without that flag, and other compilers, do not register the tests.
 if(TARGET scene_runner)
   set(_scene_hashes "${CMAKE_CURRENT_SOURCE_DIR}/scenes/scene_hashes.txt")
   target_compile_definitions(scene_runner PRIVATE PAINTSPH_SCENE_HASHES="${_scene_hashes}")
   if(PAINTSPH_BUILD_TESTS AND EXISTS "${_scene_hashes}")
     set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${_scene_hashes}")
-    if(PAINTSPH_NATIVE OR NOT CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-      message(STATUS "paintsph: scene_runner hash tests skipped (committed hashes are for g++ without PAINTSPH_NATIVE)")
+    if((PAINTSPH_NATIVE AND NOT CMAKE_CXX_FLAGS MATCHES "-ffp-contract=off") OR NOT CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+      message(STATUS "paintsph: scene_runner hash tests skipped (the committed hashes are for g++ without FMA contraction: "
+                     "PAINTSPH_NATIVE needs -ffp-contract=off in CMAKE_CXX_FLAGS)")
     else()
       if(PAINTSPH_DOUBLE)
         set(_precision double)
