@@ -3,7 +3,7 @@
 // poured and dripped from moving nozzles onto a canvas that absorbs nothing.
 //
 //   pollock [--spacing m] [--duration s] [--fps n] [--out folder] [--threads n] [--full]
-//     defaults: 2.5 mm spacing, 2 s, 30 fps, out/pollock; --full: 1.25 mm, 2 s (about 55,000 particles)
+//     defaults: 2.5 mm spacing, 2 s, 30 fps, out/pollock; --full: 1.25 mm, 1.4 s (about 53,000 particles)
 //
 // Writes into --out: canvas_NNNN.png (Kubelka–Munk image of the canvas from above, every frame),
 // paint_NNNN.ply (surface mesh of the paint, every 15th frame and the last), summary.json.
@@ -43,7 +43,7 @@ int main(int argc, char** argv) {
   o.fps = 30;
   o.out = "out/pollock";
   o.full_spacing = 0.00125;
-  o.full_duration = 2.0;
+  o.full_duration = 1.4;
   example::parse(argc, argv, "pollock", o);
   const auto threads = example::limit_threads(o);
 
