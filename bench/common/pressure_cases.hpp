@@ -74,8 +74,8 @@ inline ps::pressure::wcsph::settings_type wcsph_settings(double c) {
 }
 
 /// Hydrostatic column (as tests/validation/hydrostatic_test.cpp: max_dt = 1 ms, frames of 0.1 s) settled for
-/// `settle_s` s, then measured: error = RMS pressure error / rho0 g H; density errors = mean and max compression
-/// of the settled column (densities recomputed at the final positions). Cost: the whole settling run.
+/// `settle_s` s, then measured: error = RMS of the pressure error averaged over the last 1 s / rho0 g H; density errors = mean and max
+/// compression of the settled column (densities recomputed at the final positions). Cost: the whole settling run.
 template <class P>
 case_result run_hydrostatic(double spacing, double settle_s, const typename P::pressure_type::settings_type& pressure) {
   ps::scenes::hydrostatic_column scene;
@@ -91,10 +91,18 @@ case_result run_hydrostatic(double spacing, double settle_s, const typename P::p
   res.n = sim.particles().size();
   const int frames = static_cast<int>(std::lround(settle_s / 0.1));
   const stopwatch clock;
-  for (int f = 0; f < frames; ++f) res.add(sim.advance(ps::real(0.1)));
+  // As the test: the last 1 s (at most the whole run) in 0.01 s frames, the pressure averaged over them.
+  ps::scenes::hydrostatic_column::pressure_deviation average;
+  for (int f = 0; f < frames; ++f) {
+    const bool sample = f >= frames - 10;
+    for (int k = 0; k < (sample ? 10 : 1); ++k) {
+      res.add(sim.advance(ps::real(sample ? 0.01 : 0.1)));
+      if (sample) average.add(scene, sim.particles());
+    }
+  }
   res.wall_ms = clock.wall_ms();
   res.cpu_ms = clock.cpu_ms();
-  const auto e = scene.measure(sim);
+  const auto e = scene.measure(sim, &average);
   res.error = e.pressure_rms;
   res.max_density_error = e.max_compression;
   res.mean_density_error = e.mean_compression;

@@ -6,7 +6,8 @@
 // limit dt <= cfl * h / c).
 //
 //   dam_break_bench [--sizes 25k,100k,400k] [--threads 1,2] [--solvers pcisph,wcsph20,wcsph40]
-//                   [--eta 0.01] [--warmup s] [--seconds s]
+//                   [--eta 0.01] [--warmup s] [--seconds s] [--force-factor f]
+// --force-factor: simulation_settings::force_factor (the force limit dt <= f sqrt(h / |a|_max); default the library's).
 // Columns: solver,param,N,threads,ms_per_substep,substeps,ms_per_simulated_second,iterations_per_substep,
 //          max_density_error,mean_density_error,cpu_ms_per_substep,cpu_ms_per_simulated_second
 // param: eta for PCISPH, the speed of sound c (m/s) for WCSPH. Density errors are over the timed
@@ -45,6 +46,7 @@ struct options {
   std::vector<std::size_t> threads{1, 2};
   std::vector<std::string> solvers{"pcisph", "wcsph20", "wcsph40"};
   double eta = 0.01, warmup = 0.02, seconds = 0.05;
+  double force_factor = static_cast<double>(ps::simulation_settings{}.force_factor);
 };
 
 std::vector<std::string> split(const std::string& s) {
@@ -87,6 +89,9 @@ void run(const std::string& solver, double param, std::size_t target, std::size_
   const double volume = static_cast<double>(scene.a * 2 * scene.a * scene.depth);
   scene.spacing = static_cast<real>(std::cbrt(volume / static_cast<double>(target)));
   ps::simulation_builder<P> b;
+  ps::simulation_settings settings;
+  settings.force_factor = static_cast<real>(o.force_factor);
+  b.settings(settings);
   scene.configure(b);
   b.pressure(ps_settings);
   auto sim = b.build();
@@ -124,6 +129,8 @@ int main(int argc, char** argv) {
         o.solvers = split(v);
       } else if (a == "--eta") {
         o.eta = std::stod(v);
+      } else if (a == "--force-factor") {
+        o.force_factor = std::stod(v);
       } else if (a == "--warmup") {
         o.warmup = std::stod(v);
       } else if (a == "--seconds") {

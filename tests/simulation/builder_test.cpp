@@ -60,6 +60,7 @@ TEST_CASE("builder rejects zero particles", "[builder]") {
   ps::shape shell{"shell",
                   ps::aabb{ps::vec3::Constant(real(-0.1)), ps::vec3::Constant(real(0.1))},
                   [](const ps::vec3& p) { return std::abs(p.norm() - real(0.0502)) < real(1e-5); },
+                  {},
                   {}};
   ps::simulation_builder<> b;
   b.spacing(real(0.01)).add_fluid(ps::fluid_material{}, shell);

@@ -6,6 +6,7 @@
 /// The cubic spline is the Monaghan M4 kernel written over its full support h (often h = 2 * spacing);
 /// Wendland C2 has no pairing instability and is smoother in its gradient.
 
+#include <algorithm>
 #include <cmath>
 #include <concepts>
 #include <numbers>
@@ -35,21 +36,21 @@ class cubic_spline {
   [[nodiscard]] real support() const noexcept { return h_; }
 
   /// W(r), 1/m^3.
+  /// Branch-free: W = sigma (2 max(1 - q, 0)^3 - 8 max(1/2 - q, 0)^3), which equals the two-piece
+  /// spline (1 - 6q^2 + 6q^3 for q <= 1/2, 2(1 - q)^3 up to q = 1); in a neighbour loop the two pieces
+  /// alternate at random and a branch would be mispredicted about every other pair.
   [[nodiscard]] real value(real r) const noexcept {
     const real q = r * inv_h_;
-    if (q >= real(1)) return real(0);
-    if (q <= real(0.5)) return sigma_ * (real(6) * (q * q * q - q * q) + real(1));
-    const real t = real(1) - q;
-    return sigma_ * real(2) * t * t * t;
+    const real t = std::max(real(1) - q, real(0)), u = std::max(real(0.5) - q, real(0));
+    return sigma_ * (real(2) * t * t * t - real(8) * u * u * u);
   }
 
   /// dW/dr, 1/m^4 (<= 0).
+  /// Branch-free like value(): dW/dr = sigma/h (24 max(1/2 - q, 0)^2 - 6 max(1 - q, 0)^2).
   [[nodiscard]] real derivative(real r) const noexcept {
     const real q = r * inv_h_;
-    if (q >= real(1)) return real(0);
-    if (q <= real(0.5)) return sigma_ * inv_h_ * (real(18) * q * q - real(12) * q);
-    const real t = real(1) - q;
-    return -sigma_ * inv_h_ * real(6) * t * t;
+    const real t = std::max(real(1) - q, real(0)), u = std::max(real(0.5) - q, real(0));
+    return sigma_ * inv_h_ * (real(24) * u * u - real(6) * t * t);
   }
 
   /// Gradient with respect to x_i of W(|x_i - x_j|), given d = x_i - x_j; 1/m^4. Zero at d = 0.

@@ -18,6 +18,10 @@ struct shape {
   aabb bounds;                              ///< bounding box, m
   std::function<bool(const vec3&)> inside;  ///< inside test (unused when points is non-empty)
   std::vector<vec3> points;                 ///< explicit particle positions, m (sampling skipped when non-empty)
+  /// Optional own lattice: the points for a spacing (m). When set, sample() uses it instead of the lattice
+  /// centred in `bounds` (`inside` then only answers containment queries). Containers use it so that
+  /// every wall layer sits exactly (k + 1/2) spacings outside its inner face.
+  std::function<std::vector<vec3>(real spacing)> lattice;
 };
 
 namespace shapes {
@@ -31,7 +35,11 @@ shape cylinder(const vec3& base_centre, real radius, real height);
 /// Union of shapes (a point is inside if it is inside any).
 shape union_of(std::vector<shape> parts);
 /// A container: the walls of thickness `wall` around the inner box [lo, hi], m; open at the top (+y)
-/// when open_top is true. Fluid goes inside [lo, hi]; use it with add_wall.
+/// when open_top is true. Fluid goes inside [lo, hi]; use it with add_wall. Sampled on its own lattice:
+/// per axis the interior [lo, hi] is sampled like a box (centred), and the wall layers sit at
+/// lo - (k + 1/2) s and hi + (k + 1/2) s, k < max(1, floor(wall / s)), so a fluid box filling the
+/// interior is between s and 1.5 s from every wall whatever the spacing (a lattice centred in the outer
+/// bounds put the wall anywhere within 0.5 s of the inner face when the size is not a whole number of spacings).
 shape container(const vec3& lo, const vec3& hi, real wall, bool open_top = true);
 /// Explicit points, m.
 shape points(std::vector<vec3> pts, std::string name = "points");

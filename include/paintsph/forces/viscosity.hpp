@@ -11,6 +11,7 @@
 /// their velocity (no-slip when wall_friction = 1).
 
 #include <algorithm>
+#include <cmath>
 
 #include "paintsph/core/parallel.hpp"
 #include "paintsph/policies.hpp"
@@ -58,7 +59,9 @@ class explicit_laplacian {
       for (const std::uint32_t j : ctx.fluid_neighbors.of(i)) {
         const real nu = real(0.5) * (nu_i + ctx.materials[mat[j]].kinematic_viscosity);
         const vec3 d = x[i] - x[j];
-        const real w = (m[j] / rho[j]) * real(2) * nu * d.dot(ctx.kernel.gradient(d)) / (d.squaredNorm() + eta2);
+        // d . grad W = r dW/dr (the gradient is d dW/dr / r): one square root and no gradient vector.
+        const real r2 = d.squaredNorm(), r = std::sqrt(r2);
+        const real w = (m[j] / rho[j]) * real(2) * nu * r * ctx.kernel.derivative(r) / (r2 + eta2);
         acc += w * (v[i] - v[j]);
       }
       if (wall > 0) {

@@ -103,7 +103,11 @@ class pcisph {
         ap_[i] = a;
       });
     };
-    pressure_accel();
+    // Without a warm start p = 0, so the first pressure acceleration is zero: skip that neighbour pass.
+    if (settings.warm_start)
+      pressure_accel();
+    else
+      std::fill(ap_.begin(), ap_.end(), vec3::Zero());
 
     const real w0 = ctx.kernel.value(0);
     for (;;) {

@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <vector>
 
 #include "paintsph/builder.hpp"
 
@@ -47,19 +48,55 @@ struct hydrostatic_column {
     std::size_t outside = 0;      ///< fluid particles outside the inner tank
   };
 
+  /// Time average, per particle (by id), of the deviation p - rho0 g max(0, H - y) from the hydrostatic
+  /// line, Pa. A resting PCISPH column's pressure still jitters from sub-step to sub-step (the solve stops
+  /// at a tolerance): one sub-step's RMS deviation moved between 3.9% and 13.7% of rho0 g H under
+  /// round-off-sized changes of the code, so the validation averages over many sub-steps.
+  class pressure_deviation {
+   public:
+    /// Adds one sample: the pressures the last sub-step of `p` solved, at its current positions.
+    void add(const hydrostatic_column& scene, const particle_set& p) {
+      const double g = 9.81, rho0 = 1000, h = static_cast<double>(scene.height);
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        const std::size_t id = p.ids()[i];
+        if (id >= sum_.size()) {
+          sum_.resize(id + 1, 0.0);
+          count_.resize(id + 1, 0);
+        }
+        const double y = static_cast<double>(p.positions()[i].y());
+        sum_[id] += static_cast<double>(p.pressures()[i]) - std::max(0.0, rho0 * g * (h - y));
+        ++count_[id];
+      }
+      ++samples_;
+    }
+    /// Number of samples added.
+    [[nodiscard]] std::size_t samples() const noexcept { return samples_; }
+    /// Mean deviation of particle `id` over the samples that saw it, Pa (0 if none did).
+    [[nodiscard]] double mean(std::size_t id) const noexcept {
+      return id < sum_.size() && count_[id] ? sum_[id] / static_cast<double>(count_[id]) : 0.0;
+    }
+
+   private:
+    std::vector<double> sum_;
+    std::vector<std::size_t> count_;
+    std::size_t samples_ = 0;
+  };
+
   /// Measures the column against p = rho0 g (H - y) (rho0 = 1000 kg/m^3, g = 9.81 m/s^2). The pressure is
-  /// the one the last sub-step solved; the densities are recomputed (`sim.refresh()`) at the final
-  /// positions, so `sim` is not const. Shared by the validation test and the sweeps.
+  /// the time average in `average` when it holds samples, else the one the last sub-step solved; the
+  /// densities are recomputed (`sim.refresh()`) at the final positions, so `sim` is not const. Shared by
+  /// the validation test and the sweeps.
   template <class Sim>
-  [[nodiscard]] errors measure(Sim& sim) const {
+  [[nodiscard]] errors measure(Sim& sim, const pressure_deviation* average = nullptr) const {
     errors e;
     const double g = 9.81, rho0 = 1000, h = static_cast<double>(height);
     const aabb t = tank();
     const auto& p = sim.particles();
+    const bool averaged = average != nullptr && average->samples() > 0;
     double sum2 = 0;
     for (std::size_t i = 0; i < p.size(); ++i) {
       const double y = static_cast<double>(p.positions()[i].y());
-      const double d = static_cast<double>(p.pressures()[i]) - std::max(0.0, rho0 * g * (h - y));
+      const double d = averaged ? average->mean(p.ids()[i]) : static_cast<double>(p.pressures()[i]) - std::max(0.0, rho0 * g * (h - y));
       sum2 += d * d;
       e.outside += t.contains(p.positions()[i]) ? 0 : 1;
     }
