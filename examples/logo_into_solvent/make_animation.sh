@@ -5,6 +5,7 @@
 #   examples/logo_into_solvent/make_animation.sh [frames folder] [docs/images] [still frame]
 #   (frames folder: where logo_into_solvent wrote side_NNNN.png; default out/logo_into_solvent;
 #    still frame: the side view used for the still, default the last; the paper image is always the last)
+# docs/images/logo_into_solvent.{gif,png} were made from the default run with still frame 21 (t = 0.7 s).
 set -eu
 src=${1:-out/logo_into_solvent}
 dst=${2:-docs/images}
