@@ -27,7 +27,7 @@ endforeach()
 # native builds without that flag, and other compilers, do not register the tests.
 if(TARGET scene_runner)
   set(_scene_hashes "${CMAKE_CURRENT_SOURCE_DIR}/scenes/scene_hashes.txt")
-  target_compile_definitions(scene_runner PRIVATE PAINTSPH_SCENE_HASHES="${_scene_hashes}")
+  target_compile_definitions(scene_runner PRIVATE PAINTSPH_SCENE_HASHES="${_scene_hashes}" PAINTSPH_SOURCE_ROOT="${PROJECT_SOURCE_DIR}")
   if(PAINTSPH_BUILD_TESTS AND EXISTS "${_scene_hashes}")
     set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${_scene_hashes}")
     if((PAINTSPH_NATIVE AND NOT CMAKE_CXX_FLAGS MATCHES "-ffp-contract=off") OR NOT CMAKE_CXX_COMPILER_ID STREQUAL "GNU")

@@ -27,6 +27,9 @@
 
 #include <paintsph/core/state_hash.hpp>
 #include <paintsph/paintsph.hpp>
+#include <paintsph/scenes/flower.hpp>
+#include <paintsph/scenes/logo.hpp>
+#include <paintsph/scenes/pollock.hpp>
 #include <paintsph/scenes/scenes.hpp>
 
 #include <tbb/global_control.h>
@@ -37,6 +40,8 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <optional>
 #include <sstream>
@@ -61,6 +66,16 @@ constexpr const char* default_hash_file = PAINTSPH_SCENE_HASHES;
 #else
 constexpr const char* default_hash_file = "bench/scenes/scene_hashes.txt";
 #endif
+#ifndef PAINTSPH_SOURCE_ROOT
+#define PAINTSPH_SOURCE_ROOT "."
+#endif
+
+// The source tree, whose examples/ hold the flower and logo masks: $PAINTSPH_SOURCE_DIR if set (as for the
+// tests), else the tree this program was configured from.
+std::filesystem::path source_root() {
+  const char* env = std::getenv("PAINTSPH_SOURCE_DIR");
+  return env != nullptr && *env != 0 ? std::filesystem::path(env) : std::filesystem::path(PAINTSPH_SOURCE_ROOT);
+}
 
 // What one run measured.
 struct run_result {
@@ -285,6 +300,60 @@ run_result run_drop_on_paper(std::size_t steps) {
   return r;
 }
 
+// pollock: scenes::pollock (Figure 6) on the canvas of tests/scenes/pollock_test.cpp at 2.5 mm: three moving nozzles pour
+// and drip acrylic onto a canvas (implicit viscosity, von Mises, curvature Fick); scene.emit() adds the
+// paint before every step.
+run_result run_pollock(std::size_t steps) {
+  ps::scenes::pollock scene;  // the scene's own 2.5 mm spacing
+  scene.canvas_width = real(0.1);
+  scene.canvas_depth = real(0.08);
+  scene.nozzle_height = real(0.04);
+  scene.sweep = real(0.6);
+  scene.path_frequency = real(8);
+  ps::simulation_builder<ps::scenes::pollock_policies> b;
+  auto sim = scene.configure(b).build();
+  run_result r;
+  drive(
+      sim, steps, r, [&](auto& sm, std::size_t) { (void)scene.emit(sm, frame_dt); }, [](auto&) {});
+  r.hash = ps::state_hash(sim);
+  return r;
+}
+
+// flower: scenes::flower (Figure 7) at the size of tests/scenes/flower_test.cpp: the shipped mask seeded as
+// a wash and watercolour binder on absorbent paper, 0.5 mm (curvature Fick, Lucas-Washburn).
+run_result run_flower(std::size_t steps) {
+  ps::scenes::flower scene;
+  scene.mask = source_root() / "examples/flower/flower_mask.png";
+  scene.spacing = real(5e-4);
+  scene.size = real(0.02);
+  scene.margin = real(0.002);
+  ps::simulation_builder<ps::scenes::flower::policies_type> b;
+  scene.configure(b);
+  auto sim = b.build();
+  run_result r;
+  drive(sim, steps, r);
+  r.hash = ps::state_hash(sim);
+  return r;
+}
+
+// logo: scenes::logo_into_solvent (Figure 8) at the size of tests/scenes/logo_test.cpp: the PSPH letters
+// fall one after another (every 0.05 s) into solvent over absorbent paper, 1.6 mm; scene.release() adds
+// the letters before each step.
+run_result run_logo(std::size_t steps) {
+  ps::scenes::logo_into_solvent scene;
+  scene.mask = source_root() / "examples/logo_into_solvent/logo.png";
+  scene.spacing = real(1.6e-3);
+  scene.release_interval = real(0.05);
+  ps::simulation_builder<ps::scenes::logo_policies> b;
+  scene.configure(b);
+  auto sim = b.build();
+  run_result r;
+  drive(
+      sim, steps, r, [&](auto& sm, std::size_t) { (void)scene.release(sm); }, [](auto&) {});
+  r.hash = ps::state_hash(sim);
+  return r;
+}
+
 struct scene_entry {
   std::string_view name;
   std::size_t steps;  // default (the committed hashes are for it)
@@ -292,12 +361,15 @@ struct scene_entry {
   run_result (*run)(std::size_t steps);
 };
 
-const std::array<scene_entry, 5> all_scenes{{
+const std::array<scene_entry, 8> all_scenes{{
     {"hydrostatic", 10, "water column settling in a tank, 1 cm, PCISPH (scenes::hydrostatic_column)", run_hydrostatic},
     {"dam_break", 10, "Martin & Moyce dam break, a = 0.1 m at 1 cm, PCISPH (scenes::dam_break)", run_dam_break},
     {"ink", 30, "Clavet ink sheet on a tilted canvas with stamping and a drag, 1 mm", run_ink},
     {"viscoelastic", 15, "Figure 5 blobs: Pollock binder, viscous, thin; implicit viscosity + von Mises, 6 mm", run_viscoelastic},
     {"drop_on_paper", 30, "two watercolour drops on paper: Fick diffusion + Lucas-Washburn absorption, 1 mm", run_drop_on_paper},
+    {"pollock", 20, "Figure 6: three nozzles pour and drip acrylic onto canvas, 2.5 mm (scenes::pollock)", run_pollock},
+    {"flower", 10, "Figure 7: watercolour flower from its mask on absorbent paper, 0.5 mm (scenes::flower)", run_flower},
+    {"logo", 10, "Figure 8: PSPH letters fall into solvent over paper, 1.6 mm (scenes::logo_into_solvent)", run_logo},
 }};
 
 // --- the hash file: lines "scene precision steps 0xhash", '#' starts a comment ---------------------------
