@@ -53,12 +53,19 @@ class pcisph {
                                        ///< accumulate across sub-steps, and a resting column never settles)
     real relaxation = 1;               ///< omega in p += omega * delta * (rho* - rho0), in (0, 1]; 1 is Solenthaler's
                                        ///< update, which overshoots the short-wavelength modes and diverges slowly
+    /// Gravity limit dt <= gravity_dt_factor * sqrt(h / |g|), in [1e-4, 1]. The predict-correct loop stops
+    /// converging on fluid at rest when a sub-step's free-fall displacement g dt^2 grows past about 1% of h:
+    /// a 1 cm column (h = 2 cm) ran unflagged for 3 s at dt = 2.3 and 3 ms, and at 4.5 ms (the 0.1 force
+    /// limit) hit the 100-iteration cap after 0.08 s and threw a particle out of the tank. 0.05 gives 2.3 ms
+    /// there. Moving fluid is usually held below this by the CFL and force limits already.
+    real gravity_dt_factor = real(0.05);
     /// Throws config_error when out of range.
     void validate() const {
       validate::in_range("pcisph.tolerance", tolerance, real(1e-6), real(0.999));
       validate::in_range("pcisph.max_iterations", max_iterations, std::size_t{1}, std::size_t{10000});
       validate::in_range("pcisph.min_iterations", min_iterations, std::size_t{1}, max_iterations);
       validate::in_range("pcisph.relaxation", relaxation, real(1e-3), real(1));
+      validate::in_range("pcisph.gravity_dt_factor", gravity_dt_factor, real(1e-4), real(1));
     }
   };
   settings_type settings;  ///< settings
@@ -141,10 +148,11 @@ class pcisph {
     return res;
   }
 
-  /// PCISPH adds no limit of its own (the CFL and force limits apply).
+  /// gravity_dt_factor * sqrt(h / |g|), s (no limit without gravity); the CFL and force limits apply too.
   template <class Ctx>
-  [[nodiscard]] real max_dt(const Ctx&) const noexcept {
-    return no_dt_limit;
+  [[nodiscard]] real max_dt(const Ctx& ctx) const noexcept {
+    const real g = ctx.gravity.norm();
+    return g > 0 ? settings.gravity_dt_factor * std::sqrt(ctx.kernel.support() / g) : no_dt_limit;
   }
 
  private:
