@@ -64,8 +64,9 @@ ctest --test-dir build/ci-release --output-on-failure -j "$jobs" --timeout 900
 if [[ "${1:-}" != "--no-sanitize" ]]; then
   stage "ASan + UBSan build"
   # -g1 (line tables) is enough for file:line in sanitizer reports and compiles about a third faster than -g.
+  # Benchmarks and examples are not tests (the Release pass already builds them with -Werror): left out here.
   cmake -S . -B build/ci-sanitize -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" \
-    -DPAINTSPH_WERROR=ON -DPAINTSPH_SANITIZE=ON -DPAINTSPH_BUILD_BENCH=OFF >/dev/null
+    -DPAINTSPH_WERROR=ON -DPAINTSPH_SANITIZE=ON -DPAINTSPH_BUILD_BENCH=OFF -DPAINTSPH_BUILD_EXAMPLES=OFF >/dev/null
   cmake --build build/ci-sanitize -j "$jobs"
   stage "ASan + UBSan tests"
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
