@@ -120,21 +120,12 @@ void drive(Sim& sim, std::size_t steps, run_result& r) {
       sim, steps, r, [](Sim&, std::size_t) {}, [](Sim&) {});
 }
 
-// hydrostatic: scenes::hydrostatic_column at 1 cm (2,000 water particles, default policies: PCISPH and
-// explicit viscosity) settling from the lattice.
-run_result run_hydrostatic(std::size_t steps) {
-  const ps::scenes::hydrostatic_column scene;
-  ps::simulation_builder<> b;
-  auto sim = scene.configure(b).build();
-  run_result r;
-  drive(sim, steps, r);
-  r.hash = ps::state_hash(sim);
-  return r;
-}
-
-// dam_break: scenes::dam_break at 1 cm (2,000 water particles, a = 0.1 m, PCISPH).
-run_result run_dam_break(std::size_t steps) {
-  const ps::scenes::dam_break scene;
+// A validated scene of scenes.hpp at its default 1 cm spacing with the default policies (PCISPH, explicit
+// viscosity): hydrostatic = scenes::hydrostatic_column (2,000 water particles settling from the lattice),
+// dam_break = scenes::dam_break (2,000 particles, a = 0.1 m).
+template <class Scene>
+run_result run_default_scene(std::size_t steps) {
+  const Scene scene;
   ps::simulation_builder<> b;
   auto sim = scene.configure(b).build();
   run_result r;
@@ -362,8 +353,9 @@ struct scene_entry {
 };
 
 const std::array<scene_entry, 8> all_scenes{{
-    {"hydrostatic", 10, "water column settling in a tank, 1 cm, PCISPH (scenes::hydrostatic_column)", run_hydrostatic},
-    {"dam_break", 10, "Martin & Moyce dam break, a = 0.1 m at 1 cm, PCISPH (scenes::dam_break)", run_dam_break},
+    {"hydrostatic", 10, "water column settling in a tank, 1 cm, PCISPH (scenes::hydrostatic_column)",
+     run_default_scene<ps::scenes::hydrostatic_column>},
+    {"dam_break", 10, "Martin & Moyce dam break, a = 0.1 m at 1 cm, PCISPH (scenes::dam_break)", run_default_scene<ps::scenes::dam_break>},
     {"ink", 30, "Clavet ink sheet on a tilted canvas with stamping and a drag, 1 mm", run_ink},
     {"viscoelastic", 15, "Figure 5 blobs: Pollock binder, viscous, thin; implicit viscosity + von Mises, 6 mm", run_viscoelastic},
     {"drop_on_paper", 30, "two watercolour drops on paper: Fick diffusion + Lucas-Washburn absorption, 1 mm", run_drop_on_paper},
