@@ -21,8 +21,17 @@ foreach(_dir IN LISTS _test_dirs)
   target_link_libraries(${_exe} PRIVATE paintsph_test_main paintsph::paintsph Catch2::Catch2)
   target_include_directories(${_exe} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
   paintsph_configure_program(${_exe})
+  # ctest -j starts the tests with the highest COST first. A clean build has no timing history, so without
+  # this the slowest folders (registered last, alphabetically) would start last and leave one core idle at the
+  # end of the sanitizer pass while a minutes-long validation case runs alone.
+  set(_cost 0)
+  if(_dir STREQUAL "validation")
+    set(_cost 100)
+  elseif(_dir STREQUAL "scenes" OR _dir STREQUAL "forces" OR _dir STREQUAL "simulation")
+    set(_cost 50)
+  endif()
   catch_discover_tests(${_exe} TEST_PREFIX "${_dir}: " DISCOVERY_TIMEOUT 60
-    PROPERTIES ENVIRONMENT "PAINTSPH_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+    PROPERTIES ENVIRONMENT "PAINTSPH_SOURCE_DIR=${PROJECT_SOURCE_DIR}" COST ${_cost})
 endforeach()
 
 add_subdirectory(consumer)
