@@ -18,9 +18,9 @@
 //   negative       some c < -1e-5
 //   max_principle  some c > 1 + 1e-5 (no new extrema: the exact solution stays in [0, 1])
 //   conservation   |sum m c / sum m c0 - 1| > 1e-4
-// Mode "adaptive" runs the real policy (default settings) with a flow step dt_flow = 3.33e-3 s (the adaptive
-// sub-step of stability_sweep's cube at this spacing); it takes n = ceil(dt_flow / dt_limit) sub-cycles, and k is
-// its sub-cycle dt_flow / n over dt_limit (<= 1), with its own failure check: the chart's marker.
+// Mode "adaptive" runs the real policy (default settings) with a flow step dt_flow = 1.4286e-3 s (the adaptive
+// sub-step of stability_sweep's cube at this spacing, set by PCISPH's gravity limit 0.05 sqrt(h / |g|)); it takes n = ceil(dt_flow /
+// dt_limit) sub-cycles, and k is its sub-cycle dt_flow / n over dt_limit (<= 1), with its own failure check: the chart's marker.
 //
 //   diffusion_stability_sweep [--quick] [--out FILE.csv]   (default out/diffusion_stability.csv); prints the CSV too.
 //   Chart: python3 bench/plots/stability.py <csv folder> docs/images/  (stability_diffusion.png)
@@ -51,7 +51,7 @@ namespace {
 
 constexpr real s = real(0.005);
 constexpr int n_side = 16;
-constexpr double dt_flow = 3.33e-3;  // s, the flow sub-step the adaptive marker assumes
+constexpr double dt_flow = 1.4286e-3;  // s, the flow sub-step the adaptive marker assumes
 
 std::unique_ptr<diffusion_cloud> make_cloud(double d, bool curvature) {
   auto cl = std::make_unique<diffusion_cloud>(s, 1);
