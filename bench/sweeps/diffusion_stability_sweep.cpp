@@ -22,6 +22,9 @@
 // sub-step of stability_sweep's cube at this spacing, set by PCISPH's gravity limit 0.05 sqrt(h / |g|)); it takes n = ceil(dt_flow /
 // dt_limit) sub-cycles, and k is its sub-cycle dt_flow / n over dt_limit (<= 1), with its own failure check: the chart's marker.
 //
+// Cost columns: wall ms (the failure check after every step included) per simulated second and per step (a
+// sub-cycle in mode fixed, a flow step in mode adaptive).
+//
 //   diffusion_stability_sweep [--quick] [--out FILE.csv]   (default out/diffusion_stability.csv); prints the CSV too.
 //   Chart: python3 bench/plots/stability.py <csv folder> docs/images/  (stability_diffusion.png)
 #include <algorithm>
@@ -38,6 +41,7 @@
 #include <tbb/info.h>
 
 #include "../../tests/diffusion/diffusion_fixture.hpp"
+#include "../common/sweep_common.hpp"
 #include "paintsph/diffusion/curvature_fick.hpp"
 #include "paintsph/diffusion/fick.hpp"
 #include "paintsph/diffusion/pairwise.hpp"
@@ -172,6 +176,7 @@ struct outcome {
   std::string reason = "-";
   std::size_t steps = 0, subcycles = 0;
   double c_min = 0, c_max = 1, drift = 0;
+  double wall_ms = 0, simulated = 0;  ///< the run's wall time (ms, the check included) and simulated time (s)
 };
 
 template <class Probe>
@@ -181,11 +186,14 @@ outcome run_fixed(diffusion_cloud& cl, Probe& probe, double k, double t_end) {
   check chk;
   chk.total0 = cl.total(0);
   outcome o;
+  const paintsph_bench::stopwatch clock;
   for (std::size_t st = 0; st < steps; ++st) {
     probe.step(cl, static_cast<real>(dt));
     ++o.steps;
     if (!chk(cl)) break;
   }
+  o.wall_ms = clock.wall_ms();
+  o.simulated = static_cast<double>(o.steps) * dt;
   o.subcycles = o.steps;
   o.stable = chk.reason == "-";
   o.reason = chk.reason;
@@ -201,6 +209,7 @@ outcome run_adaptive(diffusion_cloud& cl, Policy& pol, double t_end, double& k_o
   chk.total0 = cl.total(0);
   outcome o;
   const std::size_t steps = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(t_end / dt_flow)));
+  const paintsph_bench::stopwatch clock;
   for (std::size_t st = 0; st < std::min<std::size_t>(steps, 400); ++st) {
     auto ctx = cl.context(static_cast<real>(dt_flow));
     pol.apply(ctx);
@@ -209,6 +218,8 @@ outcome run_adaptive(diffusion_cloud& cl, Policy& pol, double t_end, double& k_o
     k_out = dt_flow / static_cast<double>(pol.last_subcycles()) / limit_out;
     if (!chk(cl)) break;
   }
+  o.wall_ms = clock.wall_ms();
+  o.simulated = static_cast<double>(o.steps) * dt_flow;
   o.subcycles = pol.total_subcycles();
   o.stable = chk.reason == "-";
   o.reason = chk.reason;
@@ -236,7 +247,8 @@ int main(int argc, char** argv) {
   if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
   auto csv = fmt::output_file(path.string());
   const std::string header =
-      "sweep,policy,mode,D,dt_limit,binding,limit_h2_over_D,k,dt,stable,reason,steps,subcycles,c_min,c_max,drift,N,threads";
+      "sweep,policy,mode,D,dt_limit,binding,limit_h2_over_D,k,dt,stable,reason,steps,subcycles,c_min,c_max,drift,N,threads,"
+      "ms_per_simulated_second,ms_per_substep";
   csv.print("{}\n", header);
   fmt::print("{}\n", header);
   const int threads = tbb::info::default_concurrency();
@@ -247,9 +259,10 @@ int main(int argc, char** argv) {
 
   auto emit = [&](const char* pol, const char* mode, double d, double limit, const char* binding, double k, const outcome& o,
                   std::size_t n) {
-    const std::string row = fmt::format("diffusion,{},{},{:.3e},{:.4e},{},{:.4f},{:.4f},{:.4e},{},{},{},{},{:.3e},{:.6f},{:.3e},{},{}", pol,
-                                        mode, d, limit, binding, limit * d / (h * h), k, k * limit, o.stable ? 1 : 0, o.reason, o.steps,
-                                        o.subcycles, o.c_min, o.c_max, o.drift, n, threads);
+    const std::string row = fmt::format(
+        "diffusion,{},{},{:.3e},{:.4e},{},{:.4f},{:.4f},{:.4e},{},{},{},{},{:.3e},{:.6f},{:.3e},{},{},{:.4f},{:.4f}", pol, mode, d, limit,
+        binding, limit * d / (h * h), k, k * limit, o.stable ? 1 : 0, o.reason, o.steps, o.subcycles, o.c_min, o.c_max, o.drift, n, threads,
+        o.wall_ms / std::max(o.simulated, 1e-12), o.wall_ms / static_cast<double>(std::max<std::size_t>(o.steps, 1)));
     csv.print("{}\n", row);
     fmt::print("{}\n", row);
     std::fflush(stdout);

@@ -13,6 +13,9 @@
 // explicit and with implicit viscosity. The adaptive sub-step of the same scene is run too (mode
 // "adaptive", k = its median sub-step / dt_limit, with its own stable flag), for the chart's marker.
 //
+// Cost columns (the measurement loop included: energy and position checks after every advance()): wall ms per
+// simulated second and per sub-step, with the particle count N and the thread count.
+//
 //   stability_sweep [--quick] [--out FILE.csv]   (default out/stability_sweep.csv; a bare FILE.csv works too);
 //   prints the CSV as well. --quick: k in {0.5, 1, 2, 4, 16}, nu in {0.001, 0.08, 0.3}, mu_e in {1, 100, 1000}
 //   (same columns, about half the runs). The chart: python3 bench/plots/stability.py out.csv docs/images/
@@ -27,7 +30,10 @@
 #include <fmt/format.h>
 #include <fmt/os.h>
 
+#include <tbb/info.h>
 #include <paintsph/paintsph.hpp>
+
+#include "../common/sweep_common.hpp"
 
 namespace ps = paintsph;
 using ps::real;
@@ -45,6 +51,8 @@ struct outcome {
   std::string reason = "-";
   std::size_t steps = 0;
   double simulated = 0, energy_ratio = 0, max_density_error = 0, median_dt = 0;
+  double wall_ms = 0;  ///< the run's wall time, ms
+  std::size_t n = 0;   ///< fluid particles
 };
 
 template <class Viscosity>
@@ -79,6 +87,8 @@ outcome run(const ps::fluid_material& mat, real fixed_dt) {
   for (std::size_t i = 0; i < m.size(); ++i) pe_min += static_cast<double>(m[i]) * 9.81 * static_cast<double>(s / 2);
   const double budget = ke0 + (pe0 - pe_min);
   outcome o;
+  o.n = sim.particles().size();
+  const paintsph_bench::stopwatch clock;
   std::vector<double> dts;
   const real t_end = real(0.15), frame = real(0.01);
   while (sim.time() < t_end - real(1e-6) && o.steps < 400) {
@@ -112,6 +122,7 @@ outcome run(const ps::fluid_material& mat, real fixed_dt) {
       break;
     }
   }
+  o.wall_ms = clock.wall_ms();
   o.simulated = static_cast<double>(sim.time());
   if (!dts.empty()) {
     std::sort(dts.begin(), dts.end());
@@ -139,7 +150,9 @@ int main(int argc, char** argv) {
   }
   if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
   auto csv = fmt::output_file(path.string());
-  const std::string header = "sweep,policy,mode,nu,mu_e,dt_limit,k,dt,stable,reason,steps,simulated,energy_ratio,max_density_error";
+  const std::string header =
+      "sweep,policy,mode,nu,mu_e,dt_limit,k,dt,stable,reason,steps,simulated,energy_ratio,max_density_error,N,threads,"
+      "ms_per_simulated_second,ms_per_substep";
   csv.print("{}\n", header);
   fmt::print("{}\n", header);
   std::vector<real> ks{real(0.25), real(0.5), real(1), real(1.5), real(2), real(4), real(8), real(16), real(32)};
@@ -153,10 +166,11 @@ int main(int argc, char** argv) {
 
   auto emit = [&](const char* name, const char* pname, const char* mode, const ps::fluid_material& mat, real dt_limit, double k, double dt,
                   const outcome& o) {
-    const std::string row =
-        fmt::format("{},{},{},{},{},{:.4e},{:.4f},{:.4e},{},{},{},{:.4f},{:.3f},{:.4f}", name, pname, mode,
-                    static_cast<double>(mat.kinematic_viscosity), static_cast<double>(mat.elasticity), static_cast<double>(dt_limit), k, dt,
-                    o.stable ? 1 : 0, o.reason, o.steps, o.simulated, o.energy_ratio, o.max_density_error);
+    const std::string row = fmt::format(
+        "{},{},{},{},{},{:.4e},{:.4f},{:.4e},{},{},{},{:.4f},{:.3f},{:.4f},{},{},{:.2f},{:.4f}", name, pname, mode,
+        static_cast<double>(mat.kinematic_viscosity), static_cast<double>(mat.elasticity), static_cast<double>(dt_limit), k, dt,
+        o.stable ? 1 : 0, o.reason, o.steps, o.simulated, o.energy_ratio, o.max_density_error, o.n, tbb::info::default_concurrency(),
+        o.wall_ms / std::max(o.simulated, 1e-12), o.wall_ms / static_cast<double>(std::max<std::size_t>(o.steps, 1)));
     csv.print("{}\n", row);
     fmt::print("{}\n", row);
     std::fflush(stdout);

@@ -14,7 +14,7 @@
 // best-of-R wall time (other processes only ever add time).
 //
 // CSV: scene,spacing,N,N_boundary,threads,rep,substeps,wall_ms_per_substep,cpu_ms_per_substep,
-//      speedup_same_rep,hash
+//      speedup_same_rep,hash,simulated_s,wall_ms_per_simulated_second
 //   thread_scaling [--quick] [--out FILE.csv] [--threads 1,2,...] [--reps R]
 //   (default threads 1 .. max(2, hardware threads); R = 5, 3 with --quick)
 //   Chart: python3 bench/plots/threads.py <csv folder> docs/images/
@@ -44,7 +44,7 @@ namespace {
 
 struct run_result {
   std::size_t n = 0, n_boundary = 0, substeps = 0;
-  double wall_ms = 0, cpu_ms = 0;
+  double wall_ms = 0, cpu_ms = 0, simulated = 0;
   std::uint64_t hash = 0;
 };
 
@@ -69,6 +69,7 @@ run_result run(real spacing, int threads, std::size_t warm, std::size_t timed) {
     const auto r = sim.advance(frame);
     if (r.substeps == 0) break;
     out.substeps += r.substeps;
+    out.simulated += static_cast<double>(r.simulated);
   }
   out.wall_ms = clock.wall_ms();
   out.cpu_ms = clock.cpu_ms();
@@ -120,8 +121,9 @@ int main(int argc, char** argv) {
       spacings.push_back(real(0.0025));
       spacings.push_back(real(0.002));
     }
-    paintsph_bench::csv_sink csv(
-        opt.out, "scene,spacing,N,N_boundary,threads,rep,substeps,wall_ms_per_substep,cpu_ms_per_substep,speedup_same_rep,hash");
+    paintsph_bench::csv_sink csv(opt.out,
+                                 "scene,spacing,N,N_boundary,threads,rep,substeps,wall_ms_per_substep,cpu_ms_per_substep,speedup_same_rep,"
+                                 "hash,simulated_s,wall_ms_per_simulated_second");
     bool same = true;
     for (const real s : spacings) {
       // Fewer sub-steps where each costs more: about 2 s of CPU per run at 1 thread.
@@ -142,8 +144,9 @@ int main(int argc, char** argv) {
                        hash_1);
             same = false;
           }
-          csv.row(fmt::format("dam_break,{},{},{},{},{},{},{:.4f},{:.4f},{:.4f},{:016x}", s, r.n, r.n_boundary, t, rep, r.substeps,
-                              r.wall_ms / per, r.cpu_ms / per, wall_1 / r.wall_ms, r.hash));
+          csv.row(fmt::format("dam_break,{},{},{},{},{},{},{:.4f},{:.4f},{:.4f},{:016x},{:.6f},{:.1f}", s, r.n, r.n_boundary, t, rep,
+                              r.substeps, r.wall_ms / per, r.cpu_ms / per, wall_1 / r.wall_ms, r.hash, r.simulated,
+                              r.wall_ms / std::max(r.simulated, 1e-12)));
         }
       }
     }
