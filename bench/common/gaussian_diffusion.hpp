@@ -3,34 +3,39 @@
 // pigment (sigma0 = 3 cm, D = 1e-4 m^2/s) in a 0.36 m cube of static particles, spread until its variance
 // doubles (t = 4.5 s, 10 flow steps), and its two measurements: the relative L2 error of c at the particles
 // and the error of the mass-weighted variance against sigma0^2 + 2 D t.
+//
+// The Gaussian itself (initial field, exact solution, mass-weighted variance, the flow-step loop) is
+// tests/diffusion/gaussian_case.hpp, the one tests/validation/diffusion_test.cpp validates; it lives beside
+// diffusion_fixture.hpp (the static particle cloud), which the diffusion benchmarks already share with the
+// tests. This header adds the benchmark's cube, material, timing and L2 error.
 #include <chrono>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
 
-#include "../../tests/diffusion/diffusion_fixture.hpp"
+#include "../../tests/diffusion/gaussian_case.hpp"
 #include "paintsph/core/materials.hpp"
 
 namespace paintsph_bench::gaussian {
 
 namespace ps = paintsph;
 using paintsph_test::diffusion_cloud;
+using paintsph_test::mass_weighted_variance;
 
-inline constexpr double box = 0.36;                              ///< cube side, m
-inline constexpr double sigma0 = 0.03;                           ///< initial standard deviation per axis, m
-inline constexpr double d_fick = 1e-4;                           ///< diffusivity, m^2/s
-inline constexpr double t_end = sigma0 * sigma0 / (2 * d_fick);  ///< the variance doubles, s
-inline constexpr int steps = 10;                                 ///< flow steps of t_end / steps (sub-cycled inside)
+/// The benchmark's Gaussian: sigma0 = 3 cm, D = 1e-4 m^2/s.
+inline constexpr paintsph_test::gaussian_case bench_case{0.03, 1e-4};
+
+inline constexpr double box = 0.36;                          ///< cube side, m
+inline constexpr double sigma0 = bench_case.sigma0;          ///< initial standard deviation per axis, m
+inline constexpr double d_fick = bench_case.diffusivity;     ///< diffusivity, m^2/s
+inline constexpr double t_end = bench_case.doubling_time();  ///< the variance doubles, s
+inline constexpr int steps = 10;                             ///< flow steps of t_end / steps (sub-cycled inside)
+/// Exact variance per axis at t_end, sigma0^2 + 2 D t_end, m^2.
+inline constexpr double exact_variance = bench_case.variance_at(t_end);
 
 /// Exact concentration at x at t_end (peak 1 at t = 0).
-inline double exact(const ps::vec3& x) {
-  const double s2 = sigma0 * sigma0 + 2 * d_fick * t_end;
-  return std::pow(sigma0 * sigma0 / s2, 1.5) * std::exp(-static_cast<double>(x.squaredNorm()) / (2 * s2));
-}
-
-/// Variance per axis of sigma0^2 + 2 D t_end, the exact value at t_end, m^2.
-inline constexpr double exact_variance = sigma0 * sigma0 + 2 * d_fick * t_end;
+inline double exact(const ps::vec3& x) { return bench_case.concentration_at(x, t_end); }
 
 /// The cloud at the given spacing (m), lattice or jittered by +-jitter spacings, with the initial Gaussian.
 inline std::unique_ptr<diffusion_cloud> make_cloud(double spacing, ps::real jitter) {
@@ -39,12 +44,7 @@ inline std::unique_ptr<diffusion_cloud> make_cloud(double spacing, ps::real jitt
   m.diffusivity = static_cast<ps::real>(d_fick);
   m.diffusivity_weight = ps::real(2e-6);  // m^3/s
   cl->add_material(m);
-  const int n = static_cast<int>(std::lround(box / spacing));
-  cl->fill(n, n, n, jitter, 17, [](const ps::vec3&) { return std::uint16_t{0}; });
-  cl->refresh();
-  for (std::size_t i = 0; i < cl->fluid.size(); ++i)
-    cl->fluid.concentration(i)[0] =
-        static_cast<ps::real>(std::exp(-static_cast<double>(cl->fluid.positions()[i].squaredNorm()) / (2 * sigma0 * sigma0)));
+  bench_case.fill(*cl, static_cast<int>(std::lround(box / spacing)), jitter, 17);
   return cl;
 }
 
@@ -58,10 +58,7 @@ struct run_result {
 template <class Policy>
 run_result run(Policy& p, diffusion_cloud& cl) {
   const auto t0 = std::chrono::steady_clock::now();
-  for (int k = 0; k < steps; ++k) {
-    auto ctx = cl.context(static_cast<ps::real>(t_end / steps));
-    p.apply(ctx);
-  }
+  paintsph_test::diffuse(p, cl, t_end, steps);
   const auto t1 = std::chrono::steady_clock::now();
   return {std::chrono::duration<double, std::milli>(t1 - t0).count(), p.total_subcycles()};
 }
@@ -78,17 +75,6 @@ double l2_error(const diffusion_cloud& cl, Ref&& reference) {
     r2 += v * r * r;
   }
   return std::sqrt(e2 / r2);
-}
-
-/// Mass-weighted variance per axis of pigment 0 about the origin, m^2 (as tests/validation/diffusion_test.cpp).
-inline double variance(const diffusion_cloud& cl) {
-  double w = 0, v = 0;
-  for (std::size_t i = 0; i < cl.fluid.size(); ++i) {
-    const double mc = static_cast<double>(cl.fluid.masses()[i]) * static_cast<double>(cl.fluid.concentration(i)[0]);
-    w += mc;
-    v += mc * static_cast<double>(cl.fluid.positions()[i].squaredNorm());
-  }
-  return v / w / 3;
 }
 
 }  // namespace paintsph_bench::gaussian

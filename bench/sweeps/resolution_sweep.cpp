@@ -78,7 +78,8 @@ int main(int argc, char** argv) {
         r.simulated = pb::gaussian::t_end;
         (void)run;
         const std::string method = jitter > 0 ? "fick_jittered" : "fick_lattice";
-        record("diffusion", method, sp, r, std::abs(pb::gaussian::variance(*cl) / pb::gaussian::exact_variance - 1), "variance");
+        record("diffusion", method, sp, r, std::abs(pb::gaussian::mass_weighted_variance(*cl) / pb::gaussian::exact_variance - 1),
+               "variance");
         record("diffusion", method, sp, r, pb::gaussian::l2_error(*cl, pb::gaussian::exact), "l2");
       }
 

@@ -13,9 +13,11 @@
 #include <fmt/format.h>
 
 #include "diffusion/diffusion_fixture.hpp"
+#include "diffusion/gaussian_case.hpp"
 #include "paintsph/diffusion/curvature_fick.hpp"
 #include "paintsph/diffusion/fick.hpp"
 
+using paintsph_test::diffuse;
 using paintsph_test::diffusion_cloud;
 namespace ps = paintsph;
 using ps::real;
@@ -27,47 +29,26 @@ constexpr std::uint16_t first = 0;
 
 std::uint16_t only_first(const ps::vec3&) { return first; }
 
-// Advances the cloud by t seconds in `calls` apply() calls of t / calls each.
-template <class Policy>
-void diffuse(Policy& p, diffusion_cloud& cl, double t, int calls) {
-  for (int k = 0; k < calls; ++k) {
-    auto ctx = cl.context(static_cast<real>(t / calls));
-    p.apply(ctx);
-  }
-}
-
-// Mass-weighted variance per axis of pigment 0 about the origin, m^2.
-double variance(const diffusion_cloud& cl) {
-  double w = 0, v = 0;
-  for (std::size_t i = 0; i < cl.fluid.size(); ++i) {
-    const double mc = static_cast<double>(cl.fluid.masses()[i]) * static_cast<double>(cl.fluid.concentration(i)[0]);
-    w += mc;
-    v += mc * static_cast<double>(cl.fluid.positions()[i].squaredNorm());
-  }
-  return v / w / 3;
-}
-
-// Gaussian of variance sigma0^2 per axis, D = 1e-4 m^2/s, run until sigma^2 doubles; returns the relative error of sigma^2.
+// Gaussian of variance sigma0^2 per axis (sigma0 = 3 s), D = 1e-4 m^2/s, run until sigma^2 doubles; returns the relative
+// error of sigma^2 (gaussian_case.hpp: the set-up and measurement diffusion_sweep and resolution_sweep share).
 double gaussian_error(real jitter, double& increment_error) {
   diffusion_cloud cl(s, 1);
   ps::fluid_material m;
   m.diffusivity = real(1e-4);
   cl.add_material(m);
-  cl.fill(40, 40, 40, jitter, 7, only_first);
-  cl.refresh();
-  const double sigma0 = 3 * static_cast<double>(s), d = 1e-4, t = sigma0 * sigma0 / (2 * d);
-  for (std::size_t i = 0; i < cl.fluid.size(); ++i)
-    cl.fluid.concentration(i)[0] =
-        static_cast<real>(std::exp(-static_cast<double>(cl.fluid.positions()[i].squaredNorm()) / (2 * sigma0 * sigma0)));
-  const double v0 = variance(cl);
+  const paintsph_test::gaussian_case g{3 * static_cast<double>(s), 1e-4};
+  g.fill(cl, 40, jitter, 7);
+  const double t = g.doubling_time();
+  const double v0 = paintsph_test::mass_weighted_variance(cl);
   ps::diffusion::fick f;
   diffuse(f, cl, t, 10);
-  const double v1 = variance(cl), expect = sigma0 * sigma0 + 2 * d * t;
-  increment_error = (v1 - v0) / (2 * d * t) - 1;
+  const double v1 = paintsph_test::mass_weighted_variance(cl), expect = g.variance_at(t);
+  increment_error = (v1 - v0) / (2 * g.diffusivity * t) - 1;
   fmt::print(
       "Gaussian spreading (fick, 40^3, jitter {:.2f} s): sigma0^2 sampled {:.4g} m^2 (exact {:.4g}), sigma^2(t) {:.5g} m^2, "
       "expected sigma0^2 + 2Dt = {:.5g}: error {:+.3f}% (of the increment 2Dt: {:+.3f}%), {} sub-cycles\n",
-      static_cast<double>(jitter), v0, sigma0 * sigma0, v1, expect, 100 * (v1 / expect - 1), 100 * increment_error, f.total_subcycles());
+      static_cast<double>(jitter), v0, g.sigma0 * g.sigma0, v1, expect, 100 * (v1 / expect - 1), 100 * increment_error,
+      f.total_subcycles());
   return v1 / expect - 1;
 }
 
