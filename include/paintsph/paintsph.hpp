@@ -16,6 +16,7 @@
 #include "paintsph/core/parallel.hpp"
 #include "paintsph/core/particle_set.hpp"
 #include "paintsph/core/shapes.hpp"
+#include "paintsph/core/state_hash.hpp"
 #include "paintsph/core/validate.hpp"
 #include "paintsph/core/vec.hpp"
 #include "paintsph/diffusion/curvature_fick.hpp"
