@@ -6,7 +6,8 @@
 // finest spacing (0.006 m) on the same layout, Shepard-interpolated to the particle (self-convergence).
 // Cost: wall time of the apply() calls (10 flow steps of 0.45 s, sub-cycled inside).
 //
-// Output CSV on stdout: method,layout,parameter,ms_per_step,error,N,threads,total_ms,subcycles
+// Output CSV on stdout: method,layout,parameter,ms_per_step,error,N,threads,total_ms,subcycles,ms_per_simulated_second
+//   (ms_per_step: wall ms per flow step; ms_per_simulated_second: total_ms / t_end)
 //   parameter = particle spacing in m. Usage: diffusion_sweep [--quick] [--out FILE.csv] (without --out the CSV goes
 //   to stdout: diffusion_sweep > docs/images/diffusion_convergence.csv).
 #include <chrono>
@@ -91,7 +92,7 @@ int main(int argc, char** argv) {
                ref_spacing, refs[l]->fluid.size(), r.total_ms);
   }
 
-  fmt::print(out, "method,layout,parameter,ms_per_step,error,N,threads,total_ms,subcycles\n");
+  fmt::print(out, "method,layout,parameter,ms_per_step,error,N,threads,total_ms,subcycles,ms_per_simulated_second\n");
   for (const double sp : spacings) {
     for (const real jit : {real(0), jitter}) {
       const char* layout = jit > 0 ? "jittered" : "lattice";
@@ -99,16 +100,17 @@ int main(int argc, char** argv) {
         auto cl = make_cloud(sp, jit);
         ps::diffusion::fick f;
         const result r = run(f, *cl);
-        fmt::print(out, "fick,{},{},{:.4f},{:.6e},{},{},{:.3f},{}\n", layout, sp, r.total_ms / steps, l2_error(*cl, exact),
-                   cl->fluid.size(), threads, r.total_ms, r.subcycles);
+        fmt::print(out, "fick,{},{},{:.4f},{:.6e},{},{},{:.3f},{},{:.3f}\n", layout, sp, r.total_ms / steps, l2_error(*cl, exact),
+                   cl->fluid.size(), threads, r.total_ms, r.subcycles, r.total_ms / t_end);
       }
       {
         const diffusion_cloud& ref = *refs[jit > 0 ? 1 : 0];
         auto cl = make_cloud(sp, jit);
         auto c = curvature_policy();
         const result r = run(c, *cl);
-        fmt::print(out, "curvature_fick,{},{},{:.4f},{:.6e},{},{},{:.3f},{}\n", layout, sp, r.total_ms / steps,
-                   l2_error(*cl, [&](const ps::vec3& x) { return sample(ref, x); }), cl->fluid.size(), threads, r.total_ms, r.subcycles);
+        fmt::print(out, "curvature_fick,{},{},{:.4f},{:.6e},{},{},{:.3f},{},{:.3f}\n", layout, sp, r.total_ms / steps,
+                   l2_error(*cl, [&](const ps::vec3& x) { return sample(ref, x); }), cl->fluid.size(), threads, r.total_ms, r.subcycles,
+                   r.total_ms / t_end);
       }
       std::fflush(out);
     }
