@@ -31,6 +31,7 @@
 #include <paintsph/scenes/logo.hpp>
 #include <paintsph/scenes/pollock.hpp>
 #include <paintsph/scenes/scenes.hpp>
+#include <paintsph/scenes/viscoelastic_blobs.hpp>
 
 #include <tbb/global_control.h>
 
@@ -120,18 +121,23 @@ void drive(Sim& sim, std::size_t steps, run_result& r) {
       sim, steps, r, [](Sim&, std::size_t) {}, [](Sim&) {});
 }
 
-// A validated scene of scenes.hpp at its default 1 cm spacing with the default policies (PCISPH, explicit
-// viscosity): hydrostatic = scenes::hydrostatic_column (2,000 water particles settling from the lattice),
-// dam_break = scenes::dam_break (2,000 particles, a = 0.1 m).
-template <class Scene>
-run_result run_default_scene(std::size_t steps) {
-  const Scene scene;
-  ps::simulation_builder<> b;
+// Builds `scene` (scene.configure) with policies P and runs it for `steps` steps without per-step work.
+template <class P, class Scene>
+run_result run_scene(const Scene& scene, std::size_t steps) {
+  ps::simulation_builder<P> b;
   auto sim = scene.configure(b).build();
   run_result r;
   drive(sim, steps, r);
   r.hash = ps::state_hash(sim);
   return r;
+}
+
+// A validated scene of scenes.hpp at its default 1 cm spacing with the default policies (PCISPH, explicit
+// viscosity): hydrostatic = scenes::hydrostatic_column (2,000 water particles settling from the lattice),
+// dam_break = scenes::dam_break (2,000 particles, a = 0.1 m).
+template <class Scene>
+run_result run_default_scene(std::size_t steps) {
+  return run_scene<ps::policies<>>(Scene{}, steps);
 }
 
 // ink: the Clavet ink system of examples/ink_painting and bench/scenes/ink_bench.cpp. A 40 x 40 sheet of ink,
@@ -204,35 +210,13 @@ run_result run_ink(std::size_t steps) {
   return r;
 }
 
-// viscoelastic: the paper's Figure 5 (examples/viscoelastic_comparison) at 6 mm: a Pollock-binder blob
-// (mu_v = 80, mu_e = 1000, von Mises), a viscous-only blob and a thin one fall into a tray; PCISPH,
-// implicit viscosity, elasticity::von_mises (about 800 particles).
+// viscoelastic: scenes::viscoelastic_blobs, the paper's Figure 5 (examples/viscoelastic_comparison) at 6 mm: a
+// Pollock-binder blob (mu_v = 80, mu_e = 1000, von Mises), a viscous-only blob and a thin one fall into a tray;
+// PCISPH, implicit viscosity, elasticity::von_mises (about 800 particles).
 run_result run_viscoelastic(std::size_t steps) {
-  using pol = ps::policies<ps::neighbor::uniform_grid, ps::pressure::pcisph, ps::viscosity::implicit, ps::elasticity::von_mises>;
-  const real s = real(0.006), r0 = real(0.025), gap = real(0.075), drop = real(0.06);
-  ps::fluid_material red = ps::elasticity::pollock_binder();
-  ps::fluid_material green = red;
-  green.name = "viscous";
-  green.elasticity = 0;
-  ps::fluid_material yellow;
-  yellow.name = "basic";
-  yellow.kinematic_viscosity = real(1e-4);
-  ps::simulation_settings st;
-  st.spacing = s;
-  st.max_dt = real(0.004);
-  const real half = real(1.5) * gap + real(0.03);
-  st.domain = ps::aabb{vec3(-half - real(0.05), -real(0.04), -real(0.12)), vec3(half + real(0.05), drop + 2 * r0 + real(0.1), real(0.12))};
-  auto sim = ps::simulation_builder<pol>{}
-                 .settings(st)
-                 .add_fluid(red, ps::shapes::sphere(vec3(-gap, drop + r0, 0), r0))
-                 .add_fluid(green, ps::shapes::sphere(vec3(0, drop + r0, 0), r0))
-                 .add_fluid(yellow, ps::shapes::sphere(vec3(gap, drop + r0, 0), r0))
-                 .add_wall(ps::shapes::container(vec3(-half, 0, -real(0.08)), vec3(half, drop + 2 * r0, real(0.08)), 4 * s))
-                 .build();
-  run_result r;
-  drive(sim, steps, r);
-  r.hash = ps::state_hash(sim);
-  return r;
+  ps::scenes::viscoelastic_blobs scene;
+  scene.spacing = real(0.006);
+  return run_scene<ps::scenes::viscoelastic_blobs_policies>(scene, steps);
 }
 
 // drop_on_paper: diffusion and absorption (after examples/drop_on_paper). A blue and a yellow watercolour
@@ -318,13 +302,7 @@ run_result run_flower(std::size_t steps) {
   scene.spacing = real(5e-4);
   scene.size = real(0.02);
   scene.margin = real(0.002);
-  ps::simulation_builder<ps::scenes::flower::policies_type> b;
-  scene.configure(b);
-  auto sim = b.build();
-  run_result r;
-  drive(sim, steps, r);
-  r.hash = ps::state_hash(sim);
-  return r;
+  return run_scene<ps::scenes::flower::policies_type>(scene, steps);
 }
 
 // logo: scenes::logo_into_solvent (Figure 8) at the size of tests/scenes/logo_test.cpp: the PSPH letters
