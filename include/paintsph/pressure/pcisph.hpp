@@ -18,6 +18,7 @@
 
 #include "paintsph/core/parallel.hpp"
 #include "paintsph/policies.hpp"
+#include "paintsph/pressure/pressure_force.hpp"
 
 PAINTSPH_NAMESPACE_BEGIN
 
@@ -94,21 +95,10 @@ class pcisph {
     if (!settings.warm_start) std::fill(p.begin(), p.end(), real(0));
 
     // Pressure acceleration at the current positions with the current densities (the symmetric form
-    // p_i/rho_i^2 + p_j/rho_j^2). Walls mirror the particle's own pressure (p_b = p_i): a wall
-    // neighbour then pushes as hard as a fluid neighbour at the same pressure would, so a resting
-    // fluid stays a kernel radius from the wall instead of being squeezed into it.
+    // p_i/rho_i^2 + p_j/rho_j^2, walls mirroring the particle's own pressure; pressure_force.hpp).
     const auto rho = f.densities();
     auto pressure_accel = [&] {
-      parallel_for_each(n, [&](std::size_t i) {
-        const real pi = p[i] / (rho[i] * rho[i]);
-        vec3 a = vec3::Zero();
-        for (const std::uint32_t j : ctx.fluid_neighbors.of(i))
-          a -= m[j] * (pi + p[j] / (rho[j] * rho[j])) * ctx.kernel.gradient(x[i] - x[j]);
-        const real r0i = ctx.rest_density(i);
-        for (const std::uint32_t k : ctx.boundary_neighbors.of(i))
-          a -= real(2) * r0i * b.volumes[k] * pi * ctx.kernel.gradient(x[i] - b.positions[k]);
-        ap_[i] = a;
-      });
+      parallel_for_each(n, [&](std::size_t i) { ap_[i] = symmetric_pressure_acceleration(ctx, i, x, m, p, rho); });
     };
     // Without a warm start p = 0, so the first pressure acceleration is zero: skip that neighbour pass.
     if (settings.warm_start)

@@ -9,6 +9,7 @@
 
 #include "paintsph/core/parallel.hpp"
 #include "paintsph/policies.hpp"
+#include "paintsph/pressure/pressure_force.hpp"
 
 PAINTSPH_NAMESPACE_BEGIN
 
@@ -44,23 +45,13 @@ class wcsph {
     const auto m = f.masses();
     const auto rho = f.densities();
     const auto p = f.pressures();
-    const auto& b = ctx.boundary;
     const real c2 = settings.speed_of_sound * settings.speed_of_sound, g = settings.exponent;
     parallel_for_each(n, [&](std::size_t i) {
       const real r0 = ctx.rest_density(i);
       p[i] = std::max(real(0), r0 * c2 / g * (std::pow(rho[i] / r0, g) - real(1)));
     });
-    parallel_for_each(n, [&](std::size_t i) {
-      const real pi = p[i] / (rho[i] * rho[i]);
-      vec3 a = vec3::Zero();
-      for (const std::uint32_t j : ctx.fluid_neighbors.of(i))
-        a -= m[j] * (pi + p[j] / (rho[j] * rho[j])) * ctx.kernel.gradient(x[i] - x[j]);
-      const real r0i = ctx.rest_density(i);
-      // Walls mirror the particle's pressure (p_b = p_i), as in pcisph.
-      for (const std::uint32_t k : ctx.boundary_neighbors.of(i))
-        a -= real(2) * r0i * b.volumes[k] * pi * ctx.kernel.gradient(x[i] - b.positions[k]);
-      ctx.acceleration[i] += a;
-    });
+    // The symmetric pressure acceleration, walls mirroring the particle's pressure (pressure_force.hpp).
+    parallel_for_each(n, [&](std::size_t i) { ctx.acceleration[i] += symmetric_pressure_acceleration(ctx, i, x, m, p, rho); });
     measure_compression(
         n, [&](std::size_t i) { return rho[i] / ctx.rest_density(i) - real(1); }, res);
     return res;

@@ -1,0 +1,43 @@
+#pragma once
+/// @file
+/// pressure::symmetric_pressure_acceleration: the symmetric SPH pressure acceleration shared by the
+/// pressure solvers that compute a pressure field (pcisph, wcsph).
+///
+///   a_i = - sum_j m_j (p_i / rho_i^2 + p_j / rho_j^2) grad W(x_i - x_j)
+///         - sum_b 2 rho0_i V_b (p_i / rho_i^2) grad W(x_i - x_b)
+///
+/// over the fluid neighbours j and the boundary neighbours b of particle i. Walls mirror the particle's own
+/// pressure (p_b = p_i, rho_b = rho0_i, m_b = rho0_i V_b): a wall neighbour then pushes as hard as a fluid
+/// neighbour at the same pressure would, so a resting fluid stays a kernel radius from the wall instead of
+/// being squeezed into it.
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+
+#include "paintsph/core/vec.hpp"
+
+PAINTSPH_NAMESPACE_BEGIN
+
+namespace pressure {
+
+/// The symmetric pressure acceleration of fluid particle i (see the file comment), m/s^2.
+/// ctx: the step context (kernel, neighbour lists, boundary volumes and positions, rest densities);
+/// x: fluid positions, m; m: masses, kg; p: pressures, Pa; rho: densities, kg/m^3 (> 0 where used).
+/// Terms are summed in neighbour-list order, fluid first, so the result is bitwise deterministic.
+template <class Ctx>
+[[nodiscard]] vec3 symmetric_pressure_acceleration(const Ctx& ctx, std::size_t i, std::span<const vec3> x, std::span<const real> m,
+                                                   std::span<const real> p, std::span<const real> rho) {
+  const real pi = p[i] / (rho[i] * rho[i]);
+  vec3 a = vec3::Zero();
+  for (const std::uint32_t j : ctx.fluid_neighbors.of(i)) a -= m[j] * (pi + p[j] / (rho[j] * rho[j])) * ctx.kernel.gradient(x[i] - x[j]);
+  const real r0i = ctx.rest_density(i);
+  const auto& b = ctx.boundary;
+  for (const std::uint32_t k : ctx.boundary_neighbors.of(i))
+    a -= real(2) * r0i * b.volumes[k] * pi * ctx.kernel.gradient(x[i] - b.positions[k]);
+  return a;
+}
+
+}  // namespace pressure
+
+PAINTSPH_NAMESPACE_END
