@@ -15,6 +15,20 @@ PAINTSPH_NAMESPACE_BEGIN
 
 namespace scenes {
 
+namespace detail {
+/// Configures `b` with the particle spacing `spacing` (m), a container of wall particles
+/// `wall_layers` spacings thick around the inner box `tank` (m), and water of kinematic viscosity
+/// `viscosity` (m^2/s) filling the box from tank.lo to `water_hi` (m). Shared by the tank scenes.
+template <class P>
+simulation_builder<P>& water_in_tank(simulation_builder<P>& b, real spacing, const aabb& tank, real wall_layers, real viscosity,
+                                     const vec3& water_hi) {
+  fluid_material water;
+  water.kinematic_viscosity = viscosity;
+  b.spacing(spacing).add_wall(shapes::container(tank.lo, tank.hi, wall_layers * spacing)).add_fluid(water, shapes::box(tank.lo, water_hi));
+  return b;
+}
+}  // namespace detail
+
 /// Water at rest in a closed-bottom, open-top tank (validation: hydrostatic pressure).
 struct hydrostatic_column {
   real spacing = real(0.01);  ///< m
@@ -31,13 +45,7 @@ struct hydrostatic_column {
   /// Configures a builder with the tank and the water column.
   template <class P>
   simulation_builder<P>& configure(simulation_builder<P>& b) const {
-    const aabb t = tank();
-    fluid_material water;
-    water.kinematic_viscosity = viscosity;
-    b.spacing(spacing)
-        .add_wall(shapes::container(t.lo, t.hi, wall_layers * spacing))
-        .add_fluid(water, shapes::box(t.lo, vec3(width, height, width)));
-    return b;
+    return detail::water_in_tank(b, spacing, tank(), wall_layers, viscosity, vec3(width, height, width));
   }
 
   /// The known-answer errors of a column (computed in double whatever the build's precision).
@@ -140,13 +148,7 @@ struct dam_break {
   /// Configures a builder with the tank and the water column.
   template <class P>
   simulation_builder<P>& configure(simulation_builder<P>& b) const {
-    const aabb t = tank();
-    fluid_material water;
-    water.kinematic_viscosity = viscosity;
-    b.spacing(spacing)
-        .add_wall(shapes::container(t.lo, t.hi, wall_layers * spacing))
-        .add_fluid(water, shapes::box(t.lo, vec3(a, 2 * a, depth)));
-    return b;
+    return detail::water_in_tank(b, spacing, tank(), wall_layers, viscosity, vec3(a, 2 * a, depth));
   }
 
   /// Front position: the largest x of any fluid particle, plus half a spacing (the particle's extent), m.
