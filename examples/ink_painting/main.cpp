@@ -21,6 +21,8 @@
 
 #include <fmt/format.h>
 
+#include "example_cli.hpp"
+
 namespace ps = paintsph;
 using ps::real;
 using ps::vec3;
@@ -37,28 +39,20 @@ struct options {
 
 options parse(int argc, char** argv) {
   options o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string_view a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) {
-        fmt::print(stderr, "{} needs a value\n", a);
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    if (a == "--out")
-      o.out = value();
-    else if (a == "--image")
-      o.image = value();
-    else if (a == "--seconds")
-      o.seconds = static_cast<real>(std::stod(value()));
-    else if (a == "--frames-every")
-      o.frames_every = std::max(1, std::stoi(value()));
-    else {
-      fmt::print(stderr, "usage: ink_painting [--out DIR] [--image PNG] [--seconds T] [--frames-every N]\n");
-      std::exit(a == "--help" || a == "-h" ? 0 : 2);
-    }
-  }
+  example::parse_flags(argc, argv, "ink_painting [--out DIR] [--image PNG] [--seconds T] [--frames-every N]",
+                       [&](std::string_view a, const auto& value) {
+                         if (a == "--out")
+                           o.out = value();
+                         else if (a == "--image")
+                           o.image = value();
+                         else if (a == "--seconds")
+                           o.seconds = static_cast<real>(std::stod(value()));
+                         else if (a == "--frames-every")
+                           o.frames_every = std::max(1, std::stoi(value()));
+                         else
+                           return false;
+                         return true;
+                       });
   return o;
 }
 }  // namespace

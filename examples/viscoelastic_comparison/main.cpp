@@ -23,6 +23,9 @@
 #include <fmt/format.h>
 
 #include <paintsph/paintsph.hpp>
+#include <paintsph/scenes/viscoelastic_blobs.hpp>
+
+#include "example_cli.hpp"
 
 namespace ps = paintsph;
 using ps::real;
@@ -40,30 +43,22 @@ struct options {
 
 options parse(int argc, char** argv) {
   options o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string_view a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) {
-        fmt::print(stderr, "missing value after {}\n", a);
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    if (a == "--out")
-      o.out = value();
-    else if (a == "--frames")
-      o.frames = std::stoi(value());
-    else if (a == "--fps")
-      o.fps = std::stod(value());
-    else if (a == "--spacing")
-      o.spacing = std::stod(value());
-    else if (a == "--no-gradient-correction")
-      o.correction = false;
-    else {
-      fmt::print(stderr, "usage: viscoelastic_comparison [--out DIR] [--frames N] [--fps F] [--spacing S] [--no-gradient-correction]\n");
-      std::exit(a == "--help" || a == "-h" ? 0 : 2);
-    }
-  }
+  example::parse_flags(argc, argv, "viscoelastic_comparison [--out DIR] [--frames N] [--fps F] [--spacing S] [--no-gradient-correction]",
+                       [&](std::string_view a, const auto& value) {
+                         if (a == "--out")
+                           o.out = value();
+                         else if (a == "--frames")
+                           o.frames = std::stoi(value());
+                         else if (a == "--fps")
+                           o.fps = std::stod(value());
+                         else if (a == "--spacing")
+                           o.spacing = std::stod(value());
+                         else if (a == "--no-gradient-correction")
+                           o.correction = false;
+                         else
+                           return false;
+                         return true;
+                       });
   if (o.frames < 1 || !(o.fps > 0) || !(o.spacing > 1e-4 && o.spacing < 0.05)) {
     fmt::print(stderr, "bad option values\n");
     std::exit(2);
@@ -114,34 +109,15 @@ ps::image render(const Sim& sim, real x0, real x1, real y0, real y1, std::size_t
 
 int main(int argc, char** argv) {
   const options opt = parse(argc, argv);
-  const real s = static_cast<real>(opt.spacing);
-  const real r = real(0.025), gap = real(0.075), drop = real(0.06);
-  using pol = ps::policies<ps::neighbor::uniform_grid, ps::pressure::pcisph, ps::viscosity::implicit, ps::elasticity::von_mises>;
-
-  ps::fluid_material red = ps::elasticity::pollock_binder();
-  red.name = "viscoelastic";
-  ps::fluid_material green = red;
-  green.name = "viscous";
-  green.elasticity = 0;
-  ps::fluid_material yellow;
-  yellow.name = "basic";
-  yellow.kinematic_viscosity = real(1e-4);
-
-  ps::simulation_settings st;
-  st.spacing = s;
-  st.max_dt = real(0.004);
-  const real half = real(1.5) * gap + real(0.03);
-  st.domain = ps::aabb{vec3(-half - real(0.05), -real(0.04), -real(0.12)), vec3(half + real(0.05), drop + 2 * r + real(0.1), real(0.12))};
+  ps::scenes::viscoelastic_blobs scene;  // the paper's Figure 5; materials 0 red, 1 green, 2 yellow
+  scene.spacing = static_cast<real>(opt.spacing);
+  const real s = scene.spacing, half = scene.half_width(), top = scene.top();
+  ps::simulation_builder<ps::scenes::viscoelastic_blobs_policies> b;
+  scene.configure(b);
   ps::elasticity::von_mises::settings_type es;
   es.gradient_correction = opt.correction;
-  auto sim = ps::simulation_builder<pol>{}
-                 .settings(st)
-                 .elasticity(es)
-                 .add_fluid(red, ps::shapes::sphere(vec3(-gap, drop + r, 0), r))
-                 .add_fluid(green, ps::shapes::sphere(vec3(0, drop + r, 0), r))
-                 .add_fluid(yellow, ps::shapes::sphere(vec3(gap, drop + r, 0), r))
-                 .add_wall(ps::shapes::container(vec3(-half, 0, -real(0.08)), vec3(half, drop + 2 * r, real(0.08)), 4 * s))
-                 .build();
+  auto sim = b.elasticity(es).build();
+  const ps::fluid_material &red = sim.materials()[0], &green = sim.materials()[1], &yellow = sim.materials()[2];
   fmt::print("viscoelastic_comparison: {} fluid particles ({} per blob), {} plate particles, spacing {} m\n", sim.particles().size(),
              sim.particles().size() / 3, sim.boundary().size(), static_cast<double>(s));
   fmt::print("red: nu = {} m^2/s, mu_e = {} m^2/s^2, yield {}, decay {} /s; green: nu = {} m^2/s; yellow: nu = {} m^2/s\n",
@@ -152,7 +128,7 @@ int main(int argc, char** argv) {
   std::filesystem::create_directories(opt.out);
   const auto t0 = std::chrono::steady_clock::now();
   const real frame_dt = static_cast<real>(1.0 / opt.fps);
-  const real x0 = -half - real(0.02), x1 = half + real(0.02), y0 = -real(0.02), y1 = drop + 2 * r + real(0.015);
+  const real x0 = -half - real(0.02), x1 = half + real(0.02), y0 = -real(0.02), y1 = top + real(0.015);
   for (int f = 0; f <= opt.frames; ++f) {
     if (f > 0) {
       const auto rep = sim.advance(frame_dt);
