@@ -1,7 +1,6 @@
 #pragma once
 // Shared by the scene examples (pollock, flower, logo_into_solvent): command-line flags, the progress
-// line, per-stage wall clocks and summary.json; parse_flags() also by the examples with flags of their own
-// (viscoelastic_comparison, ink_painting). Not part of the library's API; examples include it with
+// line, per-stage wall clocks and summary.json. Not part of the library's API; examples include it with
 // target_include_directories(<example> PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common).
 
 #include <chrono>
@@ -87,32 +86,41 @@ inline void parse(int argc, char** argv, std::string_view name, options& o) {
   }
 }
 
-/// Walks the flags of an example with its own options: calls on_flag(flag, value) for each, where value()
-/// returns the argument after the flag as a std::string (with none, prints "<flag> needs a value" and exits
-/// with code 2). on_flag returns false for a flag it does not know: the usage line goes to stderr and the
-/// program exits, with code 0 for --help / -h, else 2.
-template <class OnFlag>
-void parse_flags(int argc, char** argv, std::string_view usage_line, OnFlag&& on_flag) {
-  for (int i = 1; i < argc; ++i) {
-    const std::string_view a = argv[i];
-    const auto value = [&]() -> std::string {
-      if (i + 1 >= argc) {
-        fmt::print(stderr, "{} needs a value\n", a);
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    if (!on_flag(a, value)) {
-      fmt::print(stderr, "usage: {}\n", usage_line);
-      std::exit(a == "--help" || a == "-h" ? 0 : 2);
-    }
-  }
-}
-
 /// Limits oneTBB to o.threads workers for the lifetime of the returned object (none when threads == 0).
 inline std::unique_ptr<tbb::global_control> limit_threads(const options& o) {
   if (o.threads <= 0) return nullptr;
   return std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(o.threads));
+}
+
+/// An example's own flag defaults: what `options` holds before parse().
+struct defaults {
+  double spacing;             ///< particle spacing, m
+  double duration;            ///< simulated time, s
+  double fps;                 ///< frames per simulated second
+  std::filesystem::path out;  ///< output folder
+  double full_spacing;        ///< spacing used by --full, m
+  double full_duration;       ///< duration used by --full, s
+};
+
+/// The parsed flags and the thread limit they set; keep it alive for the whole run.
+struct session {
+  options opts;                                  ///< the flags, defaults filled in
+  std::unique_ptr<tbb::global_control> threads;  ///< the oneTBB limit of --threads (null when threads == 0)
+};
+
+/// The common start of a scene example: fills `options` with `d`, parses the flags (exits with a usage
+/// message on bad input) and limits oneTBB to --threads workers.
+inline session start(int argc, char** argv, std::string_view name, const defaults& d) {
+  session s;
+  s.opts.spacing = d.spacing;
+  s.opts.duration = d.duration;
+  s.opts.fps = d.fps;
+  s.opts.out = d.out;
+  s.opts.full_spacing = d.full_spacing;
+  s.opts.full_duration = d.full_duration;
+  parse(argc, argv, name, s.opts);
+  s.threads = limit_threads(s.opts);
+  return s;
 }
 
 /// Wall-clock totals per named stage ("simulation", "surface", "render", "output"), s.

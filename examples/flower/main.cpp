@@ -102,15 +102,10 @@ height_stats heights(const ps::splat::map2& height, const ps::splat::map2& pigme
 }  // namespace
 
 int main(int argc, char** argv) {
-  example::options o;
-  o.spacing = 3.5e-4;
-  o.duration = 2;
-  o.fps = 10;
-  o.out = "out/flower";
-  o.full_spacing = 2.5e-4;
-  o.full_duration = 1.5;
-  example::parse(argc, argv, "flower", o);
-  const auto threads = example::limit_threads(o);
+  const example::session run =
+      example::start(argc, argv, "flower",
+                     {.spacing = 3.5e-4, .duration = 2, .fps = 10, .out = "out/flower", .full_spacing = 2.5e-4, .full_duration = 1.5});
+  const example::options& o = run.opts;
 
   ps::scenes::flower scene;
   scene.mask = std::filesystem::path(PAINTSPH_FLOWER_EXAMPLE_DIR) / "flower_mask.png";

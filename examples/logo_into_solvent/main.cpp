@@ -68,15 +68,10 @@ double coverage(const ps::image& img) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  example::options o;
-  o.spacing = 1.2e-3;
-  o.duration = 1.2;
-  o.fps = 30;
-  o.out = "out/logo_into_solvent";
-  o.full_spacing = 0.7e-3;
-  o.full_duration = 2.0;
-  example::parse(argc, argv, "logo_into_solvent", o);
-  const auto threads = example::limit_threads(o);
+  const example::session run = example::start(
+      argc, argv, "logo_into_solvent",
+      {.spacing = 1.2e-3, .duration = 1.2, .fps = 30, .out = "out/logo_into_solvent", .full_spacing = 0.7e-3, .full_duration = 2.0});
+  const example::options& o = run.opts;
   try {
     std::filesystem::create_directories(o.out);
     ps::scenes::logo_into_solvent scene;
