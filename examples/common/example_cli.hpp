@@ -1,6 +1,7 @@
 #pragma once
 // Shared by the scene examples (pollock, flower, logo_into_solvent): command-line flags, the progress
-// line, per-stage wall clocks and summary.json. Not part of the library's API; examples include it with
+// line, per-stage wall clocks and summary.json; parse_flags() also by the examples with flags of their own
+// (viscoelastic_comparison, ink_painting). Not part of the library's API; examples include it with
 // target_include_directories(<example> PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common).
 
 #include <chrono>
@@ -83,6 +84,28 @@ inline void parse(int argc, char** argv, std::string_view name, options& o) {
   if (o.full) {
     if (!spacing_set) o.spacing = o.full_spacing;
     if (!duration_set) o.duration = o.full_duration;
+  }
+}
+
+/// Walks the flags of an example with its own options: calls on_flag(flag, value) for each, where value()
+/// returns the argument after the flag as a std::string (with none, prints "<flag> needs a value" and exits
+/// with code 2). on_flag returns false for a flag it does not know: the usage line goes to stderr and the
+/// program exits, with code 0 for --help / -h, else 2.
+template <class OnFlag>
+void parse_flags(int argc, char** argv, std::string_view usage_line, OnFlag&& on_flag) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string_view a = argv[i];
+    const auto value = [&]() -> std::string {
+      if (i + 1 >= argc) {
+        fmt::print(stderr, "{} needs a value\n", a);
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if (!on_flag(a, value)) {
+      fmt::print(stderr, "usage: {}\n", usage_line);
+      std::exit(a == "--help" || a == "-h" ? 0 : 2);
+    }
   }
 }
 
