@@ -128,6 +128,7 @@ int main(int argc, char** argv) {
   std::filesystem::create_directories(opt.out);
   const auto t0 = std::chrono::steady_clock::now();
   const real frame_dt = static_cast<real>(1.0 / opt.fps);
+  std::size_t removed = 0;  // splashed over the tray and out of the domain (settings.remove_outside)
   const real x0 = -half - real(0.02), x1 = half + real(0.02), y0 = -real(0.02), y1 = top + real(0.015);
   for (int f = 0; f <= opt.frames; ++f) {
     if (f > 0) {
@@ -136,6 +137,7 @@ int main(int argc, char** argv) {
         fmt::print(stderr, "frame {}: non-finite state, stopping\n", f);
         return 1;
       }
+      removed += rep.removed_outside;
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       real vmax = 0;
       for (const auto& v : sim.particles().velocities()) vmax = std::max(vmax, v.norm());
@@ -164,6 +166,7 @@ int main(int argc, char** argv) {
     fmt::print("{:>12}: height {:.1f} mm, width {:.1f} mm\n", sim.materials()[k].name, static_cast<double>(hi - lo) * 1e3,
                static_cast<double>(right - left) * 1e3);
   }
+  fmt::print("{} particle(s) splashed over the tray and left the domain (removed)\n", removed);
   fmt::print("wrote {} frames to {}\n", opt.frames + 1, opt.out.string());
   return 0;
 }

@@ -51,6 +51,10 @@ struct simulation_settings {
   real fixed_dt = 0;                       ///< if > 0, every sub-step is this long (no adaptivity), s, in [0, 1]
   std::size_t max_substeps = 20000;        ///< per advance() call; reaching it sets frame_incomplete, in [1, 1e7]
   std::size_t reorder_interval = 25;       ///< sort particles into cell order every this many sub-steps (0 = never)
+  /// What happens to a fluid particle that leaves `domain` (a splash over a tray wall, a stream off the canvas):
+  /// false keeps it (it falls on, sets step_report::particles_left_domain, and its speed can shrink the CFL step);
+  /// true removes it at the end of the sub-step it left in and counts it in step_report::removed_outside.
+  bool remove_outside = false;
 
   /// Kernel support h, m.
   [[nodiscard]] real support() const noexcept { return smoothing_ratio * spacing; }
@@ -301,12 +305,28 @@ class basic_simulation {
     if (std::find(remove_.begin(), remove_.end(), std::uint8_t{1}) != remove_.end()) {
       r.absorbed += fluid_.remove_if(remove_);
     }
+    if (settings_.remove_outside) remove_outside(r);
     r.particles_outside = outside_;
     ++r.substeps;
     ++steps_;
     r.dt = dt;
     r.dt_min = std::min(r.dt_min, dt);
     r.dt_max = std::max(r.dt_max, dt);
+  }
+
+  // Removes the fluid particles outside the domain (settings.remove_outside). Positions are read after
+  // absorption, so a particle absorbed this sub-step is not counted twice.
+  void remove_outside(step_report& r) {
+    const auto x = fluid_.positions();
+    remove_.assign(x.size(), 0);
+    const bool any = parallel_reduce_each(
+        x.size(), false,
+        [&](std::size_t i) {
+          remove_[i] = settings_.domain.contains(x[i]) ? 0 : 1;
+          return remove_[i] != 0;
+        },
+        [](bool a, bool b) { return a || b; });
+    if (any) r.removed_outside += fluid_.remove_if(remove_);
   }
 
   bool state_finite() const {

@@ -31,6 +31,7 @@ struct step_report {
   real simulated = 0;                              ///< simulated time advanced, s
   std::size_t particles_outside = 0;               ///< fluid particles outside the domain at the end
   std::size_t absorbed = 0;                        ///< particles absorbed into paper (removed) during this call
+  std::size_t removed_outside = 0;                 ///< particles removed for leaving the domain (settings.remove_outside)
 
   /// True when any flag is set.
   [[nodiscard]] bool any_flag() const noexcept {

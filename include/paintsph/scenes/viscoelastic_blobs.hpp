@@ -76,11 +76,14 @@ struct viscoelastic_blobs {
   }
 
   /// Simulation settings: the spacing, max_dt and a domain 5 cm beyond the tray along x, 4 cm below its floor,
-  /// 10 cm above the blobs' tops and 12 cm either side of the middle along z; the rest default.
+  /// 10 cm above the blobs' tops and 12 cm either side of the middle along z; drops of the thin (basic) blob
+  /// that splash over the tray wall are removed once they fall out of it (remove_outside), instead of falling
+  /// on at a growing speed that would shrink everyone's CFL step; the rest default.
   [[nodiscard]] simulation_settings settings() const {
     simulation_settings st;
     st.spacing = spacing;
     st.max_dt = max_dt;
+    st.remove_outside = true;
     const real half = half_width();
     st.domain = aabb{vec3(-half - real(0.05), -real(0.04), -real(0.12)), vec3(half + real(0.05), top() + real(0.1), real(0.12))};
     return st;
