@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
-# Regenerates every sweep CSV and chart in docs/images/ (issue 10): one command, under 15 minutes on 2 cores.
+# Regenerates every sweep CSV and chart in docs/images/ (issue 10): one command, under 15 minutes on 2 cores
+# (measured: 5 min 47 s from a fresh clone, both builds included, on the nearly idle 2-core Xeon).
 #
 #   scripts/regenerate_charts.sh [--full]   from the repository root or anywhere
 #
-# --full runs the sweeps at their full size (no --quick): the size of the committed stability_sweep and
-# diffusion_convergence figures that docs/validation.md quotes; it takes longer (not timed against the budget).
+# --full runs the sweeps at their full size (no --quick): the size of the committed stability, diffusion,
+# policy-cost and thread-scaling figures that docs/validation.md quotes; 26 min on the same machine, partly loaded.
 #
 # Stages (each prints its wall time):
 #   1. deps       scripts/install_deps.sh --plots, only when Debian's python3 cannot import matplotlib
