@@ -13,12 +13,12 @@ right the policies switched on in plain water, which does not use them. Prints t
 import csv
 import os
 import statistics
-import sys
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from plot_args import paths  # noqa: E402
 
 
 def load(path):
@@ -27,12 +27,7 @@ def load(path):
 
 
 def main():
-    here = os.path.dirname(os.path.abspath(__file__))
-    root = os.path.normpath(os.path.join(here, "..", ".."))
-    path = sys.argv[1] if len(sys.argv) > 1 else os.path.join(root, "docs", "images", "policy_cost.csv")
-    outdir = sys.argv[2] if len(sys.argv) > 2 else os.path.join(root, "docs", "images")
-    if os.path.isdir(path):
-        path = os.path.join(path, "policy_cost.csv")
+    path, outdir = paths("policy_cost.csv")
     rows = load(path)
     groups = {}
     for r in rows:

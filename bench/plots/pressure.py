@@ -18,6 +18,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from plot_args import paths  # noqa: E402
 
 PANELS = [
     ("hydrostatic", "pressure_rms", "error", "hydrostatic column: RMS (p - rho0 g (H - y)) / rho0 g H"),
@@ -44,10 +45,7 @@ def label(method, p):
 
 
 def main():
-    here = os.path.dirname(os.path.abspath(__file__))
-    root = os.path.normpath(os.path.join(here, "..", ".."))
-    src = sys.argv[1] if len(sys.argv) > 1 else os.path.join(root, "docs", "images")
-    dst = sys.argv[2] if len(sys.argv) > 2 else os.path.join(root, "docs", "images")
+    src, dst = paths()
     rows = load(src)
     if not rows:
         sys.exit(f"no pressure_sweep*.csv in {src}")

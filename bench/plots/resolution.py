@@ -22,6 +22,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from plot_args import paths  # noqa: E402
 
 PANELS = [
     ("hydrostatic", ["pressure_rms"], "hydrostatic column (PCISPH, eta 1%): RMS pressure error / rho0 g H"),
@@ -130,10 +131,7 @@ def precision(rows, out):
 
 
 def main():
-    here = os.path.dirname(os.path.abspath(__file__))
-    root = os.path.normpath(os.path.join(here, "..", ".."))
-    src = sys.argv[1] if len(sys.argv) > 1 else os.path.join(root, "docs", "images")
-    dst = sys.argv[2] if len(sys.argv) > 2 else os.path.join(root, "docs", "images")
+    src, dst = paths()
     rows = load(src, "resolution_sweep*.csv")
     if not rows:
         sys.exit(f"no resolution_sweep*.csv in {src}")

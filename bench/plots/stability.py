@@ -17,12 +17,12 @@ viscosity chart.
 """
 import csv
 import os
-import sys
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from plot_args import paths  # noqa: E402
 
 REASON = {"non_finite": "N", "energy": "E", "density": "D", "penetration": "P"}
 
@@ -119,14 +119,8 @@ def diffusion_chart(rows, out):
 
 
 def main():
-    here = os.path.dirname(os.path.abspath(__file__))
-    root = os.path.normpath(os.path.join(here, "..", ".."))
-    path = sys.argv[1] if len(sys.argv) > 1 else os.path.join(root, "docs", "images", "stability_sweep.csv")
-    outdir = sys.argv[2] if len(sys.argv) > 2 else os.path.join(root, "docs", "images")
+    path, outdir = paths("stability_sweep.csv")
     dpath = os.path.join(os.path.dirname(path) or ".", "diffusion_stability.csv")
-    if os.path.isdir(path):
-        dpath = os.path.join(path, "diffusion_stability.csv")
-        path = os.path.join(path, "stability_sweep.csv")
     rows = load(path)
     chart(rows, ("viscosity", "pollock"), "nu", "nu, m^2/s", "dt_limit = 0.05 h^2 / nu (explicit viscous limit), cube dropped into a box",
           os.path.join(outdir, "stability_viscosity.png"))

@@ -12,21 +12,26 @@ the numbers, and whether every thread count gave the same state hash.
 import csv
 import os
 import statistics
-import sys
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from plot_args import paths  # noqa: E402
+
+
+def style(ax, ylabel, title):
+    """Log particle axis, labels, grid and legend of one panel."""
+    ax.set_xscale("log")
+    ax.set_xlabel("fluid particles")
+    ax.set_ylabel(ylabel)
+    ax.set_title(title)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=7)
 
 
 def main():
-    here = os.path.dirname(os.path.abspath(__file__))
-    root = os.path.normpath(os.path.join(here, "..", ".."))
-    path = sys.argv[1] if len(sys.argv) > 1 else os.path.join(root, "docs", "images", "thread_scaling.csv")
-    outdir = sys.argv[2] if len(sys.argv) > 2 else os.path.join(root, "docs", "images")
-    if os.path.isdir(path):
-        path = os.path.join(path, "thread_scaling.csv")
+    path, outdir = paths("thread_scaling.csv")
     with open(path, newline="") as f:
         rows = list(csv.DictReader(f))
     sizes = sorted({int(r["N"]) for r in rows})
@@ -43,13 +48,8 @@ def main():
         left.plot(sizes, [best[(n, t)] for n in sizes], "o-", color=colours[i % len(colours)], label=f"{t} thread{'s' if t > 1 else ''}")
         cpu = [min(pick(n, t, "cpu_ms_per_substep")) for n in sizes]
         left.plot(sizes, cpu, "x:", color=colours[i % len(colours)], lw=0.8, label=f"{t}: CPU time (all threads)")
-    left.set_xscale("log")
     left.set_yscale("log")
-    left.set_xlabel("fluid particles")
-    left.set_ylabel("ms per sub-step (wall, best of R)")
-    left.set_title("dam break, default policies")
-    left.grid(True, which="both", alpha=0.3)
-    left.legend(fontsize=7)
+    style(left, "ms per sub-step (wall, best of R)", "dam break, default policies")
 
     for i, t in enumerate(threads):
         if t == 1:
@@ -66,12 +66,7 @@ def main():
             print(f"N = {n:7d}, {t} threads: best-of wall {best[(n, 1)]:.3f} -> {best[(n, t)]:.3f} ms per sub-step, "
                   f"speed-up {sb:.2f} (same-rep median {m:.2f}), efficiency {sb / t:.0%}")
     right.axhline(1, color="grey", lw=0.8)
-    right.set_xscale("log")
-    right.set_xlabel("fluid particles")
-    right.set_ylabel("speed-up over 1 thread")
-    right.set_title("speed-up (dashed: ideal)")
-    right.grid(True, which="both", alpha=0.3)
-    right.legend(fontsize=7)
+    style(right, "speed-up over 1 thread", "speed-up (dashed: ideal)")
 
     hashes = {}
     for r in rows:
