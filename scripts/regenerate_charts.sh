@@ -14,7 +14,7 @@
 #   3. sweeps     every bench/sweeps program with --quick --out <csv> (--full: without --quick); the float CSVs are <name>.csv
 #                 (diffusion_sweep: diffusion_convergence.csv, diffusion_stability_sweep: diffusion_stability.csv),
 #                 the double ones <name>_double.csv
-#   4. plots      every bench/plots/*.py as: python3 bench/plots/X.py <csv folder> <png folder>
+#   4. plots      every bench/plots/*.py but the _-prefixed helper modules, as: python3 bench/plots/X.py <csv folder> <png folder>
 # The CSVs are written to build/sweeps/csv/ and copied to docs/images/ when their program succeeded, so a failed
 # run never leaves a truncated CSV behind. A sweep whose source is missing or whose program does not build is
 # skipped with a message; the script then exits with status 1 after doing everything else.
@@ -155,7 +155,7 @@ for s in "${sweeps[@]}"; do run_sweep build/sweeps "$s" "$(csv_name "$s")"; done
 for s in "${double_sweeps[@]}"; do run_sweep build/sweeps-double "$s" "${s}_double.csv"; done
 
 # ---- 4. plots
-for p in bench/plots/*.py; do
+for p in bench/plots/[!_]*.py; do  # _*.py: modules the scripts import
   t=$(now)
   if "$py" "$p" "$out" "$out" >"$csv_dir/$(basename "$p").log" 2>&1; then
     grep -h '^wrote' "$csv_dir/$(basename "$p").log" || true

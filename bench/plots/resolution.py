@@ -22,7 +22,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
-from plot_args import paths  # noqa: E402
+from _plot_args import paths  # noqa: E402
 
 PANELS = [
     ("hydrostatic", ["pressure_rms"], "hydrostatic column (PCISPH, eta 1%): RMS pressure error / rho0 g H"),

@@ -22,7 +22,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
-from plot_args import paths  # noqa: E402
+from _plot_args import paths  # noqa: E402
 
 REASON = {"non_finite": "N", "energy": "E", "density": "D", "penetration": "P"}
 

@@ -17,7 +17,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
-from plot_args import paths  # noqa: E402
+from _plot_args import paths  # noqa: E402
 
 
 def style(ax, ylabel, title):
