@@ -61,6 +61,8 @@ inline void parse(int argc, char** argv, std::string_view name, options& o) {
       o.full = true;
       continue;
     }
+    if (a != "--spacing" && a != "--duration" && a != "--fps" && a != "--out" && a != "--threads")
+      usage(name, fmt::format("{}: unknown flag {}", name, a));
     if (i + 1 >= argc) usage(name, fmt::format("{}: {} needs a value", name, a));
     const char* v = argv[++i];
     if (a == "--spacing") {
@@ -77,8 +79,6 @@ inline void parse(int argc, char** argv, std::string_view name, options& o) {
       const double t = parse_positive(name, a, v);
       if (t != std::floor(t) || t > 1024) usage(name, fmt::format("{}: --threads needs a whole number in [1, 1024], got '{}'", name, v));
       o.threads = static_cast<int>(t);
-    } else {
-      usage(name, fmt::format("{}: unknown flag {}", name, a));
     }
   }
   if (o.full) {

@@ -37,15 +37,10 @@ ps::image enlarge(const ps::image& in, std::size_t factor) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  example::options o;
-  o.spacing = 0.0025;
-  o.duration = 2.0;
-  o.fps = 30;
-  o.out = "out/pollock";
-  o.full_spacing = 0.00125;
-  o.full_duration = 1.4;
-  example::parse(argc, argv, "pollock", o);
-  const auto threads = example::limit_threads(o);
+  const example::session run =
+      example::start(argc, argv, "pollock",
+                     {.spacing = 0.0025, .duration = 2.0, .fps = 30, .out = "out/pollock", .full_spacing = 0.00125, .full_duration = 1.4});
+  const example::options& o = run.opts;
 
   ps::scenes::pollock scene;
   scene.spacing = static_cast<real>(o.spacing);
