@@ -51,6 +51,7 @@ options parse(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string_view a = argv[i];
     if (a == "--help" || a == "-h") usage("help");
+    if (a != "--spacing" && a != "--duration" && a != "--fps" && a != "--out") usage(fmt::format("unknown flag {}", a).c_str());
     if (i + 1 >= argc) usage(fmt::format("{} needs a value", a).c_str());
     const char* v = argv[++i];
     if (a == "--spacing")
@@ -59,10 +60,8 @@ options parse(int argc, char** argv) {
       o.duration = parse_positive("--duration", v);
     else if (a == "--fps")
       o.fps = parse_positive("--fps", v);
-    else if (a == "--out")
-      o.out = v;
     else
-      usage(fmt::format("unknown flag {}", a).c_str());
+      o.out = v;
   }
   return o;
 }
