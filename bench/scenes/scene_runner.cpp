@@ -53,6 +53,8 @@
 
 #include <fmt/format.h>
 
+#include "../common/thread_counts.hpp"
+
 namespace ps = paintsph;
 using ps::real;
 using ps::vec3;
@@ -115,21 +117,21 @@ void drive(Sim& sim, std::size_t steps, run_result& r, Before&& before, After&& 
   r.particles = sim.particles().size();
 }
 
-template <class Sim>
-void drive(Sim& sim, std::size_t steps, run_result& r) {
-  drive(
-      sim, steps, r, [](Sim&, std::size_t) {}, [](Sim&) {});
-}
-
-// Builds `scene` (scene.configure) with policies P and runs it for `steps` steps without per-step work.
-template <class P, class Scene>
-run_result run_scene(const Scene& scene, std::size_t steps) {
+// Builds `scene` (scene.configure) with policies P and runs it for `steps` steps, calling before(sim, step)
+// ahead of each one (a scene's per-frame work, timed with it: emitting paint, releasing letters).
+template <class P, class Scene, class Before>
+run_result run_scene(Scene& scene, std::size_t steps, Before&& before) {
   ps::simulation_builder<P> b;
-  auto sim = scene.configure(b).build();
+  scene.configure(b);
+  auto sim = b.build();
   run_result r;
-  drive(sim, steps, r);
+  drive(sim, steps, r, before, [](auto&) {});
   r.hash = ps::state_hash(sim);
   return r;
+}
+template <class P, class Scene>
+run_result run_scene(Scene& scene, std::size_t steps) {
+  return run_scene<P>(scene, steps, [](auto&, std::size_t) {});
 }
 
 // A validated scene of scenes.hpp at its default 1 cm spacing with the default policies (PCISPH, explicit
@@ -137,7 +139,8 @@ run_result run_scene(const Scene& scene, std::size_t steps) {
 // dam_break = scenes::dam_break (2,000 particles, a = 0.1 m).
 template <class Scene>
 run_result run_default_scene(std::size_t steps) {
-  return run_scene<ps::policies<>>(Scene{}, steps);
+  Scene scene;
+  return run_scene<ps::policies<>>(scene, steps);
 }
 
 // ink: the Clavet ink system of examples/ink_painting and bench/scenes/ink_bench.cpp. A 40 x 40 sheet of ink,
@@ -285,13 +288,7 @@ run_result run_pollock(std::size_t steps) {
   scene.nozzle_height = real(0.04);
   scene.sweep = real(0.6);
   scene.path_frequency = real(8);
-  ps::simulation_builder<ps::scenes::pollock_policies> b;
-  auto sim = scene.configure(b).build();
-  run_result r;
-  drive(
-      sim, steps, r, [&](auto& sm, std::size_t) { (void)scene.emit(sm, frame_dt); }, [](auto&) {});
-  r.hash = ps::state_hash(sim);
-  return r;
+  return run_scene<ps::scenes::pollock_policies>(scene, steps, [&](auto& sm, std::size_t) { (void)scene.emit(sm, frame_dt); });
 }
 
 // flower: scenes::flower (Figure 7) at the size of tests/scenes/flower_test.cpp: the shipped mask seeded as
@@ -313,14 +310,7 @@ run_result run_logo(std::size_t steps) {
   scene.mask = source_root() / "examples/logo_into_solvent/logo.png";
   scene.spacing = real(1.6e-3);
   scene.release_interval = real(0.05);
-  ps::simulation_builder<ps::scenes::logo_policies> b;
-  scene.configure(b);
-  auto sim = b.build();
-  run_result r;
-  drive(
-      sim, steps, r, [&](auto& sm, std::size_t) { (void)scene.release(sm); }, [](auto&) {});
-  r.hash = ps::state_hash(sim);
-  return r;
+  return run_scene<ps::scenes::logo_policies>(scene, steps, [&](auto& sm, std::size_t) { (void)scene.release(sm); });
 }
 
 struct scene_entry {
@@ -395,18 +385,6 @@ bool write_hash(const std::string& path, std::string_view scene, std::size_t ste
   return static_cast<bool>(out);
 }
 
-std::vector<std::size_t> parse_counts(const std::string& s) {
-  std::vector<std::size_t> out;
-  std::stringstream ss(s);
-  for (std::string item; std::getline(ss, item, ',');) {
-    const unsigned long v = std::stoul(item);
-    if (v == 0) throw std::invalid_argument("a thread count must be at least 1");
-    out.push_back(static_cast<std::size_t>(v));
-  }
-  if (out.empty()) throw std::invalid_argument("no thread counts");
-  return out;
-}
-
 void usage(std::FILE* to) {
   fmt::print(
       to,
@@ -430,7 +408,7 @@ int main(int argc, char** argv) try {
     if (a == "--scene")
       scene_arg = value();
     else if (a == "--threads")
-      threads = parse_counts(value());
+      threads = paintsph_bench::parse_thread_counts(value());
     else if (a == "--steps")
       steps_arg = static_cast<std::size_t>(std::stoul(value()));
     else if (a == "--hash-file")

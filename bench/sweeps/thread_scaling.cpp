@@ -36,6 +36,7 @@
 #include <paintsph/scenes/scenes.hpp>
 
 #include "../common/sweep_common.hpp"
+#include "../common/thread_counts.hpp"
 
 namespace ps = paintsph;
 using ps::real;
@@ -48,8 +49,8 @@ struct run_result {
   std::uint64_t hash = 0;
 };
 
-run_result run(real spacing, int threads, std::size_t warm, std::size_t timed) {
-  const tbb::global_control gc(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+run_result run(real spacing, std::size_t threads, std::size_t warm, std::size_t timed) {
+  const tbb::global_control gc(tbb::global_control::max_allowed_parallelism, threads);
   ps::scenes::dam_break scene;
   scene.spacing = spacing;
   ps::simulation_builder<> b;
@@ -77,31 +78,18 @@ run_result run(real spacing, int threads, std::size_t warm, std::size_t timed) {
   return out;
 }
 
-std::vector<int> parse_threads(std::string_view list) {
-  std::vector<int> t;
-  std::size_t pos = 0;
-  while (pos <= list.size()) {
-    const std::size_t comma = std::min(list.find(',', pos), list.size());
-    const int v = std::atoi(std::string(list.substr(pos, comma - pos)).c_str());
-    if (v < 1 || v > 1024) throw std::invalid_argument(fmt::format("--threads: {} is not a thread count in [1, 1024]", list));
-    t.push_back(v);
-    pos = comma + 1;
-  }
-  return t;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
   try {
     // Own flags first, the shared ones (--quick, --full, --out) through sweep_options.
     std::vector<char*> shared{argv[0]};
-    std::vector<int> threads;
+    std::vector<std::size_t> threads;
     int reps = 0;
     for (int a = 1; a < argc; ++a) {
       const std::string_view f = argv[a];
       if (f == "--threads" && a + 1 < argc) {
-        threads = parse_threads(argv[++a]);
+        threads = paintsph_bench::parse_thread_counts(argv[++a]);
       } else if (f == "--reps" && a + 1 < argc) {
         reps = std::atoi(argv[++a]);
         if (reps < 1 || reps > 100) throw std::invalid_argument(fmt::format("--reps: {} is not in [1, 100]", argv[a]));
@@ -111,8 +99,8 @@ int main(int argc, char** argv) {
     }
     const auto opt = paintsph_bench::sweep_options::parse(static_cast<int>(shared.size()), shared.data(), "thread_scaling");
     if (threads.empty()) {
-      const int hw = static_cast<int>(std::max(2u, std::thread::hardware_concurrency()));
-      for (int t = 1; t <= hw; ++t) threads.push_back(t);
+      const std::size_t hw = std::max(2u, std::thread::hardware_concurrency());
+      for (std::size_t t = 1; t <= hw; ++t) threads.push_back(t);
     }
     if (threads.front() != 1) threads.insert(threads.begin(), 1);  // the speed-up's reference
     if (reps == 0) reps = opt.quick ? 3 : 5;
@@ -133,7 +121,7 @@ int main(int argc, char** argv) {
       for (int rep = 0; rep < reps; ++rep) {
         double wall_1 = 0;
         std::uint64_t hash_1 = 0;
-        for (const int t : threads) {
+        for (const std::size_t t : threads) {
           const run_result r = run(s, t, warm, timed);
           const double per = static_cast<double>(std::max<std::size_t>(r.substeps, 1));
           if (t == 1) {
