@@ -61,24 +61,28 @@ inline void parse(int argc, char** argv, std::string_view name, options& o) {
       o.full = true;
       continue;
     }
-    if (a != "--spacing" && a != "--duration" && a != "--fps" && a != "--out" && a != "--threads")
-      usage(name, fmt::format("{}: unknown flag {}", name, a));
-    if (i + 1 >= argc) usage(name, fmt::format("{}: {} needs a value", name, a));
-    const char* v = argv[++i];
+    // Only a known flag takes the next argument, so an unknown last flag is reported as unknown.
+    const auto value = [&]() -> const char* {
+      if (i + 1 >= argc) usage(name, fmt::format("{}: {} needs a value", name, a));
+      return argv[++i];
+    };
     if (a == "--spacing") {
-      o.spacing = parse_positive(name, a, v);
+      o.spacing = parse_positive(name, a, value());
       spacing_set = true;
     } else if (a == "--duration") {
-      o.duration = parse_positive(name, a, v);
+      o.duration = parse_positive(name, a, value());
       duration_set = true;
     } else if (a == "--fps") {
-      o.fps = parse_positive(name, a, v);
+      o.fps = parse_positive(name, a, value());
     } else if (a == "--out") {
-      o.out = v;
+      o.out = value();
     } else if (a == "--threads") {
+      const char* v = value();
       const double t = parse_positive(name, a, v);
       if (t != std::floor(t) || t > 1024) usage(name, fmt::format("{}: --threads needs a whole number in [1, 1024], got '{}'", name, v));
       o.threads = static_cast<int>(t);
+    } else {
+      usage(name, fmt::format("{}: unknown flag {}", name, a));
     }
   }
   if (o.full) {

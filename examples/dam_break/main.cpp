@@ -51,17 +51,21 @@ options parse(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string_view a = argv[i];
     if (a == "--help" || a == "-h") usage("help");
-    if (a != "--spacing" && a != "--duration" && a != "--fps" && a != "--out") usage(fmt::format("unknown flag {}", a).c_str());
-    if (i + 1 >= argc) usage(fmt::format("{} needs a value", a).c_str());
-    const char* v = argv[++i];
+    // Only a known flag takes the next argument, so an unknown last flag is reported as unknown.
+    const auto value = [&]() -> const char* {
+      if (i + 1 >= argc) usage(fmt::format("{} needs a value", a).c_str());
+      return argv[++i];
+    };
     if (a == "--spacing")
-      o.spacing = parse_positive("--spacing", v);
+      o.spacing = parse_positive("--spacing", value());
     else if (a == "--duration")
-      o.duration = parse_positive("--duration", v);
+      o.duration = parse_positive("--duration", value());
     else if (a == "--fps")
-      o.fps = parse_positive("--fps", v);
+      o.fps = parse_positive("--fps", value());
+    else if (a == "--out")
+      o.out = value();
     else
-      o.out = v;
+      usage(fmt::format("unknown flag {}", a).c_str());
   }
   return o;
 }
