@@ -1,4 +1,5 @@
-// viscosity::implicit: backward Euler with the explicit Laplacian, solved by preconditioned CG.
+// viscosity::implicit: backward Euler with the central operator of viscosity::explicit_laplacian, solved by
+// block-Jacobi preconditioned CG.
 #include <fmt/format.h>
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -84,32 +85,35 @@ TEST_CASE("implicit viscosity dissipates kinetic energy and conserves momentum w
   const real dt = real(1000) * real(0.125) * fx.kernel.support() * fx.kernel.support() / nu;  // far past the limit
   ps::viscosity::implicit im;
   im.settings.tolerance = real(1e-6);
+  im.settings.max_iterations = 2000;
   auto ctx = fx.context(dt);
   im.apply(ctx);
-  // The Brookshaw form with m_j / rho_j weights (explicit and implicit alike) conserves the volume-weighted
-  // momentum sum V_i v_i exactly; the mass-weighted sum only where the density is uniform.
-  vec3 p0 = vec3::Zero(), p1 = vec3::Zero(), q0 = vec3::Zero(), q1 = vec3::Zero();
-  real e0 = 0, e1 = 0, pscale = 0, qscale = 0;
+  CHECK(im.last_solve().converged);
+  // The central form's pair forces are equal, opposite and along x_ij (weight 2 m_i m_j / (rho_i + rho_j)), so the
+  // solve conserves the mass-weighted linear and angular momentum up to its residual, for any densities.
+  vec3 q0 = vec3::Zero(), q1 = vec3::Zero(), l0 = vec3::Zero(), l1 = vec3::Zero();
+  real e0 = 0, e1 = 0, qscale = 0, lscale = 0;
   const auto v = fx.fluid.velocities();
+  const auto x = fx.fluid.positions();
   const auto m = fx.fluid.masses();
-  const auto rho = fx.fluid.densities();
   for (std::size_t i = 0; i < v.size(); ++i) {
     const vec3 vn = v[i] + dt * fx.accel[i];
-    const real vol = m[i] / rho[i];
-    p0 += vol * v[i];
-    p1 += vol * vn;
-    pscale += vol * v[i].norm();
     q0 += m[i] * v[i];
     q1 += m[i] * vn;
     qscale += m[i] * v[i].norm();
+    l0 += m[i] * x[i].cross(v[i]);
+    l1 += m[i] * x[i].cross(vn);
+    lscale += m[i] * x[i].norm() * v[i].norm();
     e0 += m[i] * v[i].squaredNorm();
     e1 += m[i] * vn.squaredNorm();
   }
   fmt::print(
-      "implicit viscosity at 1000 x the limit: |d sum V v| / sum V|v| = {:.2e}, |d sum m v| / sum m|v| = {:.2e}, energy ratio {:.2e}\n",
-      static_cast<double>((p1 - p0).norm() / pscale), static_cast<double>((q1 - q0).norm() / qscale), static_cast<double>(e1 / e0));
-  CHECK((p1 - p0).norm() / pscale < real(1e-4));
-  CHECK((q1 - q0).norm() / qscale < real(2e-2));
+      "implicit viscosity at 1000 x the limit ({} CG iterations): |d sum m v| / sum m|v| = {:.2e}, |d sum m x x v| / sum m|x||v| = {:.2e}, "
+      "energy ratio {:.2e}\n",
+      im.last_solve().iterations, static_cast<double>((q1 - q0).norm() / qscale), static_cast<double>((l1 - l0).norm() / lscale),
+      static_cast<double>(e1 / e0));
+  CHECK((q1 - q0).norm() / qscale < real(1e-4));
+  CHECK((l1 - l0).norm() / lscale < real(1e-4));
   CHECK(e1 < e0);
 }
 

@@ -9,10 +9,17 @@
 // diffusion time L^2/nu (close to steady).
 //
 // Where the wall is: the fluid fills y in [0, L] (rows at s/2 ... L - s/2), the wall particles start at
-// y = -s/2 and L + s/2. The Brookshaw wall coupling treats a wall particle as fluid at the wall velocity,
-// so the no-slip plane is the first wall row, not the midpoint: the analytic solution is taken for the
-// width L + s with y measured from the first bottom wall row. (Against width L the simulated Poiseuille
-// centre speed is 15% high, (13/12)^2 = 1.17 predicted.)
+// y = -s/2 and L + s/2. The wall coupling treats a wall particle as fluid at the wall velocity, so the
+// no-slip plane is the first wall row, not the midpoint: the analytic solution is taken for the width L + s
+// with y measured from the first bottom wall row. (Against width L the simulated Poiseuille centre speed of
+// the previous Brookshaw operator was 15% high, (13/12)^2 = 1.17 predicted.)
+//
+// The central operator (forces/viscosity.hpp) against the previous Brookshaw operator, error / u_ref early |
+// late: Poiseuille explicit 0.000 | 0.024 (was 0.003 | 0.014), implicit 2e-4 s 0.002 | 0.023 (0.001 | 0.013),
+// implicit 4e-3 s 0.040 | 0.023 (0.039 | 0.008); Couette explicit 0.003 | 0.011 (0.001 | 0.001), implicit 2e-4 s
+// 0.003 | 0.011 (0.004 | 0.001), implicit 4e-3 s 0.035 | 0.010 (0.038 | 0.004). The late (near-steady) profiles
+// are about 1% of u_ref further off; scaling the wall coupling (wall_friction 0.9) halves the late error but
+// triples the early one, so the coupling is left as it is and the tolerances are unchanged.
 #include <fmt/format.h>
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -109,15 +116,21 @@ profile_error measure(const Sim& sim, Exact&& exact) {
   return e;
 }
 
-template <class Viscosity>
-void run_poiseuille(const char* name, real dt_multiple, double tol_early, double tol_late,
-                    const typename Viscosity::settings_type& vs = {}) {
+// The sub-steps: the explicit viscous limit dt_factor h^2 / nu (0.015 h^2 / nu = 6e-5 s), and for the implicit
+// solver the steps the Brookshaw operator's tests used, 2e-4 s and 4e-3 s (0.05 and 1 h^2 / nu).
+real explicit_limit() {
   const real h = 2 * s;
-  const real dt = dt_multiple * ps::viscosity::explicit_laplacian{}.settings.dt_factor * h * h / nu;
+  return ps::viscosity::explicit_laplacian{}.settings.dt_factor * h * h / nu;
+}
+
+template <class Viscosity>
+void run_poiseuille(const char* name, real dt, double tol_early, double tol_late, const typename Viscosity::settings_type& vs = {}) {
+  const real h = 2 * s;
+  const real dt_multiple = dt / (h * h / nu);
   const real force = 8 * nu * u_ref / ((l + s) * (l + s));
   auto sim = make_channel<Viscosity>(force, dt, vs);
   const double diffusion_time = static_cast<double>((l + s) * (l + s) / nu);
-  fmt::print("Poiseuille, {}, dt = {} x viscous limit ({:.2e} s):\n", name, static_cast<double>(dt_multiple), static_cast<double>(dt));
+  fmt::print("Poiseuille, {}, dt = {:.3f} h^2/nu ({:.2e} s):\n", name, static_cast<double>(dt_multiple), static_cast<double>(dt));
   profile_error early, late;
   for (const double frac : {0.1, 0.5}) {
     const real t_target = static_cast<real>(frac * diffusion_time);
@@ -135,15 +148,15 @@ void run_poiseuille(const char* name, real dt_multiple, double tol_early, double
 }
 
 template <class Viscosity>
-void run_couette(const char* name, real dt_multiple, double tol_early, double tol_late, const typename Viscosity::settings_type& vs = {}) {
+void run_couette(const char* name, real dt, double tol_early, double tol_late, const typename Viscosity::settings_type& vs = {}) {
   const real h = 2 * s;
-  const real dt = dt_multiple * ps::viscosity::explicit_laplacian{}.settings.dt_factor * h * h / nu;
+  const real dt_multiple = dt / (h * h / nu);
   auto sim = make_channel<Viscosity>(0, dt, vs);
   auto& b = sim.boundary();
   for (std::size_t k = 0; k < b.size(); ++k)
     if (b.positions[k].y() > l) b.velocities[k] = vec3(u_ref, 0, 0);
   const double diffusion_time = static_cast<double>((l + s) * (l + s) / nu);
-  fmt::print("Couette, {}, dt = {} x viscous limit ({:.2e} s):\n", name, static_cast<double>(dt_multiple), static_cast<double>(dt));
+  fmt::print("Couette, {}, dt = {:.3f} h^2/nu ({:.2e} s):\n", name, static_cast<double>(dt_multiple), static_cast<double>(dt));
   profile_error early, late;
   for (const double frac : {0.1, 0.5}) {
     const real t_target = static_cast<real>(frac * diffusion_time);
@@ -163,19 +176,19 @@ void run_couette(const char* name, real dt_multiple, double tol_early, double to
 }  // namespace
 
 TEST_CASE("Poiseuille flow with explicit viscosity", "[validation][viscosity]") {
-  run_poiseuille<ps::viscosity::explicit_laplacian>("explicit", 1, 0.02, 0.05);
+  run_poiseuille<ps::viscosity::explicit_laplacian>("explicit", explicit_limit(), 0.02, 0.05);
 }
 
 TEST_CASE("Poiseuille flow with implicit viscosity", "[validation][viscosity]") {
-  run_poiseuille<ps::viscosity::implicit>("implicit", 1, 0.02, 0.05);
-  run_poiseuille<ps::viscosity::implicit>("implicit", 20, 0.06, 0.05);
+  run_poiseuille<ps::viscosity::implicit>("implicit", real(2e-4), 0.02, 0.05);
+  run_poiseuille<ps::viscosity::implicit>("implicit", real(4e-3), 0.06, 0.05);
 }
 
 TEST_CASE("Couette flow with explicit viscosity", "[validation][viscosity]") {
-  run_couette<ps::viscosity::explicit_laplacian>("explicit", 1, 0.02, 0.02);
+  run_couette<ps::viscosity::explicit_laplacian>("explicit", explicit_limit(), 0.02, 0.02);
 }
 
 TEST_CASE("Couette flow with implicit viscosity", "[validation][viscosity]") {
-  run_couette<ps::viscosity::implicit>("implicit", 1, 0.02, 0.02);
-  run_couette<ps::viscosity::implicit>("implicit", 20, 0.06, 0.02);
+  run_couette<ps::viscosity::implicit>("implicit", real(2e-4), 0.02, 0.02);
+  run_couette<ps::viscosity::implicit>("implicit", real(4e-3), 0.06, 0.02);
 }

@@ -1,22 +1,28 @@
 #pragma once
 /// @file
-/// viscosity::implicit: backward Euler for the viscous term (after Weiler et al. 2018), no time-step limit.
+/// viscosity::implicit: backward Euler for the viscous term (Weiler et al. 2018), no time-step limit.
 ///
-/// With the Brookshaw / Morris Laplacian of viscosity::explicit_laplacian (same weights, same wall
-/// coupling), apply() solves
-///   (I - dt nu L) v_new = v + dt a,     a = ctx.acceleration on entry (gravity and earlier forces),
+/// With the central operator of viscosity::explicit_laplacian (same pair weights, same wall coupling;
+/// a_i = -sum_j nu_ij w_ij c_ij (x_ij x_ij^T)(v_i - v_j) - wall nu_i sum_k psi_k c_ik (x_ik x_ik^T)(v_i - v_k),
+/// w_ij = 2 m_j / (rho_i + rho_j), c_ij = central_coefficient() >= 0), apply() solves
+///   (I - dt L) v_new = v + dt a,     a = ctx.acceleration on entry (gravity and earlier forces),
 /// and sets ctx.acceleration to (v_new - v) / dt, so the rest of the pipeline (pressure, integration) is
-/// unchanged. Row i is multiplied by the particle volume V_i = m_i / rho_i, which makes the system
-/// symmetric positive definite:
-///   V_i v_i + dt sum_j V_i V_j c_ij (v_i - v_j) + dt V_i sum_k psi_k c_ik v_i = V_i (v_i + dt a_i) + dt V_i sum_k psi_k c_ik v_k,
-///   c_ij = 2 nu_ij |x_ij . grad W_ij| / (|x_ij|^2 + 0.01 h^2),
-/// solved matrix-free by conjugate gradients with a Jacobi preconditioner. The operator acts on the three
-/// velocity components alike, so the per-particle 3x3 block Jacobi preconditioner is the scalar diagonal
-/// times I. Pair weights are computed once per solve and reused by every iteration.
+/// unchanged. Row i is multiplied by the particle mass m_i, which makes the system symmetric positive definite:
+///   m_i v_i + dt sum_j B_ij (v_i - v_j) + dt m_i wall nu_i sum_k psi_k c_ik x_ik x_ik^T v_i
+///     = m_i (v_i + dt a_i) + dt m_i wall nu_i sum_k psi_k c_ik x_ik x_ik^T v_k,
+///   B_ij = (2 m_i m_j / (rho_i + rho_j)) nu_ij c_ij x_ij x_ij^T = B_ji (3x3, positive semi-definite),
+/// i.e. M + dt K with K a sum of positive semi-definite pair blocks. (Weiler's m_j / rho_j weight needs the
+/// row scaling V_i instead; the symmetric weight conserves the mass-weighted momenta for any densities.)
+/// The pair blocks differ per pair, so the three velocity components are coupled: the solve is matrix-free
+/// conjugate gradients over vec3 unknowns with a block-Jacobi preconditioner (the inverse of each particle's
+/// 3x3 diagonal block m_i I + dt sum_j B_ij + wall part). Each pair stores one scalar dt m_i w_ij nu_ij c_ij;
+/// x_ij is re-formed from the positions in every product. The exact solution conserves the linear and angular
+/// momentum of the right-hand side (every pair term is central and antisymmetric); the CG residual
+/// (tolerance) bounds what a solve leaves.
 ///
 /// Warm start: from the previous sub-step's viscous acceleration (v0 = v + dt a + dt a_visc,prev, matched by
 /// particle id across reordering and removal) or from v + dt a. Stops when ||r|| <= tolerance ||b|| (2-norms of
-/// the scaled system) after at least min_iterations, or at max_iterations. Iterations go to
+/// the mass-scaled system) after at least min_iterations, or at max_iterations. Iterations go to
 /// ctx.report.viscosity_iterations; last_solve() has the residual and whether it converged.
 
 #include <algorithm>
@@ -24,7 +30,10 @@
 #include <cstdint>
 #include <vector>
 
+#include <Eigen/LU>
+
 #include "paintsph/core/parallel.hpp"
+#include "paintsph/forces/viscosity.hpp"
 #include "paintsph/policies.hpp"
 
 PAINTSPH_NAMESPACE_BEGIN
@@ -55,6 +64,8 @@ class implicit {
     std::size_t min_iterations = 1;           ///< at least this many CG iterations, in [0, max_iterations]
     std::size_t max_iterations = 100;         ///< cap, in [1, 10000]
     warm_start start = warm_start::previous;  ///< first guess
+    /// as explicit_laplacian::settings_type::lattice_calibrated: lattice_central_factor() (true) or 10 (false)
+    bool lattice_calibrated = true;
     /// Throws config_error when out of range.
     void validate() const {
       validate::in_range("viscosity.wall_friction", wall_friction, real(0), real(10));
@@ -83,43 +94,50 @@ class implicit {
     const real h = ctx.kernel.support();
     const real eta2 = real(0.01) * h * h;
     const real wall = settings.wall_friction;
+    const real factor = settings.lattice_calibrated ? lattice_central_factor(ctx.kernel, ctx.spacing) : isotropic_central_factor;
 
     coef_.resize(nl.indices.size());
     diag_.resize(n);
+    inv_diag_.resize(n);
     rhs_.resize(n);
     sol_.resize(n);
     r_.resize(n);
     z_.resize(n);
     p_.resize(n);
     q_.resize(n);
-    // Pair weights dt V_i V_j c_ij, the diagonal and the right-hand side.
+    // Pair weights dt m_i w_ij nu_ij c_ij, the 3x3 diagonal blocks, their inverses and the right-hand side.
     parallel_for_each(n, [&](std::size_t i) {
-      const real vi = m[i] / rho[i];
       const real nu_i = ctx.materials[mat[i]].kinematic_viscosity;
-      real off = 0;
+      mat3 off = mat3::Zero();
       const std::uint32_t begin = nl.offsets[i], end = nl.offsets[i + 1];
       for (std::uint32_t e = begin; e < end; ++e) {
         const std::uint32_t j = nl.indices[e];
         const real nu = real(0.5) * (nu_i + ctx.materials[mat[j]].kinematic_viscosity);
         const vec3 d = x[i] - x[j];
-        const real c = -real(2) * nu * d.dot(ctx.kernel.gradient(d)) / (d.squaredNorm() + eta2);
-        const real w = dt * (vi * (m[j] / rho[j])) * c;
+        const real c = central_coefficient(ctx.kernel, d.squaredNorm(), eta2, factor);
+        // 2 m_i m_j / (rho_i + rho_j) in one symmetric expression, so that coef_ of (i, j) and (j, i) are equal bit for bit.
+        const real w = dt * (real(2) * (m[i] * m[j]) / (rho[i] + rho[j])) * nu * c;
         coef_[e] = w;
-        off += w;
+        off += w * (d * d.transpose());
       }
-      real wall_diag = 0;
+      mat3 wall_block = mat3::Zero();
       vec3 wall_rhs = vec3::Zero();
       if (wall > 0) {
         for (const std::uint32_t k : ctx.boundary_neighbors.of(i)) {
           const vec3 d = x[i] - b.positions[k];
-          const real c = -wall * b.volumes[k] * real(2) * nu_i * d.dot(ctx.kernel.gradient(d)) / (d.squaredNorm() + eta2);
-          wall_diag += c;
-          wall_rhs += c * b.velocities[k];
+          const real c = wall * nu_i * b.volumes[k] * central_coefficient(ctx.kernel, d.squaredNorm(), eta2, factor);
+          const mat3 dd = c * (d * d.transpose());
+          wall_block += dd;
+          wall_rhs += dd * b.velocities[k];
         }
       }
-      diag_[i] = vi + off + dt * vi * wall_diag;
+      const real mi = m[i];
+      diag_[i] = mi * mat3::Identity() + off + (dt * mi) * wall_block;
+      // Inverted as (D / m_i)^-1 / m_i: D / m_i = I + (positive semi-definite) has det >= 1, while det D ~ m_i^3
+      // underflows for the light particles absorption leaves (a 1e-13 kg particle). A massless row is all zero.
+      inv_diag_[i] = mi > 0 ? mat3((diag_[i] / mi).inverse() / mi) : mat3::Zero();
       const vec3 vstar = v[i] + dt * ctx.acceleration[i];
-      rhs_[i] = vi * vstar + dt * vi * wall_rhs;
+      rhs_[i] = mi * vstar + (dt * mi) * wall_rhs;
       sol_[i] = vstar;
     });
     if (settings.start == warm_start::previous) add_previous_guess(f, dt);
@@ -128,7 +146,11 @@ class implicit {
       parallel_for_each(n, [&](std::size_t i) {
         vec3 s = diag_[i] * in[i];
         const std::uint32_t begin = nl.offsets[i], end = nl.offsets[i + 1];
-        for (std::uint32_t e = begin; e < end; ++e) s -= coef_[e] * in[nl.indices[e]];
+        for (std::uint32_t e = begin; e < end; ++e) {
+          const std::uint32_t j = nl.indices[e];
+          const vec3 d = x[i] - x[j];
+          s -= (coef_[e] * d.dot(in[j])) * d;
+        }
         out[i] = s;
       });
     };
@@ -141,7 +163,7 @@ class implicit {
     matvec(sol_, q_);
     parallel_for_each(n, [&](std::size_t i) {
       r_[i] = rhs_[i] - q_[i];
-      z_[i] = r_[i] / diag_[i];
+      z_[i] = inv_diag_[i] * r_[i];
       p_[i] = z_[i];
     });
     real rz = dot(r_, z_);
@@ -157,7 +179,7 @@ class implicit {
       parallel_for_each(n, [&](std::size_t i) {
         sol_[i] += alpha * p_[i];
         r_[i] -= alpha * q_[i];
-        z_[i] = r_[i] / diag_[i];
+        z_[i] = inv_diag_[i] * r_[i];
       });
       const real rz_new = dot(r_, z_);
       rnorm = std::sqrt(dot(r_, r_));
@@ -214,7 +236,8 @@ class implicit {
     });
   }
 
-  std::vector<real> coef_, diag_;
+  std::vector<real> coef_;
+  std::vector<mat3> diag_, inv_diag_;
   std::vector<vec3> rhs_, sol_, r_, z_, p_, q_, prev_accel_;
   std::vector<particle_id> prev_ids_;
   std::vector<std::uint32_t> slot_;
