@@ -27,7 +27,7 @@ foreach(_dir IN LISTS _test_dirs)
   set(_cost 0)
   if(_dir STREQUAL "validation")
     set(_cost 100)
-  elseif(_dir STREQUAL "scenes" OR _dir STREQUAL "forces" OR _dir STREQUAL "simulation")
+  elseif(_dir STREQUAL "scenes" OR _dir STREQUAL "forces" OR _dir STREQUAL "simulation" OR _dir STREQUAL "pressure")
     set(_cost 50)
   endif()
   catch_discover_tests(${_exe} TEST_PREFIX "${_dir}: " DISCOVERY_TIMEOUT 60

@@ -37,6 +37,7 @@
 #include "paintsph/neighbor/uniform_grid.hpp"
 #include "paintsph/policies.hpp"
 #include "paintsph/pressure/clavet_relaxation.hpp"
+#include "paintsph/pressure/dfsph.hpp"
 #include "paintsph/pressure/none.hpp"
 #include "paintsph/pressure/pcisph.hpp"
 #include "paintsph/pressure/wcsph.hpp"
