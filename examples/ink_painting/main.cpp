@@ -119,7 +119,7 @@ int main(int argc, char** argv) try {
   const auto t0 = std::chrono::steady_clock::now();
   std::size_t substeps = 0, dropped = 0;
   for (int f = 0; f < frames; ++f) {
-    const real t = sim.time();
+    const real t = static_cast<real>(sim.time());
     if (t >= drag_start && t < drag_end) {
       if (handle.empty()) {
         handle = ps::grab(sim.particles(), dot, real(0.009));

@@ -49,12 +49,20 @@ struct simulation_settings {
   real min_dt = real(1e-6);                ///< smallest sub-step, s, in (0, max_dt]
   real max_dt = real(0.005);               ///< largest sub-step, s, in [min_dt, 1]
   real fixed_dt = 0;                       ///< if > 0, every sub-step is this long (no adaptivity), s, in [0, 1]
-  std::size_t max_substeps = 20000;        ///< per advance() call; reaching it sets frame_incomplete, in [1, 1e7]
-  std::size_t reorder_interval = 25;       ///< sort particles into cell order every this many sub-steps (0 = never)
+  /// No sub-step is shorter than this fraction of the step the limits allow (or of fixed_dt); a shorter frame or
+  /// frame end is carried into the next advance() call (step_report::frame_carried), in [0.01, 1].
+  real min_substep_fraction = real(0.5);
+  std::size_t max_substeps = 20000;   ///< per advance() call; reaching it sets frame_incomplete, in [1, 1e7]
+  std::size_t reorder_interval = 25;  ///< sort particles into cell order every this many sub-steps (0 = never)
   /// What happens to a fluid particle that leaves `domain` (a splash over a tray wall, a stream off the canvas):
   /// false keeps it (it falls on, sets step_report::particles_left_domain, and its speed can shrink the CFL step);
   /// true removes it at the end of the sub-step it left in and counts it in step_report::removed_outside.
   bool remove_outside = false;
+  /// Kinematic boundaries: when true, every sub-step moves each boundary particle by dt times its velocity
+  /// (boundary_set::velocities), so a plate, a tray or a brush given a velocity moves and pushes the fluid. When
+  /// false, boundary particles stay where they are unless the user moves them between advance() calls. Either
+  /// way the boundary neighbour grid is re-indexed whenever boundary positions changed since it was last built.
+  bool move_boundaries = false;
 
   /// Kernel support h, m.
   [[nodiscard]] real support() const noexcept { return smoothing_ratio * spacing; }
@@ -68,6 +76,7 @@ struct simulation_settings {
     validate::in_range("settings.max_dt", max_dt, real(1e-9), real(1));
     validate::in_range("settings.min_dt", min_dt, real(1e-12), max_dt);
     validate::in_range("settings.fixed_dt", fixed_dt, real(0), real(1));
+    validate::in_range("settings.min_substep_fraction", min_substep_fraction, real(0.01), real(1));
     validate::in_range("settings.max_substeps", max_substeps, std::size_t{1}, std::size_t{10000000});
   }
 };
@@ -90,6 +99,9 @@ class basic_simulation {
   using elasticity_type = typename P::elasticity_type;  ///< elasticity slot
   using diffusion_type = typename P::diffusion_type;    ///< diffusion slot
   using absorption_type = typename P::absorption_type;  ///< absorption slot
+  /// True when the pressure slot solves a constraint (its acceleration holds the density at the chosen dt, as
+  /// pcisph and dfsph do) rather than applying an explicit force (wcsph, clavet_relaxation).
+  static constexpr bool constraint_pressure = requires { requires pressure_type::constraint_solver; };
 
   /// Use simulation_builder; this constructor takes already validated parts.
   basic_simulation(simulation_settings s, std::vector<fluid_material> materials, std::vector<paper_material> papers, particle_set fluid,
@@ -100,30 +112,45 @@ class basic_simulation {
         fluid_(std::move(fluid)),
         boundary_(std::move(boundary)),
         kernel_(s.support()) {
-    if (boundary_.size() > 0) {
-      boundary_grid_.index(boundary_.positions, kernel_.support(), settings_.domain);
-    }
+    if (boundary_.size() > 0) index_boundary();
   }
 
   /// Advances the simulation by frame_dt seconds in adaptive sub-steps (or settings.fixed_dt ones).
   /// Never throws on physics trouble: the report carries flags. If the state becomes non-finite, it is
-  /// rolled back to where it was at the start of this call and non_finite_state is set.
-  step_report advance(real frame_dt) {
+  /// rolled back to where it was at the start of this call and non_finite_state is set. A frame_dt that is
+  /// NaN, infinite, zero or negative steps nothing and sets invalid_frame_dt.
+  ///
+  /// Frames of any positive length are safe: no sub-step is shorter than settings.min_substep_fraction times the
+  /// step the stability limits allow (a pressure solver asked to hold the density over a far shorter step kicks
+  /// the particles: one 1e-8 s frame turned water at rest into particles at 2,880 m/s). A frame, or the end of
+  /// one, shorter than that is carried into the next advance() call (frame_carried is set): time() includes the
+  /// carried time, and the particles show the state carried_time() seconds before it.
+  step_report advance(double frame_dt) {
     step_report r;
-    if (!(std::isfinite(frame_dt) && frame_dt > 0)) return r;
+    if (!(std::isfinite(frame_dt) && frame_dt > 0)) {
+      r.invalid_frame_dt = true;
+      return r;
+    }
     snapshot_ = fluid_;
     snapshot_boundary_ = boundary_;
+    const double carried = carried_;
     // Time is accumulated in double so that a frame of many sub-steps ends exactly, without a sliver
     // of a last step (a float clock at t = 2 s has 2e-7 s of rounding).
-    const double t_end = time_ + static_cast<double>(frame_dt);
+    const double t_end = time_ + carried_ + frame_dt;
     double t = time_;
-    while (t_end - t > 1e-9 * static_cast<double>(frame_dt)) {
+    carried_ = 0;
+    while (t_end - t > 1e-12 * std::max(1.0, t_end)) {
       if (r.substeps >= settings_.max_substeps) {
         r.frame_incomplete = true;
         break;
       }
       const double remaining = t_end - t;
       double dt = static_cast<double>(settings_.fixed_dt > 0 ? settings_.fixed_dt : choose_dt(r));
+      if (remaining < static_cast<double>(settings_.min_substep_fraction) * dt) {
+        carried_ = remaining;
+        r.frame_carried = true;
+        break;
+      }
       if (dt >= remaining * (1 - 1e-6)) {
         dt = remaining;
       } else if (1.5 * dt > remaining) {
@@ -133,6 +160,7 @@ class basic_simulation {
       if (!state_finite()) {
         fluid_ = snapshot_;
         boundary_ = snapshot_boundary_;
+        carried_ = carried;
         r.non_finite_state = true;
         r.simulated = 0;
         return r;
@@ -145,8 +173,11 @@ class basic_simulation {
     return r;
   }
 
-  /// Simulated time, s.
-  [[nodiscard]] real time() const noexcept { return static_cast<real>(time_); }
+  /// Simulated time, s: the double clock of the frames advanced so far, including a carried remainder.
+  [[nodiscard]] double time() const noexcept { return time_ + carried_; }
+  /// Time carried into the next advance() call because it was shorter than the shortest sub-step allowed, s
+  /// (the particles show the state at time() - carried_time()).
+  [[nodiscard]] double carried_time() const noexcept { return carried_; }
   /// Fluid particles (read every frame, zero copy; spans valid until the next advance()).
   [[nodiscard]] const particle_set& particles() const noexcept { return fluid_; }
   /// Fluid particles, writable between advance() calls (e.g. to set velocities).
@@ -225,9 +256,7 @@ class basic_simulation {
     const auto v = fluid_.velocities();
     const real v2 = parallel_reduce_each(
         v.size(), real(0), [&](std::size_t i) { return v[i].squaredNorm(); }, [](real a, real b) { return std::max(a, b); });
-    real a2 = parallel_reduce_each(
-        accel_.size(), real(0), [&](std::size_t i) { return accel_[i].squaredNorm(); }, [](real a, real b) { return std::max(a, b); });
-    a2 = std::max(a2, settings_.gravity.squaredNorm());
+    const real a2 = std::max(force_a2_, settings_.gravity.squaredNorm());
     real dt = settings_.max_dt;
     if (v2 > 0) dt = std::min(dt, settings_.cfl * h / std::sqrt(v2));
     if (a2 > 0) dt = std::min(dt, settings_.force_factor * std::sqrt(h / std::sqrt(a2)));
@@ -255,6 +284,9 @@ class basic_simulation {
     outside_ = stats.outside;
     grid.build_self_lists(ff_);
     if (boundary_.size() > 0) {
+      // Boundary particles moved by the user or by settings.move_boundaries are searched where they are now.
+      if (!std::equal(boundary_.positions.begin(), boundary_.positions.end(), indexed_boundary_.begin(), indexed_boundary_.end()))
+        index_boundary();
       boundary_grid_.build_query_lists(fluid_.positions(), fb_);
     } else {
       fb_.offsets.assign(fluid_.size() + 1, 0);
@@ -277,7 +309,16 @@ class basic_simulation {
     });
   }
 
+  // Largest |a|^2 of the accelerations in `accel_`, m^2/s^4.
+  [[nodiscard]] real max_acceleration2() const {
+    return parallel_reduce_each(
+        accel_.size(), real(0), [&](std::size_t i) { return accel_[i].squaredNorm(); }, [](real a, real b) { return std::max(a, b); });
+  }
+
   void substep(real dt, real t, step_report& r) {
+    if (settings_.move_boundaries) {
+      parallel_for_each(boundary_.size(), [&](std::size_t k) { boundary_.positions[k] += dt * boundary_.velocities[k]; });
+    }
     update_neighbors();
     compute_density();
     const std::size_t n = fluid_.size();
@@ -286,6 +327,10 @@ class basic_simulation {
     context_type ctx = make_context(dt, t, r);
     if constexpr (viscosity_type::enabled) viscosity_.apply(ctx);
     if constexpr (elasticity_type::enabled) elasticity_.apply(ctx);
+    // The force limit dt <= force_factor sqrt(h / |a|) is for the explicit forces. A constraint solver's
+    // pressure acceleration is whatever holds the density at this dt (it scales with 1 / dt), so it is left
+    // out: counting it made the limit shrink with the step it chose (the 100k dam break ran at 0.16 ms).
+    if constexpr (constraint_pressure) force_a2_ = max_acceleration2();
     if constexpr (pressure_type::enabled) {
       const pressure_result pr = pressure_.solve(ctx);
       r.pressure_iterations += pr.iterations;
@@ -294,6 +339,7 @@ class basic_simulation {
       r.mean_density_error = std::max(r.mean_density_error, pr.mean_error);
       if (!pr.converged) r.pressure_not_converged = true;
     }
+    if constexpr (!constraint_pressure) force_a2_ = max_acceleration2();
     const auto x = fluid_.positions();
     const auto v = fluid_.velocities();
     parallel_for_each(n, [&](std::size_t i) {
@@ -329,6 +375,11 @@ class basic_simulation {
     if (any) r.removed_outside += fluid_.remove_if(remove_);
   }
 
+  void index_boundary() {
+    boundary_grid_.index(boundary_.positions, kernel_.support(), settings_.domain);
+    indexed_boundary_ = boundary_.positions;
+  }
+
   bool state_finite() const {
     const auto x = fluid_.positions();
     const auto v = fluid_.velocities();
@@ -343,6 +394,7 @@ class basic_simulation {
   boundary_set boundary_, snapshot_boundary_;
   kernel_type kernel_;
   typename P::neighbor_type grid_, boundary_grid_;
+  std::vector<vec3> indexed_boundary_;  // boundary positions when boundary_grid_ was built
   neighbor::neighbor_lists ff_, fb_;
   std::vector<vec3> accel_;
   std::vector<std::uint8_t> remove_;
@@ -351,8 +403,10 @@ class basic_simulation {
   elasticity_type elasticity_;
   diffusion_type diffusion_;
   absorption_type absorption_;
-  double time_ = 0;
+  double time_ = 0;     // the clock of the state, s
+  double carried_ = 0;  // frame time carried into the next advance() call, s
   std::size_t steps_ = 0, outside_ = 0;
+  real force_a2_ = 0;  // largest |a|^2 of the explicit accelerations of the last sub-step, m^2/s^4
 
   template <class>
   friend class simulation_builder;

@@ -17,6 +17,10 @@ struct step_report {
   bool particles_left_domain = false;   ///< some fluid particle is outside the simulation domain
   bool dt_at_minimum = false;           ///< some sub-step wanted a dt below settings.min_dt (stability not guaranteed)
   bool frame_incomplete = false;        ///< stopped at settings.max_substeps before reaching the frame end
+  bool invalid_frame_dt = false;        ///< advance() was given a NaN, infinite, zero or negative frame_dt; nothing was stepped
+  /// Not a fault: the frame (or its end) was shorter than the shortest sub-step allowed and was carried into the
+  /// next advance() call (settings.min_substep_fraction; basic_simulation::carried_time()).
+  bool frame_carried = false;
 
   // ---- statistics ----
   std::size_t substeps = 0;                        ///< sub-steps taken
@@ -35,7 +39,7 @@ struct step_report {
 
   /// True when any flag is set.
   [[nodiscard]] bool any_flag() const noexcept {
-    return pressure_not_converged || non_finite_state || particles_left_domain || dt_at_minimum || frame_incomplete;
+    return pressure_not_converged || non_finite_state || particles_left_domain || dt_at_minimum || frame_incomplete || invalid_frame_dt;
   }
 };
 

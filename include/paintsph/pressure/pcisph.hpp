@@ -9,8 +9,10 @@
 ///
 /// Convergence is measured on compression only (each particle's error clamped at >= 0), because the
 /// signed mean is pulled down by under-dense free-surface particles and stops the solver too early.
-/// The loop stops when the MEAN compression is at or under `tolerance` after at least `min_iterations`;
-/// the max is reported as well. Each sub-step starts from zero pressure unless warm_start is set.
+/// The loop stops after at least `min_iterations` when the MEAN compression is at or under `tolerance` and the
+/// largest one at or under `max_tolerance` (the mean alone accepts 36-66% local compression as converged;
+/// max_tolerance is off by default, see its comment).
+/// Each sub-step starts from zero pressure unless warm_start is set.
 
 #include <algorithm>
 #include <cmath>
@@ -44,29 +46,35 @@ template <class Kernel>
 /// PCISPH pressure solver.
 class pcisph {
  public:
-  static constexpr bool enabled = true;  ///< always runs
+  static constexpr bool enabled = true;            ///< always runs
+  static constexpr bool constraint_solver = true;  ///< its acceleration holds the density (not in the force limit)
   /// Settings.
   struct settings_type {
-    real tolerance = real(0.01);       ///< eta: stop when the mean relative compression is <= this, in (0, 1)
+    real tolerance = real(0.01);  ///< eta: the mean relative compression must be <= this to stop, in [1e-6, 1)
+    /// and the largest relative compression of any particle <= this, in [tolerance, 1). Off (0.999) by default:
+    /// at 0.01 the logo scene (tests/scenes/logo_test.cpp) hit the iteration cap in 11 of its 12 frames.
+    real max_tolerance = real(0.999);
     std::size_t min_iterations = 3;    ///< at least this many corrections, in [1, max_iterations]
     std::size_t max_iterations = 100;  ///< cap; the step flags pressure_not_converged when reached, in [1, 10000]
     bool warm_start = false;           ///< start from the previous sub-step's pressure (off: it lets pressure noise
-                                       ///< accumulate across sub-steps, and a resting column never settles)
-    real relaxation = 1;               ///< omega in p += omega * delta * (rho* - rho0), in (0, 1]; 1 is Solenthaler's
+                                       ///< accumulate across sub-steps; a settled column moved at 0.27 m/s against
+                                       ///< 0.06 m/s cold, tests/simulation/frame_test.cpp's scene)
+    real relaxation = 1;               ///< omega in p += omega * delta * (rho* - rho0), in [1e-3, 1]; 1 is Solenthaler's
                                        ///< update, which overshoots the short-wavelength modes and diverges slowly
-    /// Gravity limit dt <= gravity_dt_factor * sqrt(h / |g|), in [1e-4, 1]. The predict-correct loop stops
-    /// converging on fluid at rest when a sub-step's free-fall displacement g dt^2 grows past about 1% of h:
-    /// a 1 cm column (h = 2 cm) ran unflagged for 3 s at dt = 2.3 and 3 ms, and at 4.5 ms (the 0.1 force
-    /// limit) hit the 100-iteration cap after 0.08 s and threw a particle out of the tank. 0.05 gives 2.3 ms
-    /// there. Moving fluid is usually held below this by the CFL and force limits already.
+    /// Gravity limit dt <= gravity_dt_factor * sqrt(h / |g|), in [0, 1]; 0 = no such limit. The predict-correct
+    /// loop stops converging on fluid at rest when a sub-step's free-fall displacement g dt^2 grows past about 1%
+    /// of h: a 1 cm column (h = 2 cm) ran unflagged for 3 s at dt = 2.3 and 3 ms, and at 4.5 ms (the 0.1 force
+    /// limit) hit the 100-iteration cap after 0.08 s and threw a particle out of the tank; with the warm start
+    /// it diverges at 4.5 ms too (bench/sweeps/column_depth_sweep). 0.05 gives 2.3 ms there.
     real gravity_dt_factor = real(0.05);
     /// Throws config_error when out of range.
     void validate() const {
       validate::in_range("pcisph.tolerance", tolerance, real(1e-6), real(0.999));
+      validate::in_range("pcisph.max_tolerance", max_tolerance, tolerance, real(0.999));
       validate::in_range("pcisph.max_iterations", max_iterations, std::size_t{1}, std::size_t{10000});
       validate::in_range("pcisph.min_iterations", min_iterations, std::size_t{1}, max_iterations);
       validate::in_range("pcisph.relaxation", relaxation, real(1e-3), real(1));
-      validate::in_range("pcisph.gravity_dt_factor", gravity_dt_factor, real(1e-4), real(1));
+      validate::in_range("pcisph.gravity_dt_factor", gravity_dt_factor, real(0), real(1));
     }
   };
   settings_type settings;  ///< settings
@@ -120,7 +128,8 @@ class pcisph {
       });
       measure_compression(
           n, [&](std::size_t i) { return err_[i] / ctx.rest_density(i); }, res);
-      if (res.iterations >= settings.min_iterations && res.mean_error <= settings.tolerance) break;
+      if (res.iterations >= settings.min_iterations && res.mean_error <= settings.tolerance && res.max_error <= settings.max_tolerance)
+        break;
       if (res.iterations >= settings.max_iterations) {
         res.converged = false;
         break;
@@ -142,7 +151,7 @@ class pcisph {
   template <class Ctx>
   [[nodiscard]] real max_dt(const Ctx& ctx) const noexcept {
     const real g = ctx.gravity.norm();
-    return g > 0 ? settings.gravity_dt_factor * std::sqrt(ctx.kernel.support() / g) : no_dt_limit;
+    return g > 0 && settings.gravity_dt_factor > 0 ? settings.gravity_dt_factor * std::sqrt(ctx.kernel.support() / g) : no_dt_limit;
   }
 
  private:

@@ -195,9 +195,9 @@ struct pollock {
   std::size_t emit(Sim& sim, real frame_dt) {
     if (nozzles_.empty()) {
       budget_ = measure_totals(sim);
-      for (std::size_t k = 0; k < colours.size(); ++k) nozzles_.emplace_back(nozzle_at(k, sim.time()));
+      for (std::size_t k = 0; k < colours.size(); ++k) nozzles_.emplace_back(nozzle_at(k, static_cast<real>(sim.time())));
     }
-    const real t = sim.time();
+    const real t = static_cast<real>(sim.time());
     std::size_t added = 0;
     for (std::size_t k = 0; k < nozzles_.size(); ++k) {
       nozzle& n = nozzles_[k];

@@ -186,7 +186,7 @@ struct dam_break {
   front_errors compare_martin_moyce(Sim& sim, F&& at_row) const {
     front_errors e;
     for (const auto& [T, Z] : martin_moyce) {
-      const auto r = sim.advance(static_cast<real>(time_of(T)) - sim.time());
+      const auto r = sim.advance(time_of(T) - sim.time());
       const double dev = front_deviation(sim.particles(), Z);
       e.add(dev);
       at_row(T, Z, dev, r);

@@ -1,0 +1,166 @@
+// Deep resting columns at the library's defaults: water (nu = 1e-6 m^2/s, no numerical viscosity) in the
+// hydrostatic tank at 20, 40, 80 and 160 layers, for each pressure solver. Each column rests for `seconds`
+// simulated seconds in frames of 0.1 s (the last second in 0.01 s frames, which are also the samples of the
+// time-averaged pressure); the CSV row reports flags, particles out of the tank, compression, pressure error,
+// iterations per sub-step and the cost. This is the long run behind the issue-15 bounds (the default ctest run
+// holds the 20- and 80-layer columns); `--wide` makes the 160-layer column 25 x 25 wide (100k particles).
+//
+//   column_depth_sweep [--quick | --full] [--out FILE.csv] [--layers 20,40,80,160] [--solver pcisph|wcsph|all]
+//                      [--seconds 3] [--wide] [--verbose]
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "../common/sweep_common.hpp"
+#include "../common/thread_counts.hpp"
+#include "paintsph/pressure/wcsph.hpp"
+#include "paintsph/scenes/scenes.hpp"
+
+namespace ps = paintsph;
+using ps::real;
+
+namespace {
+
+struct options {
+  std::vector<std::size_t> layers{20, 40, 80, 160};
+  std::string solver = "pcisph";
+  double seconds = 3;
+  bool wide = false, verbose = false;
+  ps::pressure::pcisph::settings_type pcisph;  // --pcisph-* flags
+  std::string out;
+};
+
+struct result {
+  std::size_t particles = 0, substeps = 0, iterations = 0, max_iterations = 0, flagged_frames = 0, out = 0;
+  double max_compression = 0;  // largest over the sampled frames, recomputed at the frame's positions
+  double pressure_rms = 0, instant_rms = 0, wall_s = 0, dt_mean = 0;
+};
+
+template <class Policies>
+result run(std::size_t layers, const options& o, const typename Policies::pressure_type::settings_type& pressure) {
+  ps::scenes::hydrostatic_column scene;
+  scene.viscosity = real(1e-6);
+  scene.height = static_cast<real>(layers) * scene.spacing;
+  if (o.wide && layers >= 160) scene.width = real(0.25);
+  ps::simulation_builder<Policies> b;
+  scene.configure(b);
+  b.pressure(pressure);
+  auto sim = b.build();
+  result r;
+  r.particles = sim.particles().size();
+  ps::scenes::hydrostatic_column::pressure_deviation average;
+  const auto t0 = std::chrono::steady_clock::now();
+  const int frames = static_cast<int>(std::lround(o.seconds * 10));
+  for (int f = 0; f < frames; ++f) {
+    const bool sample = f >= frames - 10;
+    for (int k = 0; k < (sample ? 10 : 1); ++k) {
+      const auto rep = sim.advance(sample ? 0.01 : 0.1);
+      r.substeps += rep.substeps;
+      r.iterations += rep.pressure_iterations;
+      r.max_iterations = std::max(r.max_iterations, rep.max_pressure_iterations);
+      r.flagged_frames += rep.any_flag() ? 1 : 0;
+      if (sample) average.add(scene, sim.particles());
+      if (o.verbose) {
+        double ke = 0, vmax = 0;
+        std::size_t above = 0, side = 0;
+        const auto tank = scene.tank();
+        for (std::size_t i = 0; i < sim.particles().size(); ++i) {
+          const auto& x = sim.particles().positions()[i];
+          const double v2 = static_cast<double>(sim.particles().velocities()[i].squaredNorm());
+          ke += 0.5 * static_cast<double>(sim.particles().masses()[i]) * v2;
+          vmax = std::max(vmax, std::sqrt(v2));
+          if (!tank.contains(x)) ++(x.y() > tank.hi.y() ? above : side);
+        }
+        fmt::print(stderr, "  KE {:.3e} J, vmax {:.3f} m/s, out above {} elsewhere {}\n", ke, vmax, above, side);
+      }
+      if (o.verbose)
+        fmt::print(stderr,
+                   "  t {:.2f} s: {} sub-steps, dt {:.2e}..{:.2e} s, iterations {} (max {}), compression mean {:.4f} max {:.4f}{}\n",
+                   sim.time(), rep.substeps, static_cast<double>(rep.dt_min), static_cast<double>(rep.dt_max), rep.pressure_iterations,
+                   rep.max_pressure_iterations, static_cast<double>(rep.mean_density_error), static_cast<double>(rep.max_density_error),
+                   rep.any_flag() ? " FLAGGED" : "");
+    }
+  }
+  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.instant_rms = scene.measure(sim).pressure_rms;
+  const auto m = scene.measure(sim, &average);
+  r.pressure_rms = m.pressure_rms;
+  r.max_compression = m.max_compression;
+  r.out = m.outside;
+  r.dt_mean = o.seconds / static_cast<double>(std::max<std::size_t>(r.substeps, 1));
+  return r;
+}
+
+options parse(int argc, char** argv) {
+  options o;
+  for (int i = 1; i < argc; ++i) {
+    const std::string_view a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) throw std::invalid_argument(fmt::format("{} needs a value", a));
+      return argv[++i];
+    };
+    if (a == "--quick") {
+      o.layers = {20, 40, 80};
+      o.seconds = 1;
+    } else if (a == "--full") {
+    } else if (a == "--out") {
+      o.out = value();
+    } else if (a == "--layers") {
+      o.layers.clear();
+      // A comma-separated list of whole numbers, parsed like --threads lists (each in [1, 1024]).
+      o.layers = paintsph_bench::parse_thread_counts(value());
+    } else if (a == "--solver") {
+      o.solver = value();
+    } else if (a == "--seconds") {
+      o.seconds = std::stod(value());
+    } else if (a == "--pcisph-tolerance") {
+      o.pcisph.tolerance = static_cast<real>(std::stod(value()));
+    } else if (a == "--pcisph-max-tolerance") {
+      o.pcisph.max_tolerance = static_cast<real>(std::stod(value()));
+    } else if (a == "--pcisph-relaxation") {
+      o.pcisph.relaxation = static_cast<real>(std::stod(value()));
+    } else if (a == "--pcisph-gravity-dt-factor") {
+      o.pcisph.gravity_dt_factor = static_cast<real>(std::stod(value()));
+    } else if (a == "--pcisph-cold") {
+      o.pcisph.warm_start = false;
+    } else if (a == "--verbose") {
+      o.verbose = true;
+    } else if (a == "--wide") {
+      o.wide = true;
+    } else {
+      throw std::invalid_argument(fmt::format("unknown flag {}", a));
+    }
+  }
+  return o;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) try {
+  const options o = parse(argc, argv);
+  paintsph_bench::csv_sink csv(o.out,
+                               "solver,layers,particles,seconds,substeps,dt_mean_s,mean_iterations,max_iterations,flagged_frames,"
+                               "particles_out,max_compression,pressure_rms_avg,pressure_rms_instant,wall_s,wall_ms_per_simulated_s");
+  auto row = [&](std::string_view solver, std::size_t layers, const result& r) {
+    csv.row(fmt::format("{},{},{},{},{},{:.3e},{:.2f},{},{},{},{:.5f},{:.5f},{:.5f},{:.2f},{:.1f}", solver, layers, r.particles, o.seconds,
+                        r.substeps, r.dt_mean,
+                        static_cast<double>(r.iterations) / static_cast<double>(std::max<std::size_t>(r.substeps, 1)), r.max_iterations,
+                        r.flagged_frames, r.out, r.max_compression, r.pressure_rms, r.instant_rms, r.wall_s, 1000 * r.wall_s / o.seconds));
+  };
+  for (const std::size_t layers : o.layers) {
+    if (o.solver == "pcisph" || o.solver == "all") row("pcisph", layers, run<ps::policies<>>(layers, o, o.pcisph));
+    if (o.solver == "wcsph" || o.solver == "all")
+      row("wcsph", layers,
+          run<ps::policies<ps::neighbor::uniform_grid, ps::pressure::wcsph>>(
+              layers, o, {.speed_of_sound = static_cast<real>(10 * std::sqrt(9.81 * 0.01 * static_cast<double>(layers)))}));
+  }
+  return 0;
+} catch (const std::exception& e) {
+  fmt::print(stderr, "column_depth_sweep: {}\n", e.what());
+  return 2;
+}
