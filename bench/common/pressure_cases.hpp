@@ -10,6 +10,7 @@
 #include <tbb/info.h>
 
 #include "paintsph/paintsph.hpp"
+#include "paintsph/pressure/dfsph.hpp"
 #include "paintsph/pressure/wcsph.hpp"
 #include "paintsph/scenes/scenes.hpp"
 #include "sweep_common.hpp"
@@ -20,6 +21,7 @@ namespace ps = paintsph;
 
 using pcisph_policies = ps::policies<ps::neighbor::uniform_grid, ps::pressure::pcisph>;
 using wcsph_policies = ps::policies<ps::neighbor::uniform_grid, ps::pressure::wcsph>;
+using dfsph_policies = ps::policies<ps::neighbor::uniform_grid, ps::pressure::dfsph>;
 
 /// CSV header of every pressure and resolution row (bench/plots/pressure.py and resolution.py read it).
 inline constexpr const char* case_header =
@@ -61,10 +63,19 @@ struct case_result {
   }
 };
 
-/// Pressure settings of either solver from the sweep's parameter (eta for PCISPH, c in m/s for WCSPH).
+/// Pressure settings of each solver from the sweep's parameter (eta for PCISPH and DFSPH, c in m/s for WCSPH).
 inline ps::pressure::pcisph::settings_type pcisph_settings(double eta) {
   ps::pressure::pcisph::settings_type s;
   s.tolerance = static_cast<ps::real>(eta);
+  return s;
+}
+/// DFSPH: mean compression tolerance eta, max compression tolerance 10 eta (capped at 1; the defaults are 0.1% and 1%),
+/// divergence tolerance eta; the other settings are the defaults.
+inline ps::pressure::dfsph::settings_type dfsph_settings(double eta) {
+  ps::pressure::dfsph::settings_type s;
+  s.tolerance = static_cast<ps::real>(eta);
+  s.max_tolerance = static_cast<ps::real>(std::min(1.0, 10 * eta));
+  s.divergence_tolerance = static_cast<ps::real>(eta);
   return s;
 }
 inline ps::pressure::wcsph::settings_type wcsph_settings(double c) {

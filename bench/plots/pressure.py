@@ -6,7 +6,7 @@
 defaults: docs/images/ and docs/images/. Reads every pressure_sweep*.csv in the csv folder (the float and the
 double runs; rows carry their precision) and writes pressure_error_vs_cost.png: one log-log panel per error,
 x = CPU ms per simulated second (process CPU time over all threads: the machine is shared), one line per solver
-(PCISPH over eta, PCISPH with min 1 iteration over eta, WCSPH over the speed of sound c); filled markers float,
+(PCISPH over eta, PCISPH with min 1 iteration over eta, DFSPH over eta, WCSPH over the speed of sound c); filled markers float,
 hollow markers double. Points whose run set a flag (other than pressure_not_converged) are crossed.
 """
 import csv
@@ -28,6 +28,7 @@ PANELS = [
 ]
 STYLE = {"pcisph": ("#1f5fa8", "o", "PCISPH, eta (min 3 it.)"),
          "pcisph_min1": ("#4fa3d9", "s", "PCISPH, eta (min 1 it.)"),
+         "dfsph": ("#2e8b3a", "D", "DFSPH, eta (max 10 eta)"),
          "wcsph": ("#c8442b", "^", "WCSPH, c m/s")}
 
 
@@ -41,7 +42,7 @@ def load(folder):
 
 def label(method, p):
     p = float(p)
-    return f"{100 * p:g}%" if method.startswith("pcisph") else f"{p:g}"
+    return f"{100 * p:g}%" if method.startswith(("pcisph", "dfsph")) else f"{p:g}"
 
 
 def main():
@@ -56,8 +57,8 @@ def main():
                 sel = [r for r in rows if r["case"] == case and r["error_kind"] == kind and r["method"] == method and r["precision"] == prec]
                 if not sel:
                     continue
-                # along the solver's parameter: eta decreasing (PCISPH), c increasing (WCSPH)
-                sel.sort(key=lambda r: -float(r["parameter"]) if method.startswith("pcisph") else float(r["parameter"]))
+                # along the solver's parameter: eta decreasing (PCISPH, DFSPH), c increasing (WCSPH)
+                sel.sort(key=lambda r: float(r["parameter"]) * (1 if method == "wcsph" else -1))
                 xs = [float(r["cpu_ms_per_simulated_second"]) for r in sel]
                 ys = [max(float(r[col]), 1e-6) for r in sel]
                 hollow = prec == "double"

@@ -2,6 +2,8 @@
 //
 // PCISPH at eta in {10%, 3%, 1%, 0.3%, 0.1%} (mean compression tolerance, default min 3 / max 100 iterations;
 // method pcisph_min1: min 1 iteration, eta in {10%, 3%, 1%, 0.3%})
+// and DFSPH (divergence-free SPH, pressure::dfsph) at eta in {3%, 1%, 0.3%, 0.1%} (mean compression tolerance eta,
+// max compression 10 eta, divergence tolerance eta; pressure_cases.hpp dfsph_settings),
 // against WCSPH (Tait, gamma = 7) at speeds of sound c in {10, 20, 40, 80} m/s (quick: 10, 20, 40), on
 //   hydrostatic: scenes::hydrostatic_column settled for 3 s (quick 2 s), max_dt = 1 ms; error = RMS of
 //                p - rho0 g (H - y) over rho0 g H; density errors = mean and max compression once settled;
@@ -62,11 +64,16 @@ int main(int argc, char** argv) {
       emit("hydrostatic", "pcisph", eta, pb::run_hydrostatic<pb::pcisph_policies>(spacing, settle, pb::pcisph_settings(eta)));
     for (const double eta : etas_min1)
       emit("hydrostatic", "pcisph_min1", eta, pb::run_hydrostatic<pb::pcisph_policies>(spacing, settle, min1(eta)));
+    const std::vector<double> etas_dfsph = {0.03, 0.01, 0.003, 0.001};
+    for (const double eta : etas_dfsph)
+      emit("hydrostatic", "dfsph", eta, pb::run_hydrostatic<pb::dfsph_policies>(spacing, settle, pb::dfsph_settings(eta)));
     for (const double c : speeds)
       emit("hydrostatic", "wcsph", c, pb::run_hydrostatic<pb::wcsph_policies>(spacing, settle, pb::wcsph_settings(c)));
     for (const double eta : etas)
       emit("dam_break", "pcisph", eta, pb::run_dam_break<pb::pcisph_policies>(spacing, pb::pcisph_settings(eta)));
     for (const double eta : etas_min1) emit("dam_break", "pcisph_min1", eta, pb::run_dam_break<pb::pcisph_policies>(spacing, min1(eta)));
+    for (const double eta : etas_dfsph)
+      emit("dam_break", "dfsph", eta, pb::run_dam_break<pb::dfsph_policies>(spacing, pb::dfsph_settings(eta)));
     for (const double c : speeds) emit("dam_break", "wcsph", c, pb::run_dam_break<pb::wcsph_policies>(spacing, pb::wcsph_settings(c)));
     return 0;
   } catch (const std::exception& e) {
