@@ -10,9 +10,10 @@
 /// v), which is nu lap v for a divergence-free flow (Espanol & Revenga 2003). Each pair force lies along x_ij and is equal and opposite on
 /// i and j (the weight 2 m_i m_j / (rho_i + rho_j) is symmetric), so linear and angular momentum are conserved exactly for any densities,
 /// and a rigid motion (v_i - v_j = omega x x_ij) gives exactly zero: a spinning blob keeps spinning. The component-wise Brookshaw form used
-/// before, 2 sum_j V_j (v_i - v_j)(x_ij . grad W)/(r^2 + 0.01 h^2), has non-central pair forces and braked a free blob spinning at 5 rad/s
-/// to 0.71 rad/s in 20 ms at nu = 0.01 m^2/s (tests/forces/angular_momentum_test.cpp). Where the density is uniform, the weight is Weiler's
-/// m_j / rho_j.
+/// before, 2 sum_j V_j (v_i - v_j)(x_ij . grad W)/(r^2 + 0.01 h^2), has non-central pair forces: a free blob spinning at 5 rad/s at
+/// nu = 0.01 m^2/s kept 0.71 rad/s after 20 ms (issue 16); in tests/forces/angular_momentum_test.cpp (spacing 2 mm, pressure::none)
+/// its L/I falls to 0.003 rad/s in 20 ms, while the central form keeps L to 7e-6 over 0.1 s. Where the density is uniform, the
+/// weight is Weiler's m_j / rho_j.
 ///
 /// The viscosity is kinematic (nu, m^2/s: fluid_material::kinematic_viscosity); between two materials the
 /// arithmetic mean nu_ij = (nu_i + nu_j) / 2 is used. Walls couple through the same central term with their
@@ -36,9 +37,11 @@ inline constexpr real isotropic_central_factor = 10;
 /// lattice axis, u_x = y^2 / 2, gets exactly lap u = 1 at a lattice site, with the lattice volume
 /// 1 / sum_j W(x_j) (as calibrated_mass() uses) and the 0.01 h^2 regularisation included. The fourth moment
 /// sum_j F x_j^2 y_j^2 of a cubic lattice is smaller than the isotropic one: with h = 2 spacings the literature
-/// factor 10 gives shear waves 0.70 nu k^2 (and compression waves 3.55 instead of 3 nu k^2), K = 14.4 gives
-/// 1.00 nu k^2 on the lattice and 1.12 - 1.20 nu k^2 on lattices jittered by 0.2 - 0.3 spacings
-/// (tests/forces/shear_wave_test.cpp). K tends to 10 as h / spacing grows (10.7 at 3, 10.5 at 4 spacings).
+/// factor 10 gives shear waves 0.70 nu k^2 (and compression waves 3.55 instead of 3 nu k^2), K = 14.3 gives
+/// 0.998 nu k^2 on the lattice and 1.04, 1.12, 1.20 nu k^2 on lattices jittered by 0.1, 0.2, 0.3 spacings
+/// (instantaneous rates in the interior of a 14 x 40 x 14 block, lambda = 40 spacings; the time-integrated decay
+/// at lambda = 20 spacings is 0.992 with K and 0.693 with 10,
+/// tests/forces/shear_wave_test.cpp). K tends to 10 as h / spacing grows (10.7 at 3, 10.5 at 4 spacings).
 /// Below about h = 1.6 spacings the lattice has almost no diagonal neighbours and K would run away (158 at
 /// 1.5), so K is clamped to [10, 20] (20 when no lattice neighbour is off the axes); it is 10 when spacing <= 0.
 template <class Kernel>
@@ -93,7 +96,7 @@ class explicit_laplacian {
     /// fail (energy growth) from 0.025 h^2/nu, for nu = 0.08 and 0.3 m^2/s and the Pollock binder; 0.015 keeps
     /// the margin 1.5 the previous default (0.05 against 0.075) had.
     real dt_factor = real(0.015);
-    /// true: the factor 2 (d + 2) = 10 is replaced by lattice_central_factor() (14.4 at h = 2 spacings), so
+    /// true: the factor 2 (d + 2) = 10 is replaced by lattice_central_factor() (14.3 at h = 2 spacings), so
     /// that shear along the initial lattice has the right viscosity; false: the literature factor 10.
     bool lattice_calibrated = true;
     /// Throws config_error when out of range.
