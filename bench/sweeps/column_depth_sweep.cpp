@@ -5,7 +5,7 @@
 // iterations per sub-step and the cost. This is the long run behind the issue-15 bounds (the default ctest run
 // holds the 20- and 80-layer columns); `--wide` makes the 160-layer column 25 x 25 wide (100k particles).
 //
-//   column_depth_sweep [--quick | --full] [--out FILE.csv] [--layers 20,40,80,160] [--solver pcisph|wcsph|all]
+//   column_depth_sweep [--quick | --full] [--out FILE.csv] [--layers 20,40,80,160] [--solver pcisph|dfsph|wcsph|all]
 //                      [--seconds 3] [--wide] [--verbose]
 #include <chrono>
 #include <cmath>
@@ -18,6 +18,7 @@
 
 #include "../common/sweep_common.hpp"
 #include "../common/thread_counts.hpp"
+#include "paintsph/pressure/dfsph.hpp"
 #include "paintsph/pressure/wcsph.hpp"
 #include "paintsph/scenes/scenes.hpp"
 
@@ -154,6 +155,8 @@ int main(int argc, char** argv) try {
   };
   for (const std::size_t layers : o.layers) {
     if (o.solver == "pcisph" || o.solver == "all") row("pcisph", layers, run<ps::policies<>>(layers, o, o.pcisph));
+    if (o.solver == "dfsph" || o.solver == "all")
+      row("dfsph", layers, run<ps::policies<ps::neighbor::uniform_grid, ps::pressure::dfsph>>(layers, o, {}));
     if (o.solver == "wcsph" || o.solver == "all")
       row("wcsph", layers,
           run<ps::policies<ps::neighbor::uniform_grid, ps::pressure::wcsph>>(
