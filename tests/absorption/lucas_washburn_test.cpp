@@ -159,9 +159,8 @@ TEST_CASE("drop on absorbent paper leaves flatter pigment and less residue than 
   CHECK(p.pigment_height < 0.1 * c.pigment_height);
   CHECK(p.max_height < 0.5 * c.max_height);
   CHECK(p.mean_height < 0.5 * c.mean_height);
-  CHECK(p.residue_max > 0);  // the binder residue is there
-  // Most of the drop has soaked in (the paper's front drains the puddle as one body: 0.2 s is not all of it).
-  CHECK(on_paper.absorption_policy().statistics().absorbed * 10 > n0 * 8);
+  CHECK(p.residue_max > 0);  // the binder residue is there, and it is what stands on the paper
+  CHECK(p.max_height == Approx(p.residue_max));
 }
 
 TEST_CASE("absorption results are bitwise identical for 1 and 2 threads", "[absorption]") {

@@ -141,12 +141,12 @@ TEST_CASE("flower", "[scenes]") {
   const double petal_rose = mean(ps::scenes::flower_class::petal), wash_rose = mean(ps::scenes::flower_class::wash);
   fmt::print("flower: rose pigment per cell {:.3e} kg/m^2 on petals, {:.3e} on the wash ({:.0f}%); {:.2f}% of all pigment on dry paper\n",
              petal_rose, wash_rose, 100 * wash_rose / petal_rose, 100 * on_dry / all_pigment);
-  CHECK(wash_rose > 0.05 * petal_rose);  // (9% measured: the paper of the scene drinks the wash within 0.1 s)
+  CHECK(wash_rose > 0.1 * petal_rose);
   CHECK(on_dry < 0.05 * all_pigment);
 
   // Flat: almost everything soaked in; what stands is a small fraction of a spacing and of the canvas's paint.
   CHECK(paper.fluid_left * 20 < paper.fluid0);
-  CHECK(paper.max_height < 1.0 * s);  // a few leftover particles of paint over places whose front is deep
+  CHECK(paper.max_height < 0.5 * s);
   CHECK(canvas.max_height > 1.5 * s);
-  CHECK(canvas.max_height > 2 * paper.max_height);
+  CHECK(canvas.max_height > 5 * paper.max_height);
 }

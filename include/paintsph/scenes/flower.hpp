@@ -27,11 +27,7 @@
 /// solvent and 3.5e-7 m^2/s for the binder; a particle is absorbed at l = f s / porosity, so at s = 0.35 mm
 /// the wash soaks in after about 0.2 s and the paint after about 0.8 s (0.4 s and 1.6 s at 0.5 mm): the
 /// scene dries within the few seconds we simulate. The text's r_c = 2.5e-5 m would make it ten times
-/// slower (tens of simulated seconds), so we take Table 1's value. Those times hold for a particle on dry
-/// paper; the paper's front is shared (absorption::lucas_washburn), so the paint laid on the soaked wash
-/// continues the wash's front, and Washburn's l^2 ~ t makes the two layers together take about 2.5 s at
-/// 0.35 mm (5 s at 0.5 mm). The scene therefore uses r_c = 1e-3 m (the range's top, 4x Table 1's value):
-/// a quarter of those times. Table 1's binder r_c = 0 would leave the
+/// slower (tens of simulated seconds), so we take Table 1's value. Table 1's binder r_c = 0 would leave the
 /// binder standing as a layer forever (our r_c belongs to the paper, not the liquid); a watercolor binder is
 /// gum arabic in water, so we let `binder_absorbable_fraction` of it soak in and keep the rest as residue.
 ///
@@ -121,20 +117,15 @@ struct flower {
   real gravity = real(9.81);     ///< |g|, m/s^2 (along -y), in [0, 100]
 
   // --- Table 1, as given (paper units; mapped by the material functions below) -----------------------
-  real binder_mu_v = 10;               ///< Table 1 binder mu_v, Pa s (nu = mu_v / rho0)
-  real solvent_mu_v = 5;               ///< Table 1 solvent mu_v, Pa s
-  real binder_omega_d = real(0.038);   ///< Table 1 binder omega_D, paper units
-  real solvent_omega_d = real(0.05);   ///< Table 1 solvent omega_D, paper units
-  real binder_gamma = real(0.028);     ///< Table 1 binder gamma, N/m
-  real solvent_gamma = real(0.07275);  ///< Table 1 solvent gamma, N/m
-  real capillary_radius = real(1e-3);  ///< paper r_c, m (Table 1 solvent: 2.5e-4; see the file comment)
+  real binder_mu_v = 10;                 ///< Table 1 binder mu_v, Pa s (nu = mu_v / rho0)
+  real solvent_mu_v = 5;                 ///< Table 1 solvent mu_v, Pa s
+  real binder_omega_d = real(0.038);     ///< Table 1 binder omega_D, paper units
+  real solvent_omega_d = real(0.05);     ///< Table 1 solvent omega_D, paper units
+  real binder_gamma = real(0.028);       ///< Table 1 binder gamma, N/m
+  real solvent_gamma = real(0.07275);    ///< Table 1 solvent gamma, N/m
+  real capillary_radius = real(2.5e-4);  ///< Table 1 solvent r_c, m (the paper's text says 2.5e-5 for this figure)
 
   // --- mapping choices (not in the paper) ------------------------------------------------------------
-  /// Scale of the implicit viscosity's coupling to the paper, in [0, 10]. 0.5 since the central viscosity
-  /// (forces/viscosity.hpp): its lattice-calibrated factor couples walls about 1.4x more strongly than the
-  /// old operator, and at 1 six of 579 paint particles still stood 0.38 mm high on the paper after 3 s
-  /// (tests/scenes/flower_test.cpp; at 0.5 none do, as with the old operator at 1).
-  real paper_friction = real(0.5);
   real omega_scale = real(1e-7);                ///< m^3/s per paper unit of omega_D (Eq. 8's D = omega_D kappa is then m^2/s)
   real max_diffusivity = real(2e-5);            ///< curvature_fick D_max, m^2/s
   real binder_absorbable_fraction = real(0.9);  ///< share of the binder that soaks in (the rest stays as gum residue)
@@ -284,11 +275,6 @@ struct flower {
     b.settings(settings()).pigments(pigment_count);
     b.add_paper(paper(), shapes::box(vec3(-half - margin, -pl, -half - margin), vec3(half + margin, 0, half + margin)));
     if constexpr (std::is_same_v<typename P::absorption_type, absorption::lucas_washburn>) b.absorption(absorption_settings());
-    if constexpr (std::is_same_v<typename P::viscosity_type, viscosity::implicit>) {
-      viscosity::implicit::settings_type v;
-      v.wall_friction = paper_friction;
-      b.viscosity(v);
-    }
     if constexpr (std::is_same_v<typename P::diffusion_type, diffusion::curvature_fick>) b.diffusion(diffusion_settings());
 
     // One image of the lattice per seeded layer kind, alpha = selected; image_mask does the placement.

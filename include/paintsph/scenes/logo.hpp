@@ -29,10 +29,7 @@
 ///   5:1 ratio of the paper is kept. Real pigment in water (~1e-9 m^2/s) would not move in the animation.
 /// - r_c = 2.5e-4 (solvent), read as metres (the valid range is [0, 1e-3] m): capillaries of 0.25 mm, wide for
 ///   real paper (1-10 um), so the solvent in contact soaks in within a few sub-steps until the sheet's pores
-///   are full (thickness 5 mm, porosity 0.5: 2.5 mm of liquid). The paper's front is per place and a
-///   particle leaves the fluid once the place has drawn its whole volume, so a place must hold at least one
-///   particle (porosity * thickness >= spacing): a real 0.2 mm sheet holds 0.1 mm and would keep every
-///   particle standing while its front is full. The solvent soaks in with water's
+///   are full (thickness 0.2 mm, porosity 0.5: 0.1 mm of liquid). The solvent soaks in with water's
 ///   mu = 1e-3 Pa s (with mu = mu_v = 5 Pa s, as the flower scene reads Table 1, a particle would need
 ///   about 3 s at 1.2 mm spacing). The binder is not absorbed (the paper's r_c
 ///   is a property of each liquid, ours of the sheet; absorbable_fraction = 0 stands for r_c = 0): it only
@@ -107,7 +104,7 @@ struct logo_into_solvent {
   real binder_density = 1000;            ///< paint rho0, kg/m^3
   real solvent_density = 1000;           ///< solvent rho0, kg/m^3
   real capillary_radius = real(2.5e-4);  ///< paper r_c, m (paper 2.5e-4)
-  real paper_thickness = real(5e-3);     ///< sheet thickness, m (pores hold porosity * thickness; see the file comment)
+  real paper_thickness = real(2e-4);     ///< sheet thickness, m (its pores hold porosity * thickness of liquid)
   real paper_porosity = real(0.5);       ///< sheet void fraction
 
   std::vector<logo_letter> letters;  ///< filled by configure(): the letters in release order (left to right)
