@@ -72,7 +72,10 @@ std::size_t parse_count(const std::string& s) {
 std::string flag_names(const ps::step_report& a, const ps::step_report& b) {
   std::string out;
   const auto add = [&](bool on, const char* name) {
-    if (on) out += (out.empty() ? "," : "+") + std::string(name);
+    if (!on) return;
+    // Appended piecewise: g++ 12 reports a false -Wrestrict for the temporary string of `"," + std::string(name)`.
+    out += out.empty() ? ',' : '+';
+    out += name;
   };
   add(a.pressure_not_converged || b.pressure_not_converged, "pressure_not_converged");
   add(a.non_finite_state || b.non_finite_state, "non_finite_state");

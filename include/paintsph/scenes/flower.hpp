@@ -126,6 +126,11 @@ struct flower {
   real capillary_radius = real(2.5e-4);  ///< Table 1 solvent r_c, m (the paper's text says 2.5e-5 for this figure)
 
   // --- mapping choices (not in the paper) ------------------------------------------------------------
+  /// Scale of the implicit viscosity's coupling to the paper, in [0, 10]. 0.5 since the central viscosity
+  /// (forces/viscosity.hpp): its lattice-calibrated factor couples walls about 1.4x more strongly than the
+  /// old operator, and at 1 six of 579 paint particles still stood 0.38 mm high on the paper after 3 s
+  /// (tests/scenes/flower_test.cpp; at 0.5 none do, as with the old operator at 1).
+  real paper_friction = real(0.5);
   real omega_scale = real(1e-7);                ///< m^3/s per paper unit of omega_D (Eq. 8's D = omega_D kappa is then m^2/s)
   real max_diffusivity = real(2e-5);            ///< curvature_fick D_max, m^2/s
   real binder_absorbable_fraction = real(0.9);  ///< share of the binder that soaks in (the rest stays as gum residue)
@@ -275,6 +280,11 @@ struct flower {
     b.settings(settings()).pigments(pigment_count);
     b.add_paper(paper(), shapes::box(vec3(-half - margin, -pl, -half - margin), vec3(half + margin, 0, half + margin)));
     if constexpr (std::is_same_v<typename P::absorption_type, absorption::lucas_washburn>) b.absorption(absorption_settings());
+    if constexpr (std::is_same_v<typename P::viscosity_type, viscosity::implicit>) {
+      viscosity::implicit::settings_type v;
+      v.wall_friction = paper_friction;
+      b.viscosity(v);
+    }
     if constexpr (std::is_same_v<typename P::diffusion_type, diffusion::curvature_fick>) b.diffusion(diffusion_settings());
 
     // One image of the lattice per seeded layer kind, alpha = selected; image_mask does the placement.
