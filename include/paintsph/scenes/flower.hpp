@@ -32,7 +32,7 @@
 /// gum arabic in water, so we let `binder_absorbable_fraction` of it soak in and keep the rest as residue.
 ///
 /// Policies (flower::policies_type): PCISPH pressure, implicit viscosity (the explicit viscous limit
-/// 0.05 h^2/nu is 2.5e-6 s at 0.35 mm spacing, 300 times below the force limit), no elasticity,
+/// 0.015 h^2/nu is 7.5e-7 s at 0.35 mm spacing, 1,000 times below the force limit), no elasticity,
 /// curvature_fick diffusion (Eq. 8), lucas_washburn absorption.
 
 #include <algorithm>
