@@ -149,11 +149,7 @@ class dfsph {
     const std::size_t n = f.size();
     pressure_result res;
     if (n == 0) return res;
-    if (grad_sum_ <= 0 || spacing_ != ctx.spacing || support_ != ctx.kernel.support()) {
-      grad_sum_ = prototype_gradient_sum(ctx.kernel, ctx.spacing);
-      spacing_ = ctx.spacing;
-      support_ = ctx.kernel.support();
-    }
+    const real grad_sum = grad_sum_.get(ctx.kernel, ctx.spacing);
     const real dt = ctx.dt;
     const auto x = f.positions();
     const auto v = f.velocities();
@@ -184,7 +180,7 @@ class dfsph {
       // The sum term is positive and dominates; the product can dip below zero only for odd wall geometries.
       const real own = m[i] * sq;
       const real d = std::max((gf + wf * gb).dot(gf + gb) + own, real(0.5) * own);
-      alpha_[i] = d > real(1e-6) * m[i] * m[i] * grad_sum_ ? rho[i] / d : real(0);
+      alpha_[i] = d > real(1e-6) * m[i] * m[i] * grad_sum ? rho[i] / d : real(0);
     });
 
     // The velocity change of the stiffness increments dk_ (m^2/s^2), added to vw_ and dvp_; kappa_ += dk_.
@@ -354,7 +350,7 @@ class dfsph {
     return t;
   }
 
-  real grad_sum_ = 0, spacing_ = 0, support_ = 0;
+  prototype_gradient_cache grad_sum_;
   std::vector<real> alpha_, kappa_, kappav_, kw_, dk_;
   std::vector<vec3> vw_, dvp_;
   std::vector<real> kappa_by_id_, kappav_by_id_;  // density and divergence stiffness by particle id, m^2/s^2

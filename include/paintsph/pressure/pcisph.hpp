@@ -43,6 +43,24 @@ template <class Kernel>
   return sum.squaredNorm() + sq;
 }
 
+/// prototype_gradient_sum of the current kernel and spacing, recomputed only when either changes (pcisph, dfsph).
+class prototype_gradient_cache {
+ public:
+  /// The sum for kernel `k` and `spacing` (m), 1/m^8.
+  template <class Kernel>
+  [[nodiscard]] real get(const Kernel& k, real spacing) {
+    if (sum_ <= 0 || spacing_ != spacing || support_ != k.support()) {
+      sum_ = prototype_gradient_sum(k, spacing);
+      spacing_ = spacing;
+      support_ = k.support();
+    }
+    return sum_;
+  }
+
+ private:
+  real sum_ = 0, spacing_ = 0, support_ = 0;
+};
+
 /// PCISPH pressure solver.
 class pcisph {
  public:
@@ -86,11 +104,7 @@ class pcisph {
     const std::size_t n = f.size();
     pressure_result res;
     if (n == 0) return res;
-    if (grad_sum_ <= 0 || spacing_ != ctx.spacing || support_ != ctx.kernel.support()) {
-      grad_sum_ = prototype_gradient_sum(ctx.kernel, ctx.spacing);
-      spacing_ = ctx.spacing;
-      support_ = ctx.kernel.support();
-    }
+    const real grad_sum = grad_sum_.get(ctx.kernel, ctx.spacing);
     const real dt = ctx.dt;
     const auto x = f.positions();
     const auto v = f.velocities();
@@ -137,7 +151,7 @@ class pcisph {
       // Correct the pressure and recompute its acceleration.
       parallel_for_each(n, [&](std::size_t i) {
         const real r0i = ctx.rest_density(i);
-        const real delta = settings.relaxation * r0i * r0i / (real(2) * dt * dt * m[i] * m[i] * grad_sum_);
+        const real delta = settings.relaxation * r0i * r0i / (real(2) * dt * dt * m[i] * m[i] * grad_sum);
         p[i] = std::max(real(0), p[i] + delta * err_[i]);
       });
       pressure_accel();
@@ -155,7 +169,7 @@ class pcisph {
   }
 
  private:
-  real grad_sum_ = 0, spacing_ = 0, support_ = 0;
+  prototype_gradient_cache grad_sum_;
   std::vector<vec3> xp_, ap_;
   std::vector<real> err_;
 };
