@@ -1,6 +1,8 @@
 // A watercolor drop on absorbent paper beside an acrylic drop on canvas (Lee et al. 2013, §4.3 and Fig. 7
 // vs Fig. 6): the paper drinks the watercolor and keeps a thin, flat stain; the canvas barely absorbs and
 // the acrylic stands as a thick blob. Writes the paper pigment map and the standing-layer height as a PNG.
+// Surface tension (surface_tension::akinci, each material's gamma in N/m) holds both drops round: they spread
+// only as the sheet absorbs and the paper's adhesion wets it, not by slumping like a dam break.
 //
 //   drop_on_paper [--out DIR] [--time SECONDS]      (default out/drop_on_paper/, 0.4 s)
 #include <algorithm>
@@ -20,8 +22,9 @@ namespace ps = paintsph;
 using ps::real;
 using ps::vec3;
 
-using sim_type = ps::basic_simulation<ps::policies<ps::neighbor::uniform_grid, ps::pressure::pcisph, ps::viscosity::explicit_laplacian,
-                                                   ps::elasticity::none, ps::diffusion::none, ps::absorption::lucas_washburn>>;
+using sim_type = ps::basic_simulation<
+    ps::policies<ps::neighbor::uniform_grid, ps::pressure::pcisph, ps::viscosity::explicit_laplacian, ps::elasticity::none,
+                 ps::diffusion::none, ps::absorption::lucas_washburn, ps::kernels::cubic_spline, ps::surface_tension::akinci>>;
 
 int main(int argc, char** argv) {
   std::filesystem::path out = "out/drop_on_paper";
@@ -44,7 +47,7 @@ int main(int argc, char** argv) {
   // Watercolor: water with a blue pigment (pigment 0), fully absorbable.
   ps::fluid_material watercolor;
   watercolor.name = "watercolor";
-  watercolor.kinematic_viscosity = real(1e-4);  // raised: the SPH drop has no surface tension to hold it together
+  watercolor.kinematic_viscosity = real(1e-5);  // raised tenfold over water's to damp the impact
   watercolor.dynamic_viscosity = real(1e-3);    // water's, for absorption
   watercolor.surface_tension = real(0.0728);
   watercolor.absorbable_fraction = real(0.95);  // a little gum arabic stays on the sheet
@@ -78,13 +81,16 @@ int main(int argc, char** argv) {
 
   const real r = real(0.0055), half = real(0.018), gap = real(0.002);
   ps::absorption::lucas_washburn::settings_type absorption;
-  absorption.map_cell = real(1e-3);  // map cells a little wider than the spacing smooth out the particle lattice
+  absorption.map_cell = real(1e-3);                    // map cells a little wider than the spacing smooth out the particle lattice
+  ps::surface_tension::akinci::settings_type tension;  // gamma from the materials; the paper and canvas wet (adhesion 1)
+  tension.paper_adhesion = 1;
   ps::simulation_settings settings;
   settings.spacing = s;
   settings.max_dt = real(1e-3);
   auto sim = ps::simulation_builder<sim_type::policies_type>{}
                  .settings(settings)
                  .absorption(absorption)
+                 .surface_tension(tension)
                  .add_paper(paper, ps::shapes::box(vec3(-2 * half - gap, -3 * s, -half), vec3(-gap, 0, half)))
                  .add_paper(canvas, ps::shapes::box(vec3(gap, -3 * s, -half), vec3(2 * half + gap, 0, half)))
                  .add_fluid(watercolor, ps::shapes::sphere(vec3(-half - gap, r + real(0.002), 0), r), vec3(0, real(-0.3), 0))
@@ -102,6 +108,32 @@ int main(int argc, char** argv) {
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     fmt::print("  t = {:.2f} s  {:4} sub-steps  {:5} liquid particles left  {:5} absorbed  {:4} in contact  ({:.1f} s){}\n", sim.time(),
                rep.substeps, sim.particles().size(), st.absorbed, st.contacts, wall, rep.any_flag() ? "  [flags]" : "");
+  }
+
+  // Shape of what still stands on each sheet: height of the top particle and the footprint radius of the layer
+  // touching the sheet, about the drop's vertical axis.
+  for (const std::uint16_t mat : {std::uint16_t{0}, std::uint16_t{1}}) {
+    const auto& pl = sim.particles();
+    double cx = 0, cz = 0, top = 0, foot = 0;
+    std::size_t cnt = 0;
+    for (std::size_t i = 0; i < pl.size(); ++i)
+      if (pl.materials()[i] == mat && pl.positions()[i].y() >= 0) {
+        cx += static_cast<double>(pl.positions()[i].x());
+        cz += static_cast<double>(pl.positions()[i].z());
+        ++cnt;
+      }
+    if (cnt == 0) continue;
+    cx /= static_cast<double>(cnt);
+    cz /= static_cast<double>(cnt);
+    for (std::size_t i = 0; i < pl.size(); ++i) {
+      const vec3 p = pl.positions()[i];
+      if (pl.materials()[i] != mat || p.y() < 0) continue;
+      top = std::max(top, static_cast<double>(p.y() + s / 2));
+      if (p.y() < real(1.5) * s)
+        foot = std::max(foot, std::hypot(static_cast<double>(p.x()) - cx, static_cast<double>(p.z()) - cz) + s / 2);
+    }
+    fmt::print("{} drop: {} particles standing, height {:.2f} mm, footprint radius {:.2f} mm\n", sim.materials()[mat].name, cnt, top * 1e3,
+               foot * 1e3);
   }
 
   // Pigment on the sheet: what the map holds plus what the standing liquid still carries, and the standing

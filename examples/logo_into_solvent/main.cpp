@@ -105,11 +105,11 @@ int main(int argc, char** argv) {
     view.pigments = scene.km_pigments();
     view.full_liquid = scene.depth();
     // A letter seen through its whole thickness is a KM layer of thickness ~2.
-    view.thickness_scale = real(2) / (scene.binder_density * scene.concentration * scene.letter_thickness);
+    view.thickness_scale = real(2) / (scene.binder().rest_density * scene.concentration * scene.letter_thickness);
     ps::render::km_settings paper_km;
     paper_km.pigments = scene.km_pigments();
     // A tenth of one particle layer's pigment settled on a cell is a KM layer of thickness ~1.
-    paper_km.thickness_scale = real(10) / (scene.binder_density * scene.concentration * s);
+    paper_km.thickness_scale = real(10) / (scene.binder().rest_density * scene.concentration * s);
 
     const auto frames = static_cast<std::size_t>(std::ceil(o.duration * o.fps - 1e-9));
     example::solver_totals solver;

@@ -54,6 +54,12 @@ class simulation_builder {
     domain_set_ = true;
     return *this;
   }
+  /// Periodic axes (settings.periodic): a periodic axis needs domain() set with an extent of at least 3 kernel
+  /// supports; shapes are wrapped into the domain on it.
+  simulation_builder& periodic(bool x, bool y, bool z) {
+    settings_.periodic = {x, y, z};
+    return *this;
+  }
   /// Replaces all scene settings (spacing, dt limits, ...). A domain in `s` with hi > lo is used as given.
   simulation_builder& settings(const simulation_settings& s) {
     settings_ = s;
@@ -114,6 +120,12 @@ class simulation_builder {
     return *this;
   }
 
+  /// Settings of the surface tension policy.
+  simulation_builder& surface_tension(const typename P::surface_tension_type::settings_type& s) {
+    surface_tension_.settings = s;
+    return *this;
+  }
+
   /// Validates everything and builds the simulation. Throws config_error.
   [[nodiscard]] simulation_type build() const {
     simulation_settings s = settings_;
@@ -123,6 +135,7 @@ class simulation_builder {
     detail::validate_settings(elasticity_.settings);
     detail::validate_settings(diffusion_.settings);
     detail::validate_settings(absorption_.settings);
+    detail::validate_settings(surface_tension_.settings);
     validate::in_range("builder.jitter", jitter_, real(0), real(0.49));
     if (fluids_.empty()) throw config_error("builder.fluids", "none", "at least one add_fluid() call");
 
@@ -178,6 +191,13 @@ class simulation_builder {
                          fmt::format("extent ({}, {}, {}) m", s.domain.size().x(), s.domain.size().y(), s.domain.size().z()),
                          fmt::format("at most {} grid cells of the support {} m", neighbor::max_cells, s.support()));
 
+    // On periodic axes the sampled shapes are wrapped into the domain (a shape may straddle a periodic face).
+    const auto wrap = neighbor::periodic_box::make(s.domain, s.periodic);
+    if (wrap.any)
+      for (auto* group : {&fluid_pts, &wall_pts, &paper_pts})
+        for (auto& pts : *group)
+          for (vec3& p : pts) p = wrap.wrap(p);
+
     const typename P::kernel_type kernel(s.support());
     particle_set fluid(k);
     for (std::size_t i = 0; i < fluids_.size(); ++i) {
@@ -199,7 +219,7 @@ class simulation_builder {
       for (const vec3& p : w) boundary.add(p, boundary_kind::wall);
     for (std::size_t i = 0; i < paper_pts.size(); ++i)
       for (const vec3& p : paper_pts[i]) boundary.add(p, boundary_kind::paper, static_cast<std::uint16_t>(i));
-    compute_boundary_volumes(boundary, kernel, s.spacing, s.domain);
+    compute_boundary_volumes(boundary, kernel, s.spacing, s.domain, wrap);
 
     simulation_type sim(s, std::move(materials), std::move(papers), std::move(fluid), std::move(boundary));
     sim.pressure_ = pressure_;
@@ -207,6 +227,7 @@ class simulation_builder {
     sim.elasticity_ = elasticity_;
     sim.diffusion_ = diffusion_;
     sim.absorption_ = absorption_;
+    sim.surface_tension_ = surface_tension_;
     sim.refresh();
     return sim;
   }
@@ -238,10 +259,11 @@ class simulation_builder {
   }
 
   template <class Kernel>
-  static void compute_boundary_volumes(boundary_set& b, const Kernel& kernel, real spacing, const aabb& domain) {
+  static void compute_boundary_volumes(boundary_set& b, const Kernel& kernel, real spacing, const aabb& domain,
+                                       const neighbor::periodic_box& periodic) {
     if (b.size() == 0) return;
     neighbor::uniform_grid g;
-    g.index(b.positions, kernel.support(), domain);
+    g.index(b.positions, kernel.support(), domain, periodic.axes);
     neighbor::neighbor_lists l;
     g.build_self_lists(l);
     // Akinci's psi = 1 / sum_k W_bk, capped at the volume of a full lattice neighbourhood. Akinci's
@@ -252,7 +274,7 @@ class simulation_builder {
     const real lattice_sum = calibrated_mass(kernel, spacing, real(1));  // = 1 / sum_lattice W
     parallel_for_each(b.size(), [&](std::size_t i) {
       real sum = kernel.value(0);
-      for (const std::uint32_t j : l.of(i)) sum += kernel.value((b.positions[i] - b.positions[j]).norm());
+      for (const std::uint32_t j : l.of(i)) sum += kernel.value(periodic.separation(b.positions[i], b.positions[j]).norm());
       b.volumes[i] = std::min(real(1) / sum, lattice_sum);
     });
   }
@@ -270,6 +292,7 @@ class simulation_builder {
   typename P::elasticity_type elasticity_;
   typename P::diffusion_type diffusion_;
   typename P::absorption_type absorption_;
+  typename P::surface_tension_type surface_tension_;
 };
 
 PAINTSPH_NAMESPACE_END

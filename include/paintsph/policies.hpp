@@ -95,6 +95,10 @@ namespace absorption {
 /// No absorption into paper.
 struct none : none_policy {};
 }  // namespace absorption
+namespace surface_tension {
+/// No surface tension (the default).
+struct none : none_policy {};
+}  // namespace surface_tension
 
 static_assert(step_policy<viscosity::none>);
 

@@ -27,7 +27,7 @@ PAINTSPH_NAMESPACE_BEGIN
 /// The policy bundle: one type per slot. The defaults are what simulation (the alias) uses.
 template <class Neighbor = neighbor::uniform_grid, class Pressure = pressure::pcisph, class Viscosity = viscosity::explicit_laplacian,
           class Elasticity = elasticity::none, class Diffusion = diffusion::none, class Absorption = absorption::none,
-          class Kernel = kernels::cubic_spline>
+          class Kernel = kernels::cubic_spline, class SurfaceTension = surface_tension::none>
 struct policies {
   using neighbor_type = Neighbor;      ///< neighbour search
   using pressure_type = Pressure;      ///< pressure solver
@@ -36,6 +36,8 @@ struct policies {
   using diffusion_type = Diffusion;    ///< pigment diffusion
   using absorption_type = Absorption;  ///< paper absorption
   using kernel_type = Kernel;          ///< smoothing kernel
+  /// surface tension (cohesion, curvature, adhesion)
+  using surface_tension_type = SurfaceTension;
 };
 
 /// Scene-wide settings (units in each comment). The builder fills and validates them.
@@ -63,6 +65,13 @@ struct simulation_settings {
   /// false, boundary particles stay where they are unless the user moves them between advance() calls. Either
   /// way the boundary neighbour grid is re-indexed whenever boundary positions changed since it was last built.
   bool move_boundaries = false;
+  /// Periodic axes (x, y, z): on a periodic axis a particle leaving the domain at one face re-enters at the opposite
+  /// one, the neighbour search wraps, and every pair separation is the nearest image. Fluid positions (and boundary
+  /// positions moved by move_boundaries) are wrapped into [domain.lo, domain.hi) after each sub-step; the builder
+  /// wraps the sampled shapes. A periodic axis needs `domain` set explicitly with an extent of at least
+  /// 3 kernel supports; shapes should span it in whole spacings (box [lo, hi] with hi - lo = n spacings) so that
+  /// the lattice continues across the face. Default: none.
+  neighbor::periodic_axes periodic{};
 
   /// Kernel support h, m.
   [[nodiscard]] real support() const noexcept { return smoothing_ratio * spacing; }
@@ -78,6 +87,15 @@ struct simulation_settings {
     validate::in_range("settings.fixed_dt", fixed_dt, real(0), real(1));
     validate::in_range("settings.min_substep_fraction", min_substep_fraction, real(0.01), real(1));
     validate::in_range("settings.max_substeps", max_substeps, std::size_t{1}, std::size_t{10000000});
+    for (int a = 0; a < 3; ++a) {
+      if (!periodic[static_cast<std::size_t>(a)]) continue;
+      const std::string field = fmt::format("settings.periodic[{}] ({})", a, "xyz"[a]);
+      const real extent = domain.hi[a] - domain.lo[a];
+      if (!(std::isfinite(extent) && extent >= 3 * support()))
+        throw config_error(
+            field, fmt::format("true with a domain extent of {} m on that axis", extent),
+            fmt::format("settings.domain set explicitly with an extent of at least 3 kernel supports ({} m)", 3 * support()));
+    }
   }
 };
 
@@ -88,7 +106,8 @@ requires neighbor::neighbor_search<typename P::neighbor_type> && sph_kernel<type
     step_policy<typename P::viscosity_type, step_context<typename P::kernel_type>> &&
     step_policy<typename P::elasticity_type, step_context<typename P::kernel_type>> &&
     step_policy<typename P::diffusion_type, step_context<typename P::kernel_type>> &&
-    step_policy<typename P::absorption_type, step_context<typename P::kernel_type>>
+    step_policy<typename P::absorption_type, step_context<typename P::kernel_type>> &&
+    step_policy<typename P::surface_tension_type, step_context<typename P::kernel_type>>
 class basic_simulation {
  public:
   using policies_type = P;                              ///< the bundle
@@ -99,6 +118,8 @@ class basic_simulation {
   using elasticity_type = typename P::elasticity_type;  ///< elasticity slot
   using diffusion_type = typename P::diffusion_type;    ///< diffusion slot
   using absorption_type = typename P::absorption_type;  ///< absorption slot
+  /// surface tension slot
+  using surface_tension_type = typename P::surface_tension_type;
   /// True when the pressure slot solves a constraint (its acceleration holds the density at the chosen dt, as
   /// pcisph and dfsph do) rather than applying an explicit force (wcsph, clavet_relaxation).
   static constexpr bool constraint_pressure = requires { requires pressure_type::constraint_solver; };
@@ -112,6 +133,10 @@ class basic_simulation {
         fluid_(std::move(fluid)),
         boundary_(std::move(boundary)),
         kernel_(s.support()) {
+    periodic_ = neighbor::periodic_box::make(settings_.domain, settings_.periodic);
+    if (periodic_.any && !periodic_search)
+      throw config_error("settings.periodic", "a periodic axis",
+                         "no periodic axis with a neighbour policy without index(x, h, domain, periodic)");
     if (boundary_.size() > 0) index_boundary();
   }
 
@@ -204,6 +229,10 @@ class basic_simulation {
   [[nodiscard]] absorption_type& absorption_policy() noexcept { return absorption_; }              ///< absorption slot
   [[nodiscard]] const absorption_type& absorption_policy() const noexcept { return absorption_; }  ///< read-only
   [[nodiscard]] const diffusion_type& diffusion_policy() const noexcept { return diffusion_; }     ///< read-only
+  /// surface tension slot
+  [[nodiscard]] surface_tension_type& surface_tension_policy() noexcept { return surface_tension_; }
+  /// surface tension slot, read-only
+  [[nodiscard]] const surface_tension_type& surface_tension_policy() const noexcept { return surface_tension_; }
 
   /// Adds fluid particles of an existing material at run time (emitters, pours), between advance()
   /// calls. Each gets the material's calibrated mass and initial concentrations, velocity `v` (m/s), a
@@ -247,8 +276,8 @@ class basic_simulation {
  private:
   // A context for the current state (dt set by the caller).
   context_type make_context(real dt, real t, step_report& r) {
-    return context_type{fluid_, boundary_,         ff_, fb_, materials_, papers_, kernel_, accel_, remove_, dt, settings_.spacing,
-                        t,      settings_.gravity, r};
+    return context_type{fluid_, boundary_,         ff_, fb_,      materials_, papers_, kernel_, accel_, remove_, dt, settings_.spacing,
+                        t,      settings_.gravity, r,   periodic_};
   }
 
   real choose_dt(step_report& r) {
@@ -267,6 +296,7 @@ class basic_simulation {
     if constexpr (elasticity_type::enabled) dt = std::min(dt, elasticity_.max_dt(ctx));
     if constexpr (diffusion_type::enabled) dt = std::min(dt, diffusion_.max_dt(ctx));
     if constexpr (absorption_type::enabled) dt = std::min(dt, absorption_.max_dt(ctx));
+    if constexpr (surface_tension_type::enabled) dt = std::min(dt, surface_tension_.max_dt(ctx));
     if (dt < settings_.min_dt) {
       r.dt_at_minimum = true;
       dt = settings_.min_dt;
@@ -277,10 +307,10 @@ class basic_simulation {
   void update_neighbors() {
     auto& grid = grid_;
     if (settings_.reorder_interval > 0 && (steps_ % settings_.reorder_interval) == 0 && fluid_.size() > 0) {
-      grid.index(fluid_.positions(), kernel_.support(), settings_.domain);
+      index_points(grid, fluid_.positions());
       fluid_.reorder(grid.cell_order());
     }
-    const auto stats = grid.index(fluid_.positions(), kernel_.support(), settings_.domain);
+    const auto stats = index_points(grid, fluid_.positions());
     outside_ = stats.outside;
     grid.build_self_lists(ff_);
     if (boundary_.size() > 0) {
@@ -302,9 +332,10 @@ class basic_simulation {
     const real w0 = kernel_.value(0);
     parallel_for_each(fluid_.size(), [&](std::size_t i) {
       real d = m[i] * w0;
-      for (const std::uint32_t j : ff_.of(i)) d += m[j] * kernel_.value((x[i] - x[j]).norm());
+      for (const std::uint32_t j : ff_.of(i)) d += m[j] * kernel_.value(periodic_.separation(x[i], x[j]).norm());
       const real r0 = materials_[mat[i]].rest_density;
-      for (const std::uint32_t k : fb_.of(i)) d += r0 * boundary_.volumes[k] * kernel_.value((x[i] - boundary_.positions[k]).norm());
+      for (const std::uint32_t k : fb_.of(i))
+        d += r0 * boundary_.volumes[k] * kernel_.value(periodic_.separation(x[i], boundary_.positions[k]).norm());
       rho[i] = d;
     });
   }
@@ -317,7 +348,10 @@ class basic_simulation {
 
   void substep(real dt, real t, step_report& r) {
     if (settings_.move_boundaries) {
-      parallel_for_each(boundary_.size(), [&](std::size_t k) { boundary_.positions[k] += dt * boundary_.velocities[k]; });
+      parallel_for_each(boundary_.size(), [&](std::size_t k) {
+        boundary_.positions[k] += dt * boundary_.velocities[k];
+        if (periodic_.any) boundary_.positions[k] = periodic_.wrap(boundary_.positions[k]);
+      });
     }
     update_neighbors();
     compute_density();
@@ -327,6 +361,7 @@ class basic_simulation {
     context_type ctx = make_context(dt, t, r);
     if constexpr (viscosity_type::enabled) viscosity_.apply(ctx);
     if constexpr (elasticity_type::enabled) elasticity_.apply(ctx);
+    if constexpr (surface_tension_type::enabled) surface_tension_.apply(ctx);
     // The force limit dt <= force_factor sqrt(h / |a|) is for the explicit forces. A constraint solver's
     // pressure acceleration is whatever holds the density at this dt (it scales with 1 / dt), so it is left
     // out: counting it made the limit shrink with the step it chose (the 100k dam break ran at 0.16 ms).
@@ -346,6 +381,7 @@ class basic_simulation {
       v[i] += dt * accel_[i];
       x[i] += dt * v[i];
     });
+    if (periodic_.any) parallel_for_each(n, [&](std::size_t i) { x[i] = periodic_.wrap(x[i]); });
     if constexpr (diffusion_type::enabled) diffusion_.apply(ctx);
     if constexpr (absorption_type::enabled) absorption_.apply(ctx);
     if (std::find(remove_.begin(), remove_.end(), std::uint8_t{1}) != remove_.end()) {
@@ -375,8 +411,23 @@ class basic_simulation {
     if (any) r.removed_outside += fluid_.remove_if(remove_);
   }
 
+  // Whether the neighbour policy can search periodic axes.
+  static constexpr bool periodic_search =
+      requires(typename P::neighbor_type g, std::span<const vec3> x, real h, const aabb& d, const neighbor::periodic_axes& p) {
+    g.index(x, h, d, p);
+  };
+
+  // Indexes points in a neighbour grid, with the periodic axes when there are any.
+  template <class G>
+  neighbor::index_stats index_points(G& g, std::span<const vec3> points) {
+    if constexpr (periodic_search) {
+      if (periodic_.any) return g.index(points, kernel_.support(), settings_.domain, settings_.periodic);
+    }
+    return g.index(points, kernel_.support(), settings_.domain);
+  }
+
   void index_boundary() {
-    boundary_grid_.index(boundary_.positions, kernel_.support(), settings_.domain);
+    index_points(boundary_grid_, boundary_.positions);
     indexed_boundary_ = boundary_.positions;
   }
 
@@ -403,10 +454,12 @@ class basic_simulation {
   elasticity_type elasticity_;
   diffusion_type diffusion_;
   absorption_type absorption_;
+  surface_tension_type surface_tension_;
   double time_ = 0;     // the clock of the state, s
   double carried_ = 0;  // frame time carried into the next advance() call, s
   std::size_t steps_ = 0, outside_ = 0;
-  real force_a2_ = 0;  // largest |a|^2 of the explicit accelerations of the last sub-step, m^2/s^4
+  neighbor::periodic_box periodic_;  // settings_.periodic on settings_.domain
+  real force_a2_ = 0;                // largest |a|^2 of the explicit accelerations of the last sub-step, m^2/s^4
 
   template <class>
   friend class simulation_builder;

@@ -10,6 +10,7 @@
 #include "paintsph/core/boundary_set.hpp"
 #include "paintsph/core/materials.hpp"
 #include "paintsph/core/particle_set.hpp"
+#include "paintsph/neighbor/periodic.hpp"
 #include "paintsph/neighbor/uniform_grid.hpp"
 #include "paintsph/step_report.hpp"
 
@@ -17,8 +18,8 @@ PAINTSPH_NAMESPACE_BEGIN
 
 /// The state of one sub-step, as seen by the policies.
 ///
-/// Order of the sub-step: neighbours -> density -> viscosity.apply and elasticity.apply add to
-/// `acceleration` (which starts as gravity) -> pressure.solve adds its acceleration -> integration
+/// Order of the sub-step: neighbours -> density -> viscosity.apply, elasticity.apply and surface_tension.apply
+/// add to `acceleration` (which starts as gravity) -> pressure.solve adds its acceleration -> integration
 /// (v += dt a, x += dt v) -> diffusion.apply -> absorption.apply -> removal of flagged particles.
 template <class Kernel>
 struct step_context {
@@ -36,6 +37,13 @@ struct step_context {
   real time = 0;                                       ///< simulated time at the start of the sub-step, s
   vec3 gravity = vec3::Zero();                         ///< m/s^2
   step_report& report;                                 ///< statistics the policies add to
+  /// Periodic axes of the domain (settings.periodic); none by default. Pair loops read separations through
+  /// separation(), never as x_i - x_j.
+  neighbor::periodic_box periodic{};
+
+  /// Separation a - b of two particles (fluid or boundary), m: the nearest image on periodic axes. Without
+  /// periodic axes it is a - b and costs one always-false branch.
+  [[nodiscard]] vec3 separation(const vec3& a, const vec3& b) const noexcept { return periodic.separation(a, b); }
 
   /// Rest density of fluid particle i, kg/m^3.
   [[nodiscard]] real rest_density(std::size_t i) const noexcept { return materials[fluid.materials()[i]].rest_density; }

@@ -39,6 +39,7 @@ paper_map::paper_map(const paper_map_spec& spec, std::size_t pigments) : spec_(s
   pigment_.assign(n * pigments_, real(0));
   residue_.assign(n, real(0));
   wetness_.assign(n, real(0));
+  wetness_exact_.assign(n, 0.0);
 }
 
 std::size_t paper_map::cell_of(real x, real z) const noexcept {
@@ -49,8 +50,8 @@ std::size_t paper_map::cell_of(real x, real z) const noexcept {
   return index(clamp_cell((x - spec_.origin.x()) / spec_.cell, spec_.columns), clamp_cell((z - spec_.origin.y()) / spec_.cell, spec_.rows));
 }
 
-void paper_map::spread(std::vector<real>& layer, std::size_t stride, std::size_t k, real x, real z, double amount) noexcept {
-  if (!valid() || !(amount != 0)) return;
+template <class Add>
+void paper_map::cloud_in_cell(real x, real z, Add&& add) const noexcept {
   // Cloud-in-cell on cell centres; positions clamped to the span of centres so the weights sum to 1.
   const double c = static_cast<double>(spec_.cell);
   const auto axis = [&](real t, double o, int n, int& i0, double& f) {
@@ -63,16 +64,30 @@ void paper_map::spread(std::vector<real>& layer, std::size_t stride, std::size_t
   double fu = 0, fv = 0;
   axis(x, static_cast<double>(spec_.origin.x()), spec_.columns, iu, fu);
   axis(z, static_cast<double>(spec_.origin.y()), spec_.rows, iv, fv);
-  const double per_area = amount / (c * c);
-  const auto add = [&](int u, int v, double w) {
-    if (w <= 0) return;
-    real& cell = layer[index(u, v) * stride + k];
-    cell = static_cast<real>(static_cast<double>(cell) + per_area * w);
-  };
   add(iu, iv, (1 - fu) * (1 - fv));
   if (spec_.columns > 1) add(iu + 1, iv, fu * (1 - fv));
   if (spec_.rows > 1) add(iu, iv + 1, (1 - fu) * fv);
   if (spec_.columns > 1 && spec_.rows > 1) add(iu + 1, iv + 1, fu * fv);
+}
+
+void paper_map::spread(std::vector<real>& layer, std::size_t stride, std::size_t k, real x, real z, double amount) noexcept {
+  if (!valid() || !(amount != 0)) return;
+  const double c = static_cast<double>(spec_.cell);
+  const double per_area = amount / (c * c);
+  cloud_in_cell(x, z, [&](int u, int v, double w) {
+    if (w <= 0) return;
+    real& cell = layer[index(u, v) * stride + k];
+    cell = static_cast<real>(static_cast<double>(cell) + per_area * w);
+  });
+}
+
+void paper_map::add_wetness(real x, real z, double volume) noexcept {
+  if (!valid() || !(volume != 0)) return;
+  const double c = static_cast<double>(spec_.cell);
+  const double per_area = volume / (c * c);
+  cloud_in_cell(x, z, [&](int u, int v, double w) {
+    if (w > 0) add_cell_wetness(index(u, v), per_area * w);
+  });
 }
 
 void paper_map::deposit_pigment(real x, real z, std::size_t k, double mass) noexcept {
@@ -83,6 +98,7 @@ void paper_map::clear() noexcept {
   std::fill(pigment_.begin(), pigment_.end(), real(0));
   std::fill(residue_.begin(), residue_.end(), real(0));
   std::fill(wetness_.begin(), wetness_.end(), real(0));
+  std::fill(wetness_exact_.begin(), wetness_exact_.end(), 0.0);
 }
 
 namespace {
@@ -97,7 +113,11 @@ double paper_map::total_pigment(std::size_t k) const noexcept {
   return k < pigments_ ? layer_total(pigment_, pigments_, k, cell_area()) : 0.0;
 }
 double paper_map::total_residue_volume() const noexcept { return layer_total(residue_, 1, 0, cell_area()); }
-double paper_map::total_wetness_volume() const noexcept { return layer_total(wetness_, 1, 0, cell_area()); }
+double paper_map::total_wetness_volume() const noexcept {
+  double sum = 0;
+  for (const double w : wetness_exact_) sum += w;
+  return sum * static_cast<double>(cell_area());
+}
 
 }  // namespace absorption
 

@@ -26,6 +26,14 @@ std::size_t axis_cells(real extent, real cell) {
 }
 
 std::size_t blocks_of(std::size_t n) { return (n + block - 1) / block; }
+
+// Cells on a periodic axis: floor(extent / radius), with a relative slack of 1e-5 so that an extent of exactly
+// n radii in float (0.012f over 3 x 0.004f) gets n cells, not n - 1. A cell may then be up to 1e-5 shorter than
+// the radius; a pair that spans two cells is then at least 0.99999 radii apart, where every kernel is below
+// 1e-14 of its peak.
+double periodic_cells(real extent, real radius) {
+  return std::floor(static_cast<double>(extent) / static_cast<double>(radius) * (1.0 + 1e-5));
+}
 }  // namespace
 
 std::size_t uniform_grid::cells_needed(const aabb& domain, real cell_size) noexcept {
@@ -37,6 +45,10 @@ std::size_t uniform_grid::cells_needed(const aabb& domain, real cell_size) noexc
 }
 
 index_stats uniform_grid::index(std::span<const vec3> points, real cell_size, const aabb& domain) {
+  return index(points, cell_size, domain, periodic_axes{});
+}
+
+index_stats uniform_grid::index(std::span<const vec3> points, real cell_size, const aabb& domain, const periodic_axes& periodic) {
   if (!(std::isfinite(cell_size) && cell_size > real(0)))
     throw config_error("uniform_grid.cell_size", fmt::format("{}", cell_size), "a finite value > 0 m");
   if (!all_finite(domain.lo) || !all_finite(domain.hi) || !domain.valid())
@@ -48,11 +60,29 @@ index_stats uniform_grid::index(std::span<const vec3> points, real cell_size, co
   if (points.size() >= std::size_t{0xffffffffu})
     throw config_error("uniform_grid.points", fmt::format("{}", points.size()), "fewer than 2^32 - 1 points");
 
+  const vec3 e = domain.size();
+  for (int a = 0; a < 3; ++a) {
+    if (!periodic[static_cast<std::size_t>(a)]) continue;
+    // A periodic axis needs 3 distinct cells of at least the radius, so that the 27 neighbouring cells of every
+    // cell are distinct and a pair across the face is found once.
+    if (!(periodic_cells(e[a], cell_size) >= 3.0))
+      throw config_error("uniform_grid.periodic", fmt::format("axis {} of extent {} m", "xyz"[a], e[a]),
+                         fmt::format("an extent of at least 3 search radii ({} m) on a periodic axis", 3 * cell_size));
+  }
+
   domain_ = domain;
   cell_ = cell_size;
-  inv_cell_ = real(1) / cell_size;
-  const vec3 e = domain.size();
-  for (int a = 0; a < 3; ++a) dims_[a] = static_cast<int>(axis_cells(e[a], cell_size));
+  periodic_ = periodic_box::make(domain, periodic);
+  for (int a = 0; a < 3; ++a) {
+    if (periodic[static_cast<std::size_t>(a)]) {
+      const double cells_on_axis = periodic_cells(e[a], cell_size);
+      dims_[a] = static_cast<int>(cells_on_axis);
+      inv_cell_[a] = static_cast<real>(cells_on_axis / static_cast<double>(e[a]));
+    } else {
+      dims_[a] = static_cast<int>(axis_cells(e[a], cell_size));
+      inv_cell_[a] = real(1) / cell_size;
+    }
+  }
 
   const std::size_t n = points.size();
   const auto invalid_cell = static_cast<std::uint32_t>(cells);  // non-finite points: one extra bucket no query visits
@@ -68,12 +98,12 @@ index_stats uniform_grid::index(std::span<const vec3> points, real cell_size, co
           std::size_t outside = 0, bad = 0;
           const std::size_t end = std::min(n, (b + 1) * block);
           for (std::size_t i = b * block; i < end; ++i) {
-            const vec3& p = points[i];
-            if (!all_finite(p)) {
+            if (!all_finite(points[i])) {
               keys_[i] = invalid_cell;
               ++bad;
               continue;
             }
+            const vec3 p = periodic_.any ? periodic_.wrap(points[i]) : points[i];
             const ivec3 c = cell_of(p);
             keys_[i] = static_cast<std::uint32_t>(c.z()) * dxy + static_cast<std::uint32_t>(c.y()) * dx + static_cast<std::uint32_t>(c.x());
             outside += domain.contains(p) ? 0 : 1;
@@ -98,7 +128,7 @@ index_stats uniform_grid::index(std::span<const vec3> points, real cell_size, co
       tbb::blocked_range<std::size_t>(0, n, block),
       [&](const tbb::blocked_range<std::size_t>& r) {
         for (std::size_t k = r.begin(); k != r.end(); ++k) {
-          const vec3& p = points[sorted_[k]];
+          const vec3 p = periodic_.any ? periodic_.wrap(points[sorted_[k]]) : points[sorted_[k]];
           sx_[k] = p.x();
           sy_[k] = p.y();
           sz_[k] = p.z();

@@ -204,20 +204,38 @@ void uniform_grid::fill_lists(const sorted_queries& q, bool exclude_self, neighb
             const ivec3 cc(static_cast<int>(c % dx), static_cast<int>((c / dx) % static_cast<std::size_t>(dims_.y())),
                            static_cast<int>(c / dxy));
             std::size_t total = 0;
-            visit_rows(cc, [&](std::uint32_t rb, std::uint32_t re) { total += re - rb; });
-            cand.reserve(total);
-            // Gather the 9 row ranges into one contiguous buffer (pruning it to the run's box + radius was
-            // measured slower than filtering the 30% extra candidates).
             std::size_t m = 0, self_base = 0;
-            visit_rows(cc, [&](std::uint32_t rb, std::uint32_t re) {
-              const std::size_t len = re - rb;
-              if (exclude_self && rb <= run_b && run_b < re) self_base = m + (run_b - rb);
-              std::memcpy(cand.x.data() + m, sx_.data() + rb, len * sizeof(real));
-              std::memcpy(cand.y.data() + m, sy_.data() + rb, len * sizeof(real));
-              std::memcpy(cand.z.data() + m, sz_.data() + rb, len * sizeof(real));
-              std::memcpy(cand.id.data() + m, sorted_.data() + rb, len * sizeof(std::uint32_t));
-              m += len;
-            });
+            if (periodic_.any) {
+              // The same gather over the wrapped runs, each moved to the image nearest to cell cc. The run of cc
+              // itself is unshifted and appears once (at least 3 cells on a periodic axis).
+              visit_rows_wrapped(cc, [&](std::uint32_t rb, std::uint32_t re, const vec3&) { total += re - rb; });
+              cand.reserve(total);
+              visit_rows_wrapped(cc, [&](std::uint32_t rb, std::uint32_t re, const vec3& shift) {
+                const std::size_t len = re - rb;
+                if (exclude_self && rb <= run_b && run_b < re) self_base = m + (run_b - rb);
+                for (std::size_t t = 0; t < len; ++t) {
+                  cand.x[m + t] = sx_[rb + t] + shift.x();
+                  cand.y[m + t] = sy_[rb + t] + shift.y();
+                  cand.z[m + t] = sz_[rb + t] + shift.z();
+                }
+                std::memcpy(cand.id.data() + m, sorted_.data() + rb, len * sizeof(std::uint32_t));
+                m += len;
+              });
+            } else {
+              visit_rows(cc, [&](std::uint32_t rb, std::uint32_t re) { total += re - rb; });
+              cand.reserve(total);
+              // Gather the 9 row ranges into one contiguous buffer (pruning it to the run's box + radius was
+              // measured slower than filtering the 30% extra candidates).
+              visit_rows(cc, [&](std::uint32_t rb, std::uint32_t re) {
+                const std::size_t len = re - rb;
+                if (exclude_self && rb <= run_b && run_b < re) self_base = m + (run_b - rb);
+                std::memcpy(cand.x.data() + m, sx_.data() + rb, len * sizeof(real));
+                std::memcpy(cand.y.data() + m, sy_.data() + rb, len * sizeof(real));
+                std::memcpy(cand.z.data() + m, sz_.data() + rb, len * sizeof(real));
+                std::memcpy(cand.id.data() + m, sorted_.data() + rb, len * sizeof(std::uint32_t));
+                m += len;
+              });
+            }
             cand.size = m;
             for (std::size_t i = run_b; i < run_e; ++i) {
               buf.ensure(used, used + m + pad);
@@ -281,11 +299,11 @@ void uniform_grid::build_query_lists(std::span<const vec3> queries, neighbor_lis
       tbb::blocked_range<std::size_t>(0, n, chunk),
       [&](const tbb::blocked_range<std::size_t>& r) {
         for (std::size_t i = r.begin(); i != r.end(); ++i) {
-          const vec3& p = queries[i];
-          if (!all_finite(p)) {
+          if (!all_finite(queries[i])) {
             keys[i] = static_cast<std::uint32_t>(cells);
             continue;
           }
+          const vec3 p = periodic_.any ? periodic_.wrap(queries[i]) : queries[i];
           const ivec3 c = cell_of(p);
           keys[i] = static_cast<std::uint32_t>(c.z()) * dxy + static_cast<std::uint32_t>(c.y()) * dx + static_cast<std::uint32_t>(c.x());
         }
@@ -297,7 +315,7 @@ void uniform_grid::build_query_lists(std::span<const vec3> queries, neighbor_lis
       tbb::blocked_range<std::size_t>(0, n, chunk),
       [&](const tbb::blocked_range<std::size_t>& r) {
         for (std::size_t k = r.begin(); k != r.end(); ++k) {
-          const vec3& p = queries[order[k]];
+          const vec3 p = periodic_.any ? periodic_.wrap(queries[order[k]]) : queries[order[k]];
           x[k] = p.x();
           y[k] = p.y();
           z[k] = p.z();

@@ -51,15 +51,17 @@ inline ps::paper_material canvas() {
   return p;
 }
 
-/// Builds a drop of radius `radius` (m) at height `drop_height` above a 40 x 3 x 40 mm sheet, falling at 0.3 m/s.
+/// Builds a drop of radius `radius` (m) at height `drop_height` above a sheet 2 `half_width` wide (m) and three
+/// spacings thick, falling at 0.3 m/s, at particle spacing `dx` (m).
 inline sim_type build(const ps::paper_material& paper, const ps::fluid_material& liquid, real radius = real(0.006),
-                      real drop_height = real(0.009), ps::absorption::lucas_washburn::settings_type a = {}) {
+                      real drop_height = real(0.009), ps::absorption::lucas_washburn::settings_type a = {}, real dx = spacing,
+                      real half_width = real(0.02)) {
   ps::simulation_settings s;
-  s.spacing = spacing;
+  s.spacing = dx;
   s.max_dt = real(1e-3);
   return ps::simulation_builder<sim_type::policies_type>{}
       .settings(s)
-      .add_paper(paper, ps::shapes::box(vec3(real(-0.02), real(-0.003), real(-0.02)), vec3(real(0.02), real(0), real(0.02))))
+      .add_paper(paper, ps::shapes::box(vec3(-half_width, -3 * dx, -half_width), vec3(half_width, real(0), half_width)))
       .add_fluid(liquid, ps::shapes::sphere(vec3(0, drop_height, 0), radius), vec3(0, real(-0.3), 0))
       .absorption(a)
       .build();

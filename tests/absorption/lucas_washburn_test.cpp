@@ -147,14 +147,19 @@ TEST_CASE("absorption conserves pigment and liquid volume", "[absorption]") {
 TEST_CASE("drop on absorbent paper leaves flatter pigment and less residue than on canvas", "[absorption]") {
   ps::fluid_material paint = drop_scene::watercolor(real(1e-3));  // viscous enough to stand as a dome on canvas
   paint.absorbable_fraction = real(0.9);                          // a little binder stays as residue
-  auto on_paper = drop_scene::build(drop_scene::absorbent_paper(), paint);
+  // The paper's front is per place (Washburn for the whole depth standing there, not per particle): the
+  // spread drop, about 3 mm deep, soaks into r_c = 1e-5 m paper in about 0.3 s; r_c = 4e-5 m (k 4x) takes it
+  // within the 0.2 s that both drops run.
+  ps::paper_material paper = drop_scene::absorbent_paper();
+  paper.capillary_radius = real(4e-5);
+  auto on_paper = drop_scene::build(paper, paint);
   auto on_canvas = drop_scene::build(drop_scene::canvas(), paint);
   const std::size_t n0 = on_paper.particles().size();
   run(on_paper, real(0.2));
   run(on_canvas, real(0.2));
   const profile p = measure(on_paper), c = measure(on_canvas);
   fmt::print("drop of {} particles after 0.2 s:\n", n0);
-  print("paper  (r_c = 1e-5 m)", on_paper, p);
+  print("paper  (r_c = 4e-5 m)", on_paper, p);
   print("canvas (r_c = 1e-8 m)", on_canvas, c);
   CHECK(p.pigment_height < 0.1 * c.pigment_height);
   CHECK(p.max_height < 0.5 * c.max_height);

@@ -1,4 +1,5 @@
-// absorption::lucas_washburn::apply() on a hand-made step context: one liquid particle resting on a sheet.
+// absorption::lucas_washburn::apply() on a hand-made step context: one liquid particle resting on a sheet
+// (the front under it belongs to the paper; the particle drains into it).
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -64,8 +65,11 @@ struct contact_scene {
   }
 };
 
-// Runs `steps` sub-steps of dt (stops at the first removal); returns the steps taken.
+// Runs `steps` sub-steps of dt (stops at the first removal); returns the steps taken. The footprint is the
+// particle's own area (no smoothing), so the cell under the lone particle is fully covered, and no wicking.
 int run(contact_scene& sc, ab::lucas_washburn& policy, int steps, real dt) {
+  policy.settings.footprint = 1;
+  policy.settings.wicking = 0;  // the law under the particle alone
   auto ctx = sc.context(dt);
   for (int k = 0; k < steps; ++k) {
     policy.apply(ctx);
@@ -91,8 +95,8 @@ TEST_CASE("lucas_washburn policy advances a single contact by the analytic Washb
   CHECK(std::abs(l - exact) / exact < 1e-4);
   CHECK(policy.statistics().contacts == 1);
   CHECK(policy.statistics().absorbing == 1);
-  // absorbed_volumes() = porosity * footprint * l
-  CHECK(static_cast<double>(sc.fluid.absorbed_volumes()[0]) == Approx(0.5 * 1e-6 * l).epsilon(1e-5));
+  // The particle has been charged what the front under it drew in: absorbed_volumes() = porosity * cell area * l
+  CHECK(static_cast<double>(sc.fluid.absorbed_volumes()[0]) == Approx(0.5 * 1e-6 * l).epsilon(1e-4));  // summed in float
 }
 
 TEST_CASE("lucas_washburn policy adds the hydrostatic pressure and the absorbency texture", "[absorption]") {
@@ -143,7 +147,7 @@ TEST_CASE("lucas_washburn policy absorbs a particle when its pores hold its abso
   fmt::print("policy absorption: removed after {} steps ({:.4f} s), threshold time {:.4f} s, l = {:.4f} mm\n", steps,
              steps * static_cast<double>(dt), t_star, static_cast<double>(sc.fluid.penetrations()[0]) * 1e3);
   CHECK(std::abs(steps * static_cast<double>(dt) - t_star) <= static_cast<double>(dt) * 1.0001);
-  CHECK(static_cast<double>(sc.fluid.penetrations()[0]) >= l_star * (1 - 1e-6));
+  CHECK(static_cast<double>(sc.fluid.penetrations()[0]) >= l_star * (1 - 1e-5));
   // Everything went to the paper: pigment on the surface, 80% of the volume into the sheet, 20% residue.
   const auto& map = policy.map();
   const double m = 1e-6, v = 1e-9;
@@ -165,9 +169,10 @@ TEST_CASE("lucas_washburn policy absorbs a particle when its pores hold its abso
 TEST_CASE("lucas_washburn policy stops absorbing where the sheet is saturated", "[absorption]") {
   contact_scene sc;
   ab::lucas_washburn policy;
+  policy.settings.wicking = 0;
   run(sc, policy, 1, real(1e-4));  // sets up the map
-  REQUIRE(sc.fluid.penetrations()[0] > 0);
-  const real l1 = sc.fluid.penetrations()[0];
+  REQUIRE(sc.fluid.absorbed_volumes()[0] > 0);
+  const real drained = sc.fluid.absorbed_volumes()[0], mass = sc.fluid.masses()[0];
   // Fill the pores around the particle: porosity * thickness = 5 mm of liquid per area.
   const auto& spec = policy.map().spec();
   for (int iv = 0; iv < spec.rows; ++iv)
@@ -176,10 +181,12 @@ TEST_CASE("lucas_washburn policy stops absorbing where the sheet is saturated", 
       policy.map().add_wetness(x, z, 0.51 * 0.01 * static_cast<double>(spec.cell * spec.cell));
     }
   run(sc, policy, 100, real(1e-4));
-  CHECK(sc.fluid.penetrations()[0] == l1);
+  CHECK(policy.sheet().penetration(policy.map().cell_of(0, 0)) >= 0.01);  // the front is at the back of the sheet
+  CHECK(sc.fluid.absorbed_volumes()[0] == drained);
+  CHECK(sc.fluid.masses()[0] == mass);
   policy.settings.saturation = false;
   run(sc, policy, 1, real(1e-4));
-  CHECK(sc.fluid.penetrations()[0] > l1);
+  CHECK(sc.fluid.absorbed_volumes()[0] > drained);
 }
 
 TEST_CASE("paper map deposits conserve and clamp to the border", "[absorption]") {

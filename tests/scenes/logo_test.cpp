@@ -83,7 +83,7 @@ TEST_CASE("logo into solvent") {
   view.support = sim.settings().support();
   view.pigments = scene.km_pigments();
   view.full_liquid = scene.depth();
-  view.thickness_scale = real(2) / (scene.binder_density * scene.concentration * scene.letter_thickness);
+  view.thickness_scale = real(2) / (scene.binder().rest_density * scene.concentration * scene.letter_thickness);
   const ps::image img = ps::scenes::side_view(sim, view);
   const ps::rgba8 bg = img.at(0, 0);
   std::size_t coloured = 0, black = 0, white = 0;

@@ -1,53 +1,85 @@
 #pragma once
 /// @file
-/// absorption::lucas_washburn: liquid soaks into paper (Lee et al. 2013, §4.3, Eq. 9-10) and leaves its
-/// pigment on the surface (§5.2).
+/// absorption::lucas_washburn: liquid soaks into paper (Lee et al. 2013, §4.3, Eq. 9-10), spreads sideways
+/// inside the sheet, and leaves its pigment on the surface (§5.2).
+///
+/// The penetration belongs to the paper (paper_sheet.hpp): each paper_map cell keeps its Washburn front
+/// l_c, its wetness and a volume credit. Liquid arriving on wet paper continues the front that is there, so
+/// a standing puddle of depth H soaks in as one body: the volume per area the sheet has taken in by time t
+/// is phi l(t), l^2 = l0^2 + k t (k = d(l^2)/dt of Eq. 9), whatever the particle spacing, and the puddle is
+/// gone when phi l = f H (t = (f H / phi)^2 / k: N^2 for N layers).
 ///
 /// Per sub-step, after integration (step_context.hpp):
-///  1. Contact. A liquid particle touches paper when its nearest paper boundary particle (from
-///     ctx.boundary_neighbors, kinds == paper) is within contact_distance * spacing. That paper
-///     particle's material (ctx.papers[boundary.papers[k]]) and the absorbency texture at the liquid
-///     particle's (x, z) apply.
-///  2. Penetration. If the sheet absorbs (r_c > 0, absorbency > 0, pores under the particle not full)
-///     and the liquid can be absorbed (absorbable_fraction > 0), the particle's l (particle_set::
-///     penetrations()) advances by Eq. 9 in its exact l^2 form (washburn.hpp): l^2 += k dt with
-///     k = (P_h + P_c)(r_c^2 + 4 eps r_c)/(4 mu) * absorbency. A fresh contact starts at l0 =
-///     settings.initial_penetration (the ODE is singular at l = 0; 1 um changes l(0.1 s) of water in a
-///     1 um capillary by 1e-7 relative). P_c = 2 gamma cos(theta)/r_c. P_h is the particle's own SPH
-///     pressure, clamped to [0, rho0 |g| max_column] (it is rho0 |g| times the liquid column above a
-///     resting particle; the clamp keeps impact spikes out), or 0 with hydrostatic = none.
-///     A particle that loses contact keeps its l and resumes from it on its next contact.
-///  3. Absorption criterion. The particle's liquid fills pores under its footprint A = V^(2/3)
-///     (V = m / rho0) to the depth l at porosity phi: absorbed_volumes() = phi A l. When that reaches its
-///     absorbable volume f V (f = fluid_material::absorbable_fraction), i.e. when l >= f V^(1/3) / phi, the
-///     particle is flagged in ctx.remove. Its f V of liquid goes into the sheet (boundary_set::wetness of
-///     the paper particles around it, kernel-weighted, and the map's wetness); its (1 - f) V of binder stays
-///     on the surface as residue (the map's residue height); all its pigment m c_k stays on the surface
-///     (boundary_set::deposited, kernel-weighted, and the map's pigment). The sheet's pores hold
-///     phi * thickness of liquid per area: with `saturation` on, a cell whose wetness reached that stops
-///     absorbing (the rest of the drop stays as a puddle), so thickness and porosity bound what a sheet can take.
-///  4. Contact deposition (§5.2: paper takes on pigment density where liquid touches it). A particle in
-///     contact with an absorbing sheet settles the fraction 1 - exp(-deposition_rate dt) of each of its
-///     pigments onto the paper every sub-step (its concentration drops by the same amount).
+///  1. Standing liquid. A liquid particle stands on the sheet when its absorbable_fraction f > 0, the map
+///     cell under its centre holds absorbing paper, and its centre is less than `reach_height` spacings above
+///     the sheet's surface (the map's surface_y; the default 2 reaches the second layer of a puddle, which keeps
+///     the front fed while the bottom layer's place is refilled; a particle already charged stays standing
+///     up to 2 spacings higher). Its footprint is a square of edge
+///     footprint * V^(1/3) (V = m / rho0) centred on it, shared over the cells it overlaps
+///     (weights = area shares).
+///  2. Front. Every cell under a footprint advances its front by Eq. 9 in the exact l^2 form (washburn.hpp),
+///     l^2 += cov k dt with k = (P_h + P_c)(r_c^2 + 4 eps r_c)/(4 mu) * absorbency (texture at the cell
+///     centre) and cov the wetted fraction of the cell, at most 1: each standing particle wets its whole
+///     footprint (footprint^2 V^(2/3), shared by the footprint weights, over the cell area), because the
+///     liquid of a layer thinner than a particle is a film between the particles, not islands of their size
+///     (with the particles' own areas, the last partial layer of a puddle, spread thin, drew up to 5% slowly;
+///     docs/validation.md). The volume it draws, phi (l_new - l) A_cell, is
+///     capped by the liquid standing over it (the footprints' shares of the absorbable volume the particles
+///     still hold). gamma and mu
+///     are those of the standing liquid (footprint-weighted when liquids mix); P_c = 2 gamma cos(theta)/r_c;
+///     P_h is the largest SPH pressure of the standing particles over the cell, clamped to
+///     [0, rho0 |g| max_column] (or 0 with hydrostatic = none). A dry cell starts at l0 =
+///     initial_penetration (Eq. 9 is singular at l = 0). The drawn volume is added to the cell's taken
+///     volume (l = taken / phi) and to its pending volume; with `saturation` l stops at the sheet's thickness.
+///     The footprint (`footprint` particle sizes wide, 2 by default) smooths the particle-scale unevenness
+///     of the standing liquid over neighbouring cells.
+///  3. Absorption. Over each cell, the bottom layer of the liquid standing there (the particles whose centre
+///     is within half a spacing of the lowest one over the cell) shares the cell's pending volume in
+///     proportion to what each still holds there (footprint weight times f V minus its charge), and no
+///     particle takes more from a cell than its weight there times what it still holds. A layer therefore
+///     drains evenly and leaves together; the particles above are charged once it has gone. (Charging the
+///     lowest particle first, as before, let it take its neighbours' share of every cell it overlapped: the
+///     particles left one by one, the others spread into the gaps and covered less, and a puddle soaked in
+///     15-30% late.)
+///     absorbed_volumes() keeps each particle's running charge. A particle charged its whole absorbable
+///     volume f V (to within 8 ulps of the library scalar it is stored in) is absorbed (flagged in ctx.remove): f V goes into the wetness
+///     of its footprint's cells, (1 - f) V of binder stays on the surface as residue (the map's residue height, cloud-in-cell) and all its
+///     pigment m c_k stays on the surface (boundary_set::deposited of the paper particles around it, kernel-weighted, and the map's
+///     pigment). The sheet's liquid plus the charges of the particles still standing is the volume the fronts drew in, phi l(t) per area
+///     whatever the spacing; the particles leave the fluid whole, up to one particle per place behind the front.
+///  4. Sideways wicking. Inside the sheet the liquid spreads from wet to dry cells by the capillary law of the
+///     same paper and liquid (paper_sheet::wick: nonlinear diffusion of the saturation, matched to the
+///     Washburn front x^2 = k_cap t), conservative, in explicit sub-cycles; `wicking` scales it (0 = off).
+///     boundary_set::wetness of a paper particle is its share of its cell's wetness.
+///  5. Contact deposition (§5.2: paper takes on pigment density where liquid touches it). A particle whose
+///     nearest paper boundary particle (from ctx.boundary_neighbors) within contact_distance * spacing
+///     belongs to an absorbing sheet (r_c > 0, absorbency > 0 at the particle) settles the fraction
+///     1 - exp(-deposition_rate dt) of each of its pigments onto the paper every sub-step.
+///
+/// particle_set::penetrations() of a standing particle is set to the front l_c of the cell under its centre
+/// (a copy of the paper's state, for display); absorbed_volumes() is its running charge, m^3.
 ///
 /// Everything moved is conserved: pigment in the fluid + on the paper, and liquid volume in the fluid +
 /// wetness + residue, equal their initial totals to round-off (tests/absorption).
 ///
-/// Parallelism: step 1-3 run in parallel in gather form (each particle writes its own slots). The scatter
-/// onto paper particles and the map (step 3-4 transfers) runs serially in particle order, which keeps it
-/// deterministic without atomics; it touches only particles in contact (see bench/README.md "Absorption").
+/// Cost and parallelism: the contact search (steps 1, 5) runs over the fluid particles in parallel in
+/// gather form. Steps 2-4 and the transfers run serially in a fixed order (standing particles sorted by
+/// height and id, cells in index order), over the standing particles and the wet cells only: deterministic
+/// for any thread count, no atomics.
 ///
 /// Caveats: the map assumes horizontal sheets (normal +y) and covers all paper particles of the scene
-/// (set up on the first sub-step). It lives in this policy, so advance()'s roll-back on a non-finite state
-/// (which restores particles and boundary) does not undo its last transfers.
+/// (set up on the first sub-step). The paper state lives in this policy, so advance()'s roll-back on a
+/// non-finite state (which restores particles and boundary) does not undo its last transfers.
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <tuple>
 #include <vector>
 
 #include "paintsph/absorption/paper_map.hpp"
+#include "paintsph/absorption/paper_sheet.hpp"
 #include "paintsph/absorption/washburn.hpp"
 #include "paintsph/core/parallel.hpp"
 #include "paintsph/policies.hpp"
@@ -59,17 +91,20 @@ namespace absorption {
 /// Where the hydrostatic pressure P_h of Eq. 9 comes from.
 enum class hydrostatic_model : std::uint8_t {
   none,               ///< P_h = 0: capillary pressure only
-  particle_pressure,  ///< P_h = the particle's SPH pressure, clamped to [0, rho0 |g| max_column]
+  particle_pressure,  ///< P_h = the largest SPH pressure of the liquid standing on the cell, clamped to [0, rho0 |g| max_column]
 };
 
 /// Counters of the policy since construction (or reset_statistics()).
 struct absorption_statistics {
-  std::size_t contacts = 0;      ///< liquid particles in contact with absorbing paper in the last sub-step
-  std::size_t absorbing = 0;     ///< of those, particles whose penetration advanced
-  std::size_t absorbed = 0;      ///< particles absorbed (removed), total
-  double absorbed_volume = 0;    ///< liquid volume moved into paper, m^3, total
-  double residue_volume = 0;     ///< binder volume left on the surface, m^3, total
-  double deposited_pigment = 0;  ///< pigment moved onto paper, kg, total over pigments
+  std::size_t contacts = 0;       ///< liquid particles touching absorbing paper in the last sub-step (contact deposition)
+  std::size_t absorbing = 0;      ///< liquid particles standing on absorbing paper in the last sub-step (step 1)
+  std::size_t covered_cells = 0;  ///< map cells under standing liquid in the last sub-step
+  std::size_t wet_cells = 0;      ///< map cells holding liquid (or reached by wicking), now
+  int wicking_cycles = 0;         ///< explicit wicking sub-cycles of the last sub-step
+  std::size_t absorbed = 0;       ///< particles absorbed (removed), total
+  double absorbed_volume = 0;     ///< liquid volume moved into paper, m^3, total
+  double residue_volume = 0;      ///< binder volume left on the surface, m^3, total
+  double deposited_pigment = 0;   ///< pigment moved onto paper, kg, total over pigments
 };
 
 /// The Lucas-Washburn absorption policy (see the file comment for the model).
@@ -78,35 +113,50 @@ class lucas_washburn {
   static constexpr bool enabled = true;  ///< always runs
   /// Settings.
   struct settings_type {
-    real initial_penetration = real(1e-6);  ///< l0 of a fresh contact, m, in [1e-9, 1e-3]
-    real contact_distance = real(1.5);      ///< contact when a paper particle is within this many spacings, in [0.1, 4] (and within h)
+    real initial_penetration = real(1e-6);  ///< l0 of a dry cell's front, m, in [1e-9, 1e-3]
+    real contact_distance =
+        real(1.5);                ///< contact deposition when a paper particle is within this many spacings, in [0.1, 4] (and within h)
+    real reach_height = real(2);  ///< liquid stands on the sheet when its centre is less than this many spacings above it, in [0.5, 8]
+    real footprint = real(2);     ///< edge of a standing particle's footprint on the sheet, in particle sizes V^(1/3), in [1, 8]
     hydrostatic_model hydrostatic = hydrostatic_model::particle_pressure;  ///< source of P_h
     real max_column = real(0.05);                                          ///< cap of P_h as a liquid column height, m, in [0, 100]
-    real deposition_rate = real(1);  ///< pigment settling rate in contact with absorbing paper, 1/s, in [0, 1e4]
-    bool saturation = true;          ///< a cell stops absorbing once its wetness reaches porosity * thickness
-    real map_cell = 0;               ///< paper map cell edge, m, in [0, 1]; 0 = the particle spacing
+    real deposition_rate = real(1);   ///< pigment settling rate in contact with absorbing paper, 1/s, in [0, 1e4]
+    bool saturation = true;           ///< a cell's front stops at the sheet's thickness (its pores hold porosity * thickness)
+    real wicking = real(1);           ///< scale of the sideways wicking diffusivity (1 = the Washburn-matched law, 0 = none), in [0, 100]
+    real wet_threshold = real(1e-3);  ///< saturation a cell needs to wet a dry neighbour by wicking, in [0, 1]
+    int max_wicking_cycles = 4096;    ///< cap of explicit wicking sub-cycles per sub-step (beyond it wicking lags), in [1, 1e6]
+    real map_cell = 0;                ///< paper map cell edge, m, in [0, 1]; 0 = the particle spacing
 
     /// Throws config_error naming the field when out of range.
     void validate() const {
       validate::in_range("absorption.initial_penetration", initial_penetration, real(1e-9), real(1e-3));
       validate::in_range("absorption.contact_distance", contact_distance, real(0.1), real(4));
+      validate::in_range("absorption.reach_height", reach_height, real(0.5), real(8));
+      validate::in_range("absorption.footprint", footprint, real(1), real(8));
       validate::in_range("absorption.max_column", max_column, real(0), real(100));
       validate::in_range("absorption.deposition_rate", deposition_rate, real(0), real(1e4));
+      validate::in_range("absorption.wicking", wicking, real(0), real(100));
+      validate::in_range("absorption.wet_threshold", wet_threshold, real(0), real(1));
+      validate::in_range("absorption.max_wicking_cycles", max_wicking_cycles, 1, 1000000);
       validate::in_range("absorption.map_cell", map_cell, real(0), real(1));
     }
   };
   settings_type settings;  ///< settings
 
   /// The paper pigment/residue/wetness map (invalid until the first sub-step with paper particles).
-  [[nodiscard]] const paper_map& map() const noexcept { return map_; }
-  /// Writable map (e.g. to clear it between strokes).
-  [[nodiscard]] paper_map& map() noexcept { return map_; }
+  [[nodiscard]] const paper_map& map() const noexcept { return sheet_.map(); }
+  /// Writable map (e.g. to clear it between strokes; sheet().clear() also clears the fronts).
+  [[nodiscard]] paper_map& map() noexcept { return sheet_.map(); }
+  /// The paper state per map cell: fronts, credit, wicking (paper_sheet.hpp).
+  [[nodiscard]] const paper_sheet& sheet() const noexcept { return sheet_; }
+  /// Writable paper state.
+  [[nodiscard]] paper_sheet& sheet() noexcept { return sheet_; }
   /// Counters.
   [[nodiscard]] const absorption_statistics& statistics() const noexcept { return stats_; }
   /// Zeroes the totals.
   void reset_statistics() noexcept { stats_ = {}; }
 
-  /// Advances penetration, deposits pigment and flags absorbed particles (see the file comment).
+  /// Advances the paper's fronts, absorbs, wicks, deposits pigment and flags absorbed particles (file comment).
   template <class Ctx>
   void apply(Ctx& ctx) {
     auto& f = ctx.fluid;
@@ -114,34 +164,48 @@ class lucas_washburn {
     const std::size_t n = f.size();
     stats_.contacts = 0;
     stats_.absorbing = 0;
-    if (n == 0 || b.size() == 0 || ctx.papers.empty()) return;
-    if (!map_.valid() && !init_map(ctx)) return;
+    stats_.covered_cells = 0;
+    stats_.wicking_cycles = 0;
+    if (b.size() == 0 || ctx.papers.empty()) return;
+    if (!sheet_.valid()) {
+      const real cell = settings.map_cell > 0 ? settings.map_cell : ctx.spacing;
+      if (!sheet_.init(b, ctx.papers, ctx.spacing, cell, f.pigment_count())) return;
+      cover_.assign(sheet_.map().cell_count(), cell_sum{});
+      low_.assign(cover_.size(), 0.0);
+      demand_.assign(cover_.size(), 0.0);
+      offer_.assign(cover_.size(), 0.0);
+    }
+    const paper_map& map = sheet_.map();
+    const double dt = static_cast<double>(ctx.dt);
 
     const auto x = f.positions();
     const auto m = f.masses();
     const auto p = f.pressures();
     const auto mat = f.materials();
+    const auto ids = f.ids();
     const auto pen = f.penetrations();
     const auto absorbed = f.absorbed_volumes();
     const real h = ctx.kernel.support();
     const real reach = std::min(settings.contact_distance * ctx.spacing, h);
     const real reach2 = reach * reach;
-    const double dt = static_cast<double>(ctx.dt);
-    const double l0 = static_cast<double>(settings.initial_penetration);
-    const double g = static_cast<double>(ctx.gravity.norm());
-    const double column = static_cast<double>(settings.max_column);
-    const bool use_pressure = settings.hydrostatic == hydrostatic_model::particle_pressure;
-    const auto wet = map_.wetness();
+    const real top = map.spec().surface_y + settings.reach_height * ctx.spacing, bottom = map.spec().surface_y - ctx.spacing;
 
+    // 1 + 5 (contact search): gather form, each particle writes its own slots.
     target_.assign(n, none);
-    advanced_.assign(n, 0);
+    state_.assign(n, 0);
     parallel_for_each(n, [&](std::size_t i) {
-      // 1. Contact: the nearest paper particle within reach.
+      const fluid_material& liquid = ctx.materials[mat[i]];
+      // A particle already charged keeps standing a little higher (it is jostled while its place refills).
+      const real ceiling = absorbed[i] > 0 ? top + 2 * ctx.spacing : top;
+      if (liquid.absorbable_fraction > 0 && x[i].y() < ceiling && x[i].y() > bottom && sheet_.absorbs(map.cell_of(x[i].x(), x[i].z()))) {
+        const real u = (x[i].x() - map.origin().x()) / map.cell_size(), v = (x[i].z() - map.origin().y()) / map.cell_size();
+        if (u >= 0 && v >= 0 && u < static_cast<real>(map.columns()) && v < static_cast<real>(map.rows())) state_[i] = 1;
+      }
       std::uint32_t best = none;
       real best_d2 = reach2;
       for (const std::uint32_t k : ctx.boundary_neighbors.of(i)) {
         if (b.kinds[k] != boundary_kind::paper) continue;
-        const real d2 = (x[i] - b.positions[k]).squaredNorm();
+        const real d2 = ctx.separation(x[i], b.positions[k]).squaredNorm();
         if (d2 <= best_d2 && b.papers[k] < ctx.papers.size()) {
           best_d2 = d2;
           best = k;
@@ -149,58 +213,131 @@ class lucas_washburn {
       }
       if (best == none) return;
       const paper_material& paper = ctx.papers[b.papers[best]];
-      const fluid_material& liquid = ctx.materials[mat[i]];
-      const real texture = paper.absorbency_at(x[i].x(), x[i].z());
-      if (!(paper.capillary_radius > 0) || !(texture > 0)) return;  // a sealed sheet: no absorption, no deposition
-      target_[i] = best;
-      if (!(liquid.absorbable_fraction > 0)) return;
-      const double phi = static_cast<double>(paper.porosity);
-      if (settings.saturation && static_cast<double>(wet[map_.cell_of(x[i].x(), x[i].z())]) >= phi * static_cast<double>(paper.thickness))
-        return;
-      // 2. Penetration, Eq. 9-10 in the exact l^2 form.
-      washburn_params w;
-      w.radius = static_cast<double>(paper.capillary_radius);
-      w.slip = static_cast<double>(paper.slip);
-      w.contact_angle = static_cast<double>(paper.contact_angle);
-      w.surface_tension = static_cast<double>(liquid.surface_tension);
-      w.viscosity = static_cast<double>(liquid.dynamic_viscosity);
-      const double rho0 = static_cast<double>(liquid.rest_density);
-      if (use_pressure) w.extra_pressure = std::clamp(static_cast<double>(p[i]), 0.0, rho0 * g * column);
-      const double rate = washburn_rate(w) * static_cast<double>(texture);
-      const real l = advance_penetration(pen[i], rate, dt, l0);
-      pen[i] = l;
-      advanced_[i] = 1;
-      // 3. Absorbed when phi A l reaches the absorbable volume f V (A = V^(2/3)).
-      const double volume = static_cast<double>(m[i]) / rho0;
-      const double area = std::cbrt(volume) * std::cbrt(volume);
-      const double in_pores = phi * area * static_cast<double>(l);
-      const double absorbable = static_cast<double>(liquid.absorbable_fraction) * volume;
-      absorbed[i] = static_cast<real>(std::min(in_pores, absorbable));
-      if (in_pores >= absorbable) {
-        ctx.remove[i] = 1;
-        advanced_[i] = 2;
-      }
+      if (paper.capillary_radius > 0 && paper.absorbency_at(x[i].x(), x[i].z()) > 0) target_[i] = best;
     });
 
-    // Transfers onto the paper: serial in particle order (deterministic, no atomics).
+    // 2. Fronts of the cells under standing liquid.
+    order_.clear();
+    for (std::size_t i = 0; i < n; ++i)
+      if (state_[i] == 1) order_.emplace_back(x[i].y(), ids[i], i);
+    std::sort(order_.begin(), order_.end());
+    stats_.absorbing = order_.size();
+    const double g = static_cast<double>(ctx.gravity.norm()), column = static_cast<double>(settings.max_column);
+    const bool use_pressure = settings.hydrostatic == hydrostatic_model::particle_pressure;
+    const double area = static_cast<double>(map.cell_area());
+    touched_.clear();
+    for (const auto& [y, id, i] : order_) {
+      const fluid_material& liquid = ctx.materials[mat[i]];
+      const double rho0 = static_cast<double>(liquid.rest_density);
+      const double volume = static_cast<double>(m[i]) / rho0;
+      const double side = std::cbrt(volume);
+      const double need = std::max(0.0, static_cast<double>(liquid.absorbable_fraction) * volume - static_cast<double>(absorbed[i]));
+      const double mu = static_cast<double>(liquid.dynamic_viscosity), gamma = static_cast<double>(liquid.surface_tension);
+      const double ph = use_pressure ? std::clamp(static_cast<double>(p[i]), 0.0, rho0 * g * column) : 0.0;
+      // A standing particle wets its whole footprint (the liquid of a thin layer is a film between the
+      // particles, not islands of their own size): footprint^2 V^(2/3).
+      const double wetted = side * side * static_cast<double>(settings.footprint) * static_cast<double>(settings.footprint);
+      sheet_.footprint(x[i].x(), x[i].z(), static_cast<real>(side) * settings.footprint, cells_);
+      for (const cell_weight& w : cells_) {
+        cell_sum& s = cover_[w.cell];
+        if (!(s.coverage > 0)) touched_.push_back(w.cell);
+        s.coverage += w.weight * wetted / area;
+        s.supply += w.weight * need;
+        s.weight += w.weight;
+        s.gamma_over_mu += w.weight * gamma / mu;
+        s.inverse_mu += w.weight / mu;
+        s.pressure = std::max(s.pressure, ph);
+      }
+    }
+    std::sort(touched_.begin(), touched_.end());
+    const double l0 = static_cast<double>(settings.initial_penetration);
+    for (const std::size_t c : touched_) {
+      cell_sum& s = cover_[c];
+      washburn_params w;
+      w.viscosity = s.weight / s.inverse_mu;
+      w.surface_tension = s.gamma_over_mu / s.inverse_mu;
+      w.extra_pressure = s.pressure;
+      sheet_.intake(c, w, s.coverage, s.supply, dt, l0, settings.saturation);
+      s = cell_sum{};
+    }
+    stats_.covered_cells = touched_.size();
+
+    // 3. Absorption: lowest first. Over each cell the particles within half a spacing of the lowest one
+    //    standing there (its bottom layer) share the cell's pending volume in proportion to what they still
+    //    hold (footprint weight times f V - charge), so a layer drains evenly and leaves together; the
+    //    layers above are charged only once the bottom one has gone.
+    const double band = 0.5 * static_cast<double>(ctx.spacing);
+    for (const std::size_t c : touched_) {
+      low_[c] = std::numeric_limits<double>::infinity();
+      demand_[c] = 0;
+      offer_[c] = sheet_.pending(c);
+    }
+    for (const auto& [y, id, i] : order_) {
+      const fluid_material& liquid = ctx.materials[mat[i]];
+      const double volume = static_cast<double>(m[i]) / static_cast<double>(liquid.rest_density);
+      const double need = std::max(0.0, static_cast<double>(liquid.absorbable_fraction) * volume - static_cast<double>(absorbed[i]));
+      sheet_.footprint(x[i].x(), x[i].z(), static_cast<real>(std::cbrt(volume)) * settings.footprint, cells_);
+      for (const cell_weight& w : cells_) {
+        if (low_[w.cell] == std::numeric_limits<double>::infinity()) low_[w.cell] = static_cast<double>(y);
+        if (static_cast<double>(y) < low_[w.cell] + band) demand_[w.cell] += w.weight * need;
+      }
+    }
+    residue_.assign(n, 0.0);
+    for (const auto& [y, id, i] : order_) {
+      const fluid_material& liquid = ctx.materials[mat[i]];
+      const double volume = static_cast<double>(m[i]) / static_cast<double>(liquid.rest_density);
+      const double soak = static_cast<double>(liquid.absorbable_fraction) * volume;
+      sheet_.footprint(x[i].x(), x[i].z(), static_cast<real>(std::cbrt(volume)) * settings.footprint, cells_);
+      double charged = std::min(static_cast<double>(absorbed[i]), soak);
+      const double need = soak - charged;
+      for (const cell_weight& w : cells_) {
+        const std::size_t c = w.cell;
+        if (!(static_cast<double>(y) < low_[c] + band) || !(demand_[c] > 0)) continue;
+        const double share = w.weight * need;
+        charged += sheet_.take(c, std::min({share, offer_[c] * share / demand_[c], soak - charged}));
+      }
+      pen[i] = static_cast<real>(sheet_.penetration(map.cell_of(x[i].x(), x[i].z())));
+      // Leaves when charged to within a few ulps of the library scalar (the charge is stored in it).
+      if (charged < soak * (1 - 8 * static_cast<double>(std::numeric_limits<real>::epsilon()))) {
+        absorbed[i] = static_cast<real>(charged);
+        continue;
+      }
+      absorbed[i] = static_cast<real>(soak);
+      for (cell_weight& w : cells_) w.weight *= soak;  // its liquid goes into the sheet under it
+      sheet_.deposit_volumes(cells_, static_cast<double>(liquid.surface_tension) / static_cast<double>(liquid.dynamic_viscosity));
+      residue_[i] = volume - soak;
+      ctx.remove[i] = 1;
+      state_[i] = 2;
+      ++stats_.absorbed;
+      stats_.absorbed_volume += soak;
+    }
+
+    // 4. Sideways wicking inside the sheet.
+    stats_.wicking_cycles =
+        sheet_.wick(dt, static_cast<double>(settings.wicking), static_cast<double>(settings.wet_threshold), settings.max_wicking_cycles);
+    stats_.wet_cells = sheet_.wet_cells();
+    sheet_.sync_boundary(b);
+
+    // Pigment and residue onto the paper: serial in particle order (deterministic, no atomics).
     const std::size_t kp = f.pigment_count(), kb = std::min(kp, b.pigment_count);
     const double settle = 1.0 - std::exp(-static_cast<double>(settings.deposition_rate) * dt);
+    paper_map& out = sheet_.map();
     for (std::size_t i = 0; i < n; ++i) {
-      if (target_[i] == none) continue;
-      ++stats_.contacts;
-      stats_.absorbing += advanced_[i] != 0 ? 1 : 0;
-      const bool gone = advanced_[i] == 2;  // absorbed by this policy in this sub-step
-      if (!gone && !(settle > 0)) continue;
+      const bool gone = state_[i] == 2;
+      if (target_[i] == none && !gone) continue;
+      if (target_[i] != none) ++stats_.contacts;
+      const double rate = target_[i] != none ? settle : 0.0;
+      if (!gone && !(rate > 0)) continue;
       weigh_paper(ctx, i);
       const auto c = f.concentration(i);
       const double mi = static_cast<double>(m[i]);
       for (std::size_t k = 0; k < kp; ++k) {
         const real before = c[k];
-        const real after = gone ? real(0) : static_cast<real>(static_cast<double>(before) * (1.0 - settle));
+        const real after = gone ? real(0) : static_cast<real>(static_cast<double>(before) * (1.0 - rate));
         const double mass = mi * (static_cast<double>(before) - static_cast<double>(after));
         if (!(mass > 0)) continue;
         c[k] = after;
-        map_.deposit_pigment(x[i].x(), x[i].z(), k, mass);
+        out.deposit_pigment(x[i].x(), x[i].z(), k, mass);
         for (std::size_t q = 0; k < kb && q < weights_.size(); ++q) {  // (a boundary built with fewer pigments: map only)
           real& d = b.deposited[static_cast<std::size_t>(paper_ids_[q]) * b.pigment_count + k];
           d = static_cast<real>(static_cast<double>(d) + mass * weights_[q]);
@@ -208,23 +345,12 @@ class lucas_washburn {
         stats_.deposited_pigment += mass;
       }
       if (!gone) continue;
-      const fluid_material& liquid = ctx.materials[mat[i]];
-      const double volume = mi / static_cast<double>(liquid.rest_density);
-      const double soaked = static_cast<double>(liquid.absorbable_fraction) * volume;
-      const double residue = volume - soaked;
-      map_.add_wetness(x[i].x(), x[i].z(), soaked);
-      for (std::size_t q = 0; q < weights_.size(); ++q) {
-        real& wk = b.wetness[paper_ids_[q]];
-        wk = static_cast<real>(static_cast<double>(wk) + soaked * weights_[q]);
-      }
-      if (residue > 0) map_.deposit_residue(x[i].x(), x[i].z(), residue);
-      ++stats_.absorbed;
-      stats_.absorbed_volume += soaked;
-      stats_.residue_volume += residue;
+      if (residue_[i] > 0) out.deposit_residue(x[i].x(), x[i].z(), residue_[i]);
+      stats_.residue_volume += std::max(residue_[i], 0.0);
     }
   }
 
-  /// Absorption adds no limit: the l^2 update is exact for any dt.
+  /// Absorption adds no limit: the l^2 update is exact for any dt and wicking sub-cycles internally.
   template <class Ctx>
   [[nodiscard]] real max_dt(const Ctx&) const noexcept {
     return no_dt_limit;
@@ -233,27 +359,18 @@ class lucas_washburn {
  private:
   static constexpr std::uint32_t none = std::numeric_limits<std::uint32_t>::max();
 
-  // Sets the map over the (x, z) bounds of every paper particle, surface on top of the highest one.
-  template <class Ctx>
-  bool init_map(const Ctx& ctx) {
-    const auto& b = ctx.boundary;
-    vec3 lo = vec3::Constant(std::numeric_limits<real>::max()), hi = vec3::Constant(std::numeric_limits<real>::lowest());
-    bool any = false;
-    for (std::size_t k = 0; k < b.size(); ++k) {
-      if (b.kinds[k] != boundary_kind::paper) continue;
-      lo = lo.cwiseMin(b.positions[k]);
-      hi = hi.cwiseMax(b.positions[k]);
-      any = true;
-    }
-    if (!any) return false;
-    const real half = real(0.5) * ctx.spacing;
-    const real cell = settings.map_cell > 0 ? settings.map_cell : ctx.spacing;
-    map_ = paper_map(paper_map_spec::covering(lo - vec3::Constant(half), hi + vec3::Constant(half), cell, hi.y() + half),
-                     ctx.fluid.pigment_count());
-    return true;
-  }
+  // What stands over one cell in this sub-step (sums over footprints).
+  struct cell_sum {
+    double coverage = 0;       // covered fraction of the cell
+    double supply = 0;         // absorbable volume still to be charged over it, m^3
+    double weight = 0;         // sum of footprint weights over it
+    double gamma_over_mu = 0;  // weighted gamma/mu, m/s
+    double inverse_mu = 0;     // weighted 1/mu, 1/(Pa s)
+    double pressure = 0;       // largest clamped P_h, Pa
+  };
 
-  // Kernel weights (normalised to sum 1) of the paper particles around fluid particle i.
+  // Kernel weights (normalised to sum 1) of the paper particles around fluid particle i; without any, the
+  // paper particles of the cell under it (or its contact particle).
   template <class Ctx>
   void weigh_paper(const Ctx& ctx, std::size_t i) {
     const auto& b = ctx.boundary;
@@ -263,25 +380,36 @@ class lucas_washburn {
     double sum = 0;
     for (const std::uint32_t k : ctx.boundary_neighbors.of(i)) {
       if (b.kinds[k] != boundary_kind::paper) continue;
-      const double w = static_cast<double>(ctx.kernel.value((xi - b.positions[k]).norm()));
+      const double w = static_cast<double>(ctx.kernel.value(ctx.separation(xi, b.positions[k]).norm()));
       if (!(w > 0)) continue;
       paper_ids_.push_back(k);
       weights_.push_back(w);
       sum += w;
     }
-    if (!(sum > 0)) {  // the contact particle sits at the edge of the support: give it everything
+    if (sum > 0) {
+      for (double& w : weights_) w /= sum;
+      return;
+    }
+    if (target_[i] != none) {
       paper_ids_.assign(1, target_[i]);
       weights_.assign(1, 1.0);
       return;
     }
-    for (double& w : weights_) w /= sum;
+    const auto under = sheet_.papers_of(sheet_.map().cell_of(xi.x(), xi.z()));
+    paper_ids_.assign(under.begin(), under.end());
+    weights_.assign(under.size(), 1.0 / static_cast<double>(std::max<std::size_t>(under.size(), 1)));
   }
 
-  paper_map map_;
+  paper_sheet sheet_;
   absorption_statistics stats_;
   std::vector<std::uint32_t> target_, paper_ids_;
-  std::vector<std::uint8_t> advanced_;
-  std::vector<double> weights_;
+  std::vector<std::uint8_t> state_;  // 1 = standing on absorbing paper, 2 = absorbed in this sub-step
+  std::vector<double> weights_, residue_;
+  std::vector<cell_sum> cover_;
+  std::vector<double> low_, demand_, offer_;  // per cell: lowest standing particle (m), bottom layer's need and pending (m^3)
+  std::vector<cell_weight> cells_;
+  std::vector<std::size_t> touched_;
+  std::vector<std::tuple<real, particle_id, std::size_t>> order_;
 };
 
 static_assert(step_policy<lucas_washburn>);

@@ -9,6 +9,9 @@
 ///   residue  m: height of the binder left on the surface (unabsorbable volume / cell area);
 ///   wetness  m: liquid absorbed into the sheet below the cell (volume / cell area).
 /// Totals are value * cell_area summed over cells (total_pigment(), total_residue_volume(), ...).
+/// The wetness is kept in double (cell_wetness(), the value absorption and wicking update, so that the
+/// many small transfers between cells conserve the liquid to double round-off); wetness() is its view in
+/// the library scalar, refreshed on every change.
 ///
 /// Deposits use cloud-in-cell weights over the four nearest cell centres (sum 1), so they are smooth and
 /// conserve exactly what is put in; points outside the map are clamped onto its border cells.
@@ -80,8 +83,15 @@ class paper_map {
   void deposit_pigment(real x, real z, std::size_t k, double mass) noexcept;
   /// Adds `volume` m^3 of binder residue around (x, z).
   void deposit_residue(real x, real z, double volume) noexcept { spread(residue_, 1, 0, x, z, volume); }
-  /// Adds `volume` m^3 of absorbed liquid around (x, z).
-  void add_wetness(real x, real z, double volume) noexcept { spread(wetness_, 1, 0, x, z, volume); }
+  /// Adds `volume` m^3 of absorbed liquid around (x, z) (cloud-in-cell).
+  void add_wetness(real x, real z, double volume) noexcept;
+  /// Absorbed liquid per area of cell c, m, in double (the value wetness() shows).
+  [[nodiscard]] double cell_wetness(std::size_t c) const noexcept { return wetness_exact_[c]; }
+  /// Adds `per_area` m (volume / cell area) of absorbed liquid to cell c (no bounds check).
+  void add_cell_wetness(std::size_t c, double per_area) noexcept {
+    wetness_exact_[c] += per_area;
+    wetness_[c] = static_cast<real>(wetness_exact_[c]);
+  }
   /// Zeroes every layer.
   void clear() noexcept;
 
@@ -93,11 +103,14 @@ class paper_map {
   [[nodiscard]] double total_wetness_volume() const noexcept;
 
  private:
+  template <class Add>
+  void cloud_in_cell(real x, real z, Add&& add) const noexcept;
   void spread(std::vector<real>& layer, std::size_t stride, std::size_t k, real x, real z, double amount) noexcept;
 
   paper_map_spec spec_;
   std::size_t pigments_ = 0;
   std::vector<real> pigment_, residue_, wetness_;
+  std::vector<double> wetness_exact_;
 };
 
 }  // namespace absorption

@@ -15,10 +15,11 @@ PAINTSPH_NAMESPACE_BEGIN
 /// A liquid: paint binder (pigment carrier) or solvent.
 ///
 /// Viscosity appears twice on purpose. `kinematic_viscosity` (nu, m^2/s) drives the SPH momentum
-/// equation (the paper's mu_v, Eq. 2 and 4, is a kinematic quantity since it multiplies grad^2 u
-/// directly). `dynamic_viscosity` (mu, Pa s) drives paper absorption (Lucas-Washburn, Eq. 9). For a
-/// Newtonian liquid mu = rho0 * nu; they are kept separate so a scene can exaggerate the flow viscosity
-/// (as the paper does) without changing how fast the liquid soaks into paper.
+/// equation; `dynamic_viscosity` (mu, Pa s) drives paper absorption (Lucas-Washburn, Eq. 9). For a
+/// Newtonian liquid mu = rho0 * nu. The paper's mu_v is a dynamic viscosity (its Eq. 4 carries
+/// m / (rho_i rho_j)): table1::material() (core/table1.hpp) sets nu = mu_v / rho0 and mu = mu_v. They are
+/// separate fields so that a flow viscosity raised for the resolution (table1::viscosity_floor) does not
+/// change how fast the liquid soaks into paper.
 struct fluid_material {
   std::string name = "water";             ///< label for reports and file output
   real rest_density = 1000;               ///< rho0, kg/m^3, in [1, 1e5]
@@ -27,7 +28,7 @@ struct fluid_material {
   real yield_strain = real(0.1);          ///< von Mises yield point gamma (Eq. A.6), dimensionless, in [0, 1e3]
   real elastic_decay = 1;                 ///< plastic flow rate alpha (Eq. A.6), 1/s, in [0, 1e6]
   real diffusivity = real(1e-9);          ///< Fick D for constant-diffusivity policies, m^2/s, in [0, 1]
-  real diffusivity_weight = 0;            ///< omega_D of Eq. 8 (curvature-based D), m, in [0, 1]
+  real diffusivity_weight = 0;            ///< omega_D of Eq. 8 (curvature-based D = omega_D kappa), m^3/s, in [0, 1]
   real surface_tension = real(0.0728);    ///< gamma, N/m, in [0, 1]
   real dynamic_viscosity = real(1e-3);    ///< mu for absorption, Pa s, in [1e-6, 1e6]
   real absorbable_fraction = 1;           ///< share of the liquid volume paper can absorb, dimensionless, in [0, 1]; the

@@ -97,10 +97,12 @@ class particle_set {
   /// Elastic strain tensors, dimensionless.
   [[nodiscard]] std::span<sym3> strains() noexcept { return strain_; }
   [[nodiscard]] std::span<const sym3> strains() const noexcept { return strain_; }  ///< read-only view
-  /// Penetration length of the liquid into paper (Lucas-Washburn l), m. 0 when not in contact.
+  /// Lucas-Washburn front l of the paper under the particle, m: a copy of the paper's state (absorption::
+  /// paper_sheet), written by absorption::lucas_washburn while the particle stands on absorbing paper; 0 before.
   [[nodiscard]] std::span<real> penetrations() noexcept { return penetration_; }
   [[nodiscard]] std::span<const real> penetrations() const noexcept { return penetration_; }  ///< read-only view
-  /// Liquid volume already absorbed into paper from this particle, m^3.
+  /// Liquid volume the paper has already drawn from this particle (absorption::lucas_washburn removes the
+  /// particle when this reaches its absorbable volume), m^3.
   [[nodiscard]] std::span<real> absorbed_volumes() noexcept { return absorbed_; }
   [[nodiscard]] std::span<const real> absorbed_volumes() const noexcept { return absorbed_; }  ///< read-only view
 

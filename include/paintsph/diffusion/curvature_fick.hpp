@@ -100,7 +100,7 @@ class curvature_fick {
     const real g0 = settings.gradient_floor / h;
     for (std::size_t s = 0; s < n; ++s) {
       dispatch(k, [&]<std::size_t KC>() {
-        curvature_pass<KC>(x, nl, src, k, g0);
+        curvature_pass<KC>(x, nl, src, k, g0, ctx.periodic);
         update_pass<KC>(nl, src, dst, k, d_max, dts);
       });
       std::swap(src, dst);
@@ -162,7 +162,8 @@ class curvature_fick {
 
   // kappa_ = -lap c / max(|grad c|, g0) per particle and pigment.
   template <std::size_t KC>
-  void curvature_pass(std::span<const vec3> x, const neighbor::neighbor_lists& nl, std::span<const real> c, std::size_t k_count, real g0) {
+  void curvature_pass(std::span<const vec3> x, const neighbor::neighbor_lists& nl, std::span<const real> c, std::size_t k_count, real g0,
+                      const neighbor::periodic_box& periodic) {
     parallel_for_each(nl.queries(), [&](std::size_t i) {
       const std::uint32_t p0 = nl.offsets[i], p1 = nl.offsets[i + 1];
       if constexpr (KC > 0) {
@@ -173,7 +174,7 @@ class curvature_fick {
         for (std::uint32_t p = p0; p < p1; ++p) {
           const std::size_t j = nl.indices[p];
           const real* cj = c.data() + j * KC;
-          const vec3 gd = grad_[p] * (x[i] - x[j]);
+          const vec3 gd = grad_[p] * periodic.separation(x[i], x[j]);
           for (std::size_t q = 0; q < KC; ++q) {
             const real dc = ci[q] - cj[q];
             lap[q] += coef_[p] * dc;
@@ -190,7 +191,7 @@ class curvature_fick {
             const std::size_t j = nl.indices[p];
             const real dc = ci - c[j * k_count + q];
             lap += coef_[p] * dc;
-            grad -= (dc * grad_[p]) * (x[i] - x[j]);
+            grad -= (dc * grad_[p]) * periodic.separation(x[i], x[j]);
           }
           kappa_[i * k_count + q] = -lap / std::max(grad.norm(), g0);
         }

@@ -84,7 +84,7 @@ real build_pair_coefficients(const Ctx& ctx, std::vector<real>& b, bool renormal
     real trace = 0;
     for (std::uint32_t p = nl.offsets[i]; p < nl.offsets[i + 1]; ++p) {
       const std::uint32_t j = nl.indices[p];
-      const real r2 = (xi - x[j]).squaredNorm();
+      const real r2 = ctx.separation(xi, x[j]).squaredNorm();
       const real r = std::sqrt(r2);
       const real dw = ctx.kernel.derivative(r);                                  // <= 0, 0 outside the support
       const real bp = m[j] * (inv_rho_i + inv_rho[j]) * (r * dw) / (r2 + eta2);  // r W'(r) = x_ij . grad W_ij

@@ -85,7 +85,7 @@ class clavet_springs {
       for (std::uint32_t s = b; s < e; ++s) {
         const std::uint32_t j = nl.indices[s];
         if (!(ids[i] < ids[j])) continue;
-        const real r = (xp_[j] - xp_[i]).norm();
+        const real r = ctx.separation(xp_[j], xp_[i]).norm();
         if (!(r < h)) continue;
         real len = lookup(ids[i], ids[j]);
         if (len < 0) len = new_rest > 0 ? new_rest : r;
@@ -115,7 +115,7 @@ class clavet_springs {
             }
         }
         if (len < 0) continue;
-        const vec3 rij = xp_[j] - xp_[i];
+        const vec3 rij = ctx.separation(xp_[j], xp_[i]);
         const real r = rij.norm();
         if (r < r_min) continue;
         acc -= (real(0.5) * ks * (1 - len / h) * (len - r) / r) * rij;

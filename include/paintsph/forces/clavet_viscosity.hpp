@@ -83,7 +83,7 @@ class clavet_impulses {
     parallel_for_each(n, [&](std::size_t i) {
       vec3 dv = vec3::Zero();
       for (const std::uint32_t j : ctx.fluid_neighbors.of(i)) {
-        const vec3 rij = x[j] - x[i];
+        const vec3 rij = ctx.separation(x[j], x[i]);
         const real r2 = rij.squaredNorm();
         const real ur = (v[i] - v[j]).dot(rij);  // u * r: the sign test needs no square root
         if (ur <= 0 || r2 <= r_min2 || r2 >= h2) continue;
@@ -95,7 +95,7 @@ class clavet_impulses {
         real wsum = 0;
         vec3 vb = vec3::Zero(), dw = vec3::Zero();
         for (const std::uint32_t b : ctx.boundary_neighbors.of(i)) {
-          const vec3 rib = bx[b] - x[i];
+          const vec3 rib = ctx.separation(bx[b], x[i]);
           const real r2 = rib.squaredNorm();
           if (r2 <= r_min2 || r2 >= h2) continue;
           const real w = 1 - r2 * inv_h2;  // drag weight 1 - q^2: no square root

@@ -34,6 +34,7 @@
 
 #include "paintsph/core/materials.hpp"
 #include "paintsph/core/parallel.hpp"
+#include "paintsph/core/table1.hpp"
 #include "paintsph/policies.hpp"
 
 PAINTSPH_NAMESPACE_BEGIN
@@ -68,22 +69,17 @@ namespace elasticity {
   return e;
 }
 
-/// The paper's Jackson Pollock binder (Table 1, Sec. 6: mu_v = 80, mu_e = 1000) in SI units.
-///
-/// Eq. 4 and 5 both carry m / (rho_i rho_j), so the paper's mu_v is a dynamic viscosity (Pa s) and its mu_e
-/// a modulus (Pa); here they are divided by rho0: nu = 80 / rho0 m^2/s, mu_e = 1000 / rho0 m^2/s^2
-/// (0.08 and 1.0 for rho0 = 1000). Check: the classic explicit viscous limit 0.125 h^2 / nu at h = 1.13 cm equals the
-/// paper's dt = 2e-4 s. The paper gives no yield point or decay rate (Table 1's gamma is a surface tension,
-/// 0.028 N/m); gamma = 0.1 and alpha = 1/s are this library's defaults.
+/// The paper's Jackson Pollock binder (Table 1: mu_v = 80, mu_e = 1000), table1::material() of
+/// table1::pollock_binder at rest density `rest_density` (kg/m^3): nu = 80 / rho0 m^2/s, mu_e = 1000 / rho0 m^2/s^2
+/// (0.08 and 1.0 for rho0 = 1000; core/table1.hpp gives the mapping). Check: the classic explicit viscous limit
+/// 0.125 h^2 / nu at h = 1.13 cm equals the paper's dt = 2e-4 s. The paper gives no yield point or decay rate
+/// (Table 1's gamma is a surface tension, 0.028 N/m); gamma = 0.1 and alpha = 1/s are this library's defaults.
 [[nodiscard]] inline fluid_material pollock_binder(real rest_density = 1000) {
-  fluid_material m;
+  fluid_material m = table1::material(table1::pollock_binder);
   m.name = "pollock_binder";
   m.rest_density = rest_density;
-  m.kinematic_viscosity = real(80) / rest_density;
-  m.elasticity = real(1000) / rest_density;
-  m.yield_strain = real(0.1);
-  m.elastic_decay = real(1);
-  m.surface_tension = real(0.028);
+  m.kinematic_viscosity = table1::pollock_binder.mu_v / rest_density;
+  m.elasticity = table1::pollock_binder.mu_e / rest_density;
   return m;
 }
 
@@ -152,14 +148,14 @@ class von_mises {
       }
       mat3 g = mat3::Zero(), mm = mat3::Zero();
       for (const std::uint32_t j : ctx.fluid_neighbors.of(i)) {
-        const vec3 d = x[i] - x[j];
+        const vec3 d = ctx.separation(x[i], x[j]);
         const vec3 gw = (m[j] / rho[j]) * ctx.kernel.gradient(d);
         g.noalias() += (v[j] - v[i]) * gw.transpose();
         mm.noalias() -= d * gw.transpose();
       }
       if (walls) {
         for (const std::uint32_t k : ctx.boundary_neighbors.of(i)) {
-          const vec3 d = x[i] - b.positions[k];
+          const vec3 d = ctx.separation(x[i], b.positions[k]);
           const vec3 gw = b.volumes[k] * ctx.kernel.gradient(d);
           g.noalias() += (b.velocities[k] - v[i]) * gw.transpose();
           mm.noalias() -= d * gw.transpose();
@@ -230,7 +226,7 @@ class von_mises {
       const bool bi = binder_[i] != 0;
       for (const std::uint32_t j : ctx.fluid_neighbors.of(i)) {
         if (!bi && !binder_[j]) continue;
-        const vec3 d = x[i] - x[j];
+        const vec3 d = ctx.separation(x[i], x[j]);
         const vec3 gw = ctx.kernel.gradient(d);
         a.noalias() += m[j] * ((stress_[i] + stress_[j]) * gw);
         if (art > 0) {
@@ -241,7 +237,8 @@ class von_mises {
       }
       if (bi && walls) {
         vec3 gs = vec3::Zero();
-        for (const std::uint32_t k : ctx.boundary_neighbors.of(i)) gs += b.volumes[k] * ctx.kernel.gradient(x[i] - b.positions[k]);
+        for (const std::uint32_t k : ctx.boundary_neighbors.of(i))
+          gs += b.volumes[k] * ctx.kernel.gradient(ctx.separation(x[i], b.positions[k]));
         a.noalias() += ctx.rest_density(i) * (stress_[i] * gs);
       }
       ctx.acceleration[i] += a;

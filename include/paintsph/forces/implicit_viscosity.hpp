@@ -113,7 +113,7 @@ class implicit {
       for (std::uint32_t e = begin; e < end; ++e) {
         const std::uint32_t j = nl.indices[e];
         const real nu = real(0.5) * (nu_i + ctx.materials[mat[j]].kinematic_viscosity);
-        const vec3 d = x[i] - x[j];
+        const vec3 d = ctx.separation(x[i], x[j]);
         const real c = central_coefficient(ctx.kernel, d.squaredNorm(), eta2, factor);
         // 2 m_i m_j / (rho_i + rho_j) in one symmetric expression, so that coef_ of (i, j) and (j, i) are equal bit for bit.
         const real w = dt * (real(2) * (m[i] * m[j]) / (rho[i] + rho[j])) * nu * c;
@@ -124,7 +124,7 @@ class implicit {
       vec3 wall_rhs = vec3::Zero();
       if (wall > 0) {
         for (const std::uint32_t k : ctx.boundary_neighbors.of(i)) {
-          const vec3 d = x[i] - b.positions[k];
+          const vec3 d = ctx.separation(x[i], b.positions[k]);
           const real c = wall * nu_i * b.volumes[k] * central_coefficient(ctx.kernel, d.squaredNorm(), eta2, factor);
           const mat3 dd = c * (d * d.transpose());
           wall_block += dd;
@@ -148,7 +148,7 @@ class implicit {
         const std::uint32_t begin = nl.offsets[i], end = nl.offsets[i + 1];
         for (std::uint32_t e = begin; e < end; ++e) {
           const std::uint32_t j = nl.indices[e];
-          const vec3 d = x[i] - x[j];
+          const vec3 d = ctx.separation(x[i], x[j]);
           s -= (coef_[e] * d.dot(in[j])) * d;
         }
         out[i] = s;

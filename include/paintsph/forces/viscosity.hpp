@@ -126,13 +126,13 @@ class explicit_laplacian {
       vec3 acc = vec3::Zero();
       for (const std::uint32_t j : ctx.fluid_neighbors.of(i)) {
         const real nu = real(0.5) * (nu_i + ctx.materials[mat[j]].kinematic_viscosity);
-        const vec3 d = x[i] - x[j];
+        const vec3 d = ctx.separation(x[i], x[j]);
         const real c = central_coefficient(ctx.kernel, d.squaredNorm(), eta2, factor);
         acc -= (nu * pair_volume(m[j], rho[i], rho[j]) * c * d.dot(v[i] - v[j])) * d;
       }
       if (wall > 0) {
         for (const std::uint32_t k : ctx.boundary_neighbors.of(i)) {
-          const vec3 d = x[i] - b.positions[k];
+          const vec3 d = ctx.separation(x[i], b.positions[k]);
           const real c = central_coefficient(ctx.kernel, d.squaredNorm(), eta2, factor);
           acc -= (wall * nu_i * b.volumes[k] * c * d.dot(v[i] - b.velocities[k])) * d;
         }

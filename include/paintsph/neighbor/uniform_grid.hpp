@@ -7,6 +7,13 @@
 /// costs speed when many points are outside; index_stats::outside counts them. Points with a NaN or
 /// infinite coordinate go into no cell, have no neighbours, and are counted in index_stats::non_finite.
 ///
+/// Periodic axes (index() with a periodic_axes argument): on a periodic axis the cells wrap around. The axis is cut
+/// into floor(extent / radius) >= 3 cells of size extent / floor(extent / radius) >= radius, coordinates are
+/// wrapped into [lo, hi) before they are sorted and searched, and a neighbour across the periodic face is found
+/// once, at its nearest image (the distance test adds the period to the coordinates of the wrapped cells). On
+/// the other axes nothing changes: without periodic axes the cells, the lists and their order are exactly those
+/// of the non-periodic grid.
+///
 /// Results are identical for any thread count: every parallel loop writes only its own slots, over a
 /// fixed partition of the work.
 
@@ -17,6 +24,7 @@
 #include <vector>
 
 #include "paintsph/core/vec.hpp"
+#include "paintsph/neighbor/periodic.hpp"
 
 PAINTSPH_NAMESPACE_BEGIN
 
@@ -46,7 +54,8 @@ struct index_stats {
 /// Largest number of cells a grid may have (the domain divided by the cell size).
 inline constexpr std::size_t max_cells = std::size_t{1} << 26;
 
-/// Uniform grid over a bounded domain; cell size = search radius.
+/// Uniform grid over a bounded domain; cell size = search radius (on periodic axes: the smallest cell size >= the
+/// radius that divides the extent).
 class uniform_grid {
  public:
   /// Number of cells the grid would need for this domain and cell size (to validate settings up front).
@@ -56,6 +65,10 @@ class uniform_grid {
   /// need not outlive the call. Throws config_error if the domain is invalid, cell_size <= 0, or the
   /// grid would need more than max_cells cells.
   index_stats index(std::span<const vec3> points, real cell_size, const aabb& domain);
+  /// As index(points, cell_size, domain), with the axes marked in `periodic` periodic: cell_size is then the
+  /// search radius, m, and on a periodic axis the domain extent must hold at least 3 radii (else config_error
+  /// naming uniform_grid.periodic). Points outside the domain on a periodic axis are wrapped into it.
+  index_stats index(std::span<const vec3> points, real cell_size, const aabb& domain, const periodic_axes& periodic);
 
   /// Builds the neighbour lists of the indexed points among themselves (self excluded), radius = cell size:
   /// j is in out.of(i) when |x_i - x_j| < cell size. Lists are in the original numbering (or the one set by
@@ -65,7 +78,8 @@ class uniform_grid {
   /// Non-finite queries get empty lists. Reuses out's storage.
   void build_query_lists(std::span<const vec3> queries, neighbor_lists& out) const;
 
-  /// Calls f(j) for every indexed point j with |x_j - p| < radius (radius <= cell size), in a fixed order.
+  /// Calls f(j) for every indexed point j with |x_j - p| < radius (radius <= cell size), in a fixed order (on
+  /// periodic axes the distance is that of the nearest image).
   template <class F>
   void for_each_near(const vec3& p, real radius, F&& f) const;
 
@@ -89,8 +103,10 @@ class uniform_grid {
   [[nodiscard]] std::size_t cell_count() const noexcept {
     return static_cast<std::size_t>(dims_.x()) * static_cast<std::size_t>(dims_.y()) * static_cast<std::size_t>(dims_.z());
   }
-  /// Cell size, m.
+  /// Search radius (the cell size on the non-periodic axes), m.
   [[nodiscard]] real cell_size() const noexcept { return cell_; }
+  /// The periodic axes of the last index() call and the domain's extents on them.
+  [[nodiscard]] const periodic_box& periodic() const noexcept { return periodic_; }
   /// The domain, m.
   [[nodiscard]] const aabb& domain() const noexcept { return domain_; }
   /// Number of indexed points.
@@ -101,11 +117,17 @@ class uniform_grid {
  private:
   template <class F>
   void visit_rows(const ivec3& c, F&& f) const;
+  // Periodic grids: f(begin, end, shift) for each contiguous run of the 27 neighbouring cells, where shift (m)
+  // is what the points of the run must be moved by to be the nearest images of points of cell c.
+  template <class F>
+  void visit_rows_wrapped(const ivec3& c, F&& f) const;
   struct sorted_queries;
   void fill_lists(const sorted_queries& q, bool exclude_self, neighbor_lists& out) const;
 
   aabb domain_;
-  real cell_ = 0, inv_cell_ = 0;
+  real cell_ = 0;
+  vec3 inv_cell_ = vec3::Zero();  // cells per metre on each axis
+  periodic_box periodic_;
   ivec3 dims_ = ivec3::Zero();
   std::vector<std::uint32_t> cell_start_;   // size cells + 2
   std::vector<std::uint32_t> sorted_;       // original index of the k-th point in cell order
@@ -129,7 +151,7 @@ static_assert(neighbor_search<uniform_grid>);
 inline ivec3 uniform_grid::cell_of(const vec3& p) const noexcept {
   ivec3 c;
   for (int a = 0; a < 3; ++a) {
-    const real t = (p[a] - domain_.lo[a]) * inv_cell_;
+    const real t = (p[a] - domain_.lo[a]) * inv_cell_[a];
     const real clamped = t < real(0) ? real(0) : (t >= static_cast<real>(dims_[a]) ? static_cast<real>(dims_[a] - 1) : t);
     c[a] = static_cast<int>(clamped);
   }
@@ -152,9 +174,59 @@ void uniform_grid::visit_rows(const ivec3& c, F&& f) const {
 }
 
 template <class F>
+void uniform_grid::visit_rows_wrapped(const ivec3& c, F&& f) const {
+  const auto row_of = [&](int y, int z) {
+    return (static_cast<std::size_t>(z) * static_cast<std::size_t>(dims_.y()) + static_cast<std::size_t>(y)) *
+           static_cast<std::size_t>(dims_.x());
+  };
+  // The x runs of a row: [x0, x1] unshifted, plus the wrapped cell on either side (dims >= 3 on a periodic axis,
+  // so the three cells are distinct).
+  const int x0 = c.x() > 0 ? c.x() - 1 : 0;
+  const int x1 = c.x() + 1 < dims_.x() ? c.x() + 1 : dims_.x() - 1;
+  const bool px = periodic_.axes[0];
+  const bool wrap_lo = px && c.x() == 0, wrap_hi = px && c.x() + 1 == dims_.x();
+  for (int dz = -1; dz <= 1; ++dz) {
+    int z = c.z() + dz;
+    real sz = 0;
+    if (z < 0 || z >= dims_.z()) {
+      if (!periodic_.axes[2]) continue;
+      sz = z < 0 ? -periodic_.extent.z() : periodic_.extent.z();
+      z = z < 0 ? z + dims_.z() : z - dims_.z();
+    }
+    for (int dy = -1; dy <= 1; ++dy) {
+      int y = c.y() + dy;
+      real sy = 0;
+      if (y < 0 || y >= dims_.y()) {
+        if (!periodic_.axes[1]) continue;
+        sy = y < 0 ? -periodic_.extent.y() : periodic_.extent.y();
+        y = y < 0 ? y + dims_.y() : y - dims_.y();
+      }
+      const std::size_t row = row_of(y, z);
+      if (wrap_lo) {
+        const std::size_t last = row + static_cast<std::size_t>(dims_.x() - 1);
+        f(cell_start_[last], cell_start_[last + 1], vec3(-periodic_.extent.x(), sy, sz));
+      }
+      f(cell_start_[row + static_cast<std::size_t>(x0)], cell_start_[row + static_cast<std::size_t>(x1) + 1], vec3(0, sy, sz));
+      if (wrap_hi) f(cell_start_[row], cell_start_[row + 1], vec3(periodic_.extent.x(), sy, sz));
+    }
+  }
+}
+
+template <class F>
 void uniform_grid::for_each_near(const vec3& p, real radius, F&& f) const {
   if (!all_finite(p) || sorted_.empty()) return;
   const real r2 = radius * radius;
+  if (periodic_.any) {
+    const vec3 q = periodic_.wrap(p);
+    visit_rows_wrapped(cell_of(q), [&](std::uint32_t b, std::uint32_t e, const vec3& s) {
+      const vec3 o = q - s;  // the query seen from the run's unshifted coordinates
+      for (std::uint32_t k = b; k < e; ++k) {
+        const real dx = sx_[k] - o.x(), dy = sy_[k] - o.y(), dz = sz_[k] - o.z();
+        if (dx * dx + dy * dy + dz * dz < r2) f(sorted_[k]);
+      }
+    });
+    return;
+  }
   visit_rows(cell_of(p), [&](std::uint32_t b, std::uint32_t e) {
     for (std::uint32_t k = b; k < e; ++k) {
       const real dx = sx_[k] - p.x(), dy = sy_[k] - p.y(), dz = sz_[k] - p.z();

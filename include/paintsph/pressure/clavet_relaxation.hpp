@@ -158,7 +158,7 @@ class clavet_relaxation {
       parallel_for_each(n, [&](std::size_t i) {
         real d = 0, dn = 0;
         for (const std::uint32_t j : ctx.fluid_neighbors.of(i)) {
-          const real r2 = (xp_[j] - xp_[i]).squaredNorm();
+          const real r2 = ctx.separation(xp_[j], xp_[i]).squaredNorm();
           if (r2 <= r_min2 || r2 >= h2) continue;
           const real q = std::sqrt(r2) * inv_h;
           const real t = 1 - q;
@@ -167,7 +167,7 @@ class clavet_relaxation {
         }
         if (wb > 0) {
           for (const std::uint32_t b : ctx.boundary_neighbors.of(i)) {
-            const real r2 = (bx[b] - xp_[i]).squaredNorm();
+            const real r2 = ctx.separation(bx[b], xp_[i]).squaredNorm();
             if (r2 <= r_min2 || r2 >= h2) continue;
             const real q = std::sqrt(r2) * inv_h;
             const real t = 1 - q;
@@ -187,7 +187,7 @@ class clavet_relaxation {
       parallel_for_each(n, [&](std::size_t i) {
         vec3 disp = vec3::Zero();
         for (const std::uint32_t j : ctx.fluid_neighbors.of(i)) {
-          const vec3 rij = xp_[j] - xp_[i];
+          const vec3 rij = ctx.separation(xp_[j], xp_[i]);
           const real r2 = rij.squaredNorm();
           if (r2 <= r_min2 || r2 >= h2) continue;
           const real r = std::sqrt(r2);
@@ -198,7 +198,7 @@ class clavet_relaxation {
         }
         if (wb > 0 || r_wall > 0) {
           for (const std::uint32_t b : ctx.boundary_neighbors.of(i)) {
-            const vec3 rib = bx[b] - xp_[i];
+            const vec3 rib = ctx.separation(bx[b], xp_[i]);
             const real r2 = rib.squaredNorm();
             if (r2 <= r_min2 || r2 >= h2) continue;
             const real r = std::sqrt(r2);

@@ -171,12 +171,13 @@ class dfsph {
       vec3 gf = vec3::Zero(), gb = vec3::Zero();
       real sq = 0;
       for (const std::uint32_t j : ctx.fluid_neighbors.of(i)) {
-        const vec3 g = ctx.kernel.gradient(x[i] - x[j]);
+        const vec3 g = ctx.kernel.gradient(ctx.separation(x[i], x[j]));
         gf += m[j] * g;
         sq += m[j] * g.squaredNorm();
       }
       const real r0 = ctx.rest_density(i);
-      for (const std::uint32_t k : ctx.boundary_neighbors.of(i)) gb += r0 * b.volumes[k] * ctx.kernel.gradient(x[i] - b.positions[k]);
+      for (const std::uint32_t k : ctx.boundary_neighbors.of(i))
+        gb += r0 * b.volumes[k] * ctx.kernel.gradient(ctx.separation(x[i], b.positions[k]));
       // The sum term is positive and dominates; the product can dip below zero only for odd wall geometries.
       const real own = m[i] * sq;
       const real d = std::max((gf + wf * gb).dot(gf + gb) + own, real(0.5) * own);
@@ -188,10 +189,11 @@ class dfsph {
       parallel_for_each(n, [&](std::size_t i) {
         const real ki = dk_[i] / rho[i];
         vec3 s = vec3::Zero();
-        for (const std::uint32_t j : ctx.fluid_neighbors.of(i)) s += m[j] * (ki + dk_[j] / rho[j]) * ctx.kernel.gradient(x[i] - x[j]);
+        for (const std::uint32_t j : ctx.fluid_neighbors.of(i))
+          s += m[j] * (ki + dk_[j] / rho[j]) * ctx.kernel.gradient(ctx.separation(x[i], x[j]));
         const real r0 = ctx.rest_density(i);
         for (const std::uint32_t k : ctx.boundary_neighbors.of(i))
-          s += wf * r0 * b.volumes[k] * ki * ctx.kernel.gradient(x[i] - b.positions[k]);
+          s += wf * r0 * b.volumes[k] * ki * ctx.kernel.gradient(ctx.separation(x[i], b.positions[k]));
         const vec3 dv = -dt * s;
         vw_[i] += dv;
         dvp_[i] += dv;
@@ -201,10 +203,11 @@ class dfsph {
     // D rho_i / Dt of the working velocities vw_, kg/(m^3 s).
     auto density_rate = [&](std::size_t i) {
       real d = 0;
-      for (const std::uint32_t j : ctx.fluid_neighbors.of(i)) d += m[j] * (vw_[i] - vw_[j]).dot(ctx.kernel.gradient(x[i] - x[j]));
+      for (const std::uint32_t j : ctx.fluid_neighbors.of(i))
+        d += m[j] * (vw_[i] - vw_[j]).dot(ctx.kernel.gradient(ctx.separation(x[i], x[j])));
       const real r0 = ctx.rest_density(i);
       for (const std::uint32_t k : ctx.boundary_neighbors.of(i))
-        d += r0 * b.volumes[k] * (vw_[i] - b.velocities[k]).dot(ctx.kernel.gradient(x[i] - b.positions[k]));
+        d += r0 * b.volumes[k] * (vw_[i] - b.velocities[k]).dot(ctx.kernel.gradient(ctx.separation(x[i], b.positions[k])));
       return d;
     };
     // Warm start: dk_ = the stored stiffness (scaled by `scale`), kappa_ = 0, then one apply().

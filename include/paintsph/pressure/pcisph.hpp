@@ -135,9 +135,9 @@ class pcisph {
       parallel_for_each(n, [&](std::size_t i) {
         const real r0i = ctx.rest_density(i);
         real rho_pred = m[i] * w0;
-        for (const std::uint32_t j : ctx.fluid_neighbors.of(i)) rho_pred += m[j] * ctx.kernel.value((xp_[i] - xp_[j]).norm());
+        for (const std::uint32_t j : ctx.fluid_neighbors.of(i)) rho_pred += m[j] * ctx.kernel.value(ctx.separation(xp_[i], xp_[j]).norm());
         for (const std::uint32_t k : ctx.boundary_neighbors.of(i))
-          rho_pred += r0i * b.volumes[k] * ctx.kernel.value((xp_[i] - b.positions[k]).norm());
+          rho_pred += r0i * b.volumes[k] * ctx.kernel.value(ctx.separation(xp_[i], b.positions[k]).norm());
         err_[i] = rho_pred - r0i;
       });
       measure_compression(

@@ -30,11 +30,12 @@ template <class Ctx>
                                                    std::span<const real> p, std::span<const real> rho) {
   const real pi = p[i] / (rho[i] * rho[i]);
   vec3 a = vec3::Zero();
-  for (const std::uint32_t j : ctx.fluid_neighbors.of(i)) a -= m[j] * (pi + p[j] / (rho[j] * rho[j])) * ctx.kernel.gradient(x[i] - x[j]);
+  for (const std::uint32_t j : ctx.fluid_neighbors.of(i))
+    a -= m[j] * (pi + p[j] / (rho[j] * rho[j])) * ctx.kernel.gradient(ctx.separation(x[i], x[j]));
   const real r0i = ctx.rest_density(i);
   const auto& b = ctx.boundary;
   for (const std::uint32_t k : ctx.boundary_neighbors.of(i))
-    a -= real(2) * r0i * b.volumes[k] * pi * ctx.kernel.gradient(x[i] - b.positions[k]);
+    a -= real(2) * r0i * b.volumes[k] * pi * ctx.kernel.gradient(ctx.separation(x[i], b.positions[k]));
   return a;
 }
 

@@ -12,14 +12,12 @@
 /// pale blue, rose and yellow pixel. The image is resampled (nearest pixel) onto the particle lattice, so
 /// any spacing works with the same file; shapes::image_mask turns each class into particles.
 ///
-/// ## Table 1 mapped to SI (see docs/architecture.md, "Scene parameter mapping")
+/// ## Table 1 mapped to SI: table1::material() (core/table1.hpp; docs/architecture.md, "Table 1 mapping")
 ///
-/// - mu_v (binder 10, solvent 5): kinematic_viscosity = mu_v / rho0 = 0.01 and 0.005 m^2/s. Eq. 4 carries
-///   m/(rho_i rho_j), so mu_v is a dynamic viscosity in Pa s; the Pollock binder is mapped the same way.
-/// - mu_e (0, 0): no elasticity policy.
-/// - omega_D (0.038, 0.05): diffusivity_weight = omega_D * omega_scale, omega_scale = 1e-7 m^3/s per paper unit.
-/// - r_c (binder 0, solvent 2.5e-4): the paper's capillary_radius = 2.5e-4 m (Table 1; the text says 2.5e-5).
-/// - gamma (0.028, 0.07275): surface_tension, N/m, as given.
+/// mu_v (binder 10, solvent 5 Pa s) -> kinematic_viscosity 0.01 and 0.005 m^2/s, dynamic_viscosity 10 and 5 Pa s;
+/// mu_e 0 (no elasticity policy); omega_D (0.038, 0.05) x 1e-6 m^3/s; gamma (0.028, 0.07275 N/m) as given; the
+/// binder (r_c = 0) soaks in at table1::binder_absorbable_fraction = 0.9, the solvent fully. The one departure
+/// from Table 1 is the sheet's r_c (below).
 ///
 /// Absorption (Eq. 9) needs a dynamic viscosity mu of each liquid, which Table 1 does not list apart from
 /// mu_v. We use mu = mu_v (Pa s) for both flow and absorption, which is what a Newtonian liquid has
@@ -27,9 +25,13 @@
 /// solvent and 3.5e-7 m^2/s for the binder; a particle is absorbed at l = f s / porosity, so at s = 0.35 mm
 /// the wash soaks in after about 0.2 s and the paint after about 0.8 s (0.4 s and 1.6 s at 0.5 mm): the
 /// scene dries within the few seconds we simulate. The text's r_c = 2.5e-5 m would make it ten times
-/// slower (tens of simulated seconds), so we take Table 1's value. Table 1's binder r_c = 0 would leave the
+/// slower (tens of simulated seconds), so we take Table 1's value. Those times hold for a particle on dry
+/// paper; the paper's front is shared (absorption::lucas_washburn), so the paint laid on the soaked wash
+/// continues the wash's front, and Washburn's l^2 ~ t makes the two layers together take about 2.5 s at
+/// 0.35 mm (5 s at 0.5 mm). The scene therefore uses r_c = 1e-3 m (the range's top, 4x Table 1's value):
+/// a quarter of those times. Table 1's binder r_c = 0 would leave the
 /// binder standing as a layer forever (our r_c belongs to the paper, not the liquid); a watercolor binder is
-/// gum arabic in water, so we let `binder_absorbable_fraction` of it soak in and keep the rest as residue.
+/// gum arabic in water, so 0.9 of it soaks in (table1::binder_absorbable_fraction) and the rest stays as residue.
 ///
 /// Policies (flower::policies_type): PCISPH pressure, implicit viscosity (the explicit viscous limit
 /// 0.015 h^2/nu is 7.5e-7 s at 0.35 mm spacing, 1,000 times below the force limit), no elasticity,
@@ -49,6 +51,7 @@
 #include "paintsph/builder.hpp"
 #include "paintsph/core/image.hpp"
 #include "paintsph/core/image_mask.hpp"
+#include "paintsph/core/table1.hpp"
 #include "paintsph/diffusion/curvature_fick.hpp"
 #include "paintsph/forces/implicit_viscosity.hpp"
 #include "paintsph/io/png.hpp"
@@ -116,14 +119,10 @@ struct flower {
   bool absorbent = true;         ///< false: the same scene on a sealed, non-absorbing canvas (r_c = 0), for comparisons
   real gravity = real(9.81);     ///< |g|, m/s^2 (along -y), in [0, 100]
 
-  // --- Table 1, as given (paper units; mapped by the material functions below) -----------------------
-  real binder_mu_v = 10;                 ///< Table 1 binder mu_v, Pa s (nu = mu_v / rho0)
-  real solvent_mu_v = 5;                 ///< Table 1 solvent mu_v, Pa s
-  real binder_omega_d = real(0.038);     ///< Table 1 binder omega_D, paper units
-  real solvent_omega_d = real(0.05);     ///< Table 1 solvent omega_D, paper units
-  real binder_gamma = real(0.028);       ///< Table 1 binder gamma, N/m
-  real solvent_gamma = real(0.07275);    ///< Table 1 solvent gamma, N/m
-  real capillary_radius = real(2.5e-4);  ///< Table 1 solvent r_c, m (the paper's text says 2.5e-5 for this figure)
+  // --- Table 1, as given (the paper's numbers; mapped by table1::material(), core/table1.hpp) ---------
+  table1::liquid binder_liquid = table1::flower_binder;    ///< the paint's binder (pigments added per region)
+  table1::liquid solvent_liquid = table1::flower_solvent;  ///< the wash
+  real capillary_radius = real(1e-3);                      ///< paper r_c, m (Table 1 solvent: 2.5e-4; see the file comment)
 
   // --- mapping choices (not in the paper) ------------------------------------------------------------
   /// Scale of the implicit viscosity's coupling to the paper, in [0, 10]. 0.5 since the central viscosity
@@ -131,13 +130,11 @@ struct flower {
   /// old operator, and at 1 six of 579 paint particles still stood 0.38 mm high on the paper after 3 s
   /// (tests/scenes/flower_test.cpp; at 0.5 none do, as with the old operator at 1).
   real paper_friction = real(0.5);
-  real omega_scale = real(1e-7);                ///< m^3/s per paper unit of omega_D (Eq. 8's D = omega_D kappa is then m^2/s)
-  real max_diffusivity = real(2e-5);            ///< curvature_fick D_max, m^2/s
-  real binder_absorbable_fraction = real(0.9);  ///< share of the binder that soaks in (the rest stays as gum residue)
-  real porosity = real(0.6);                    ///< paper void fraction
-  real paper_thickness = real(0.01);            ///< m: scaled up (real sheets: 0.2 mm) so the pores hold all the liquid of the scene
-  real grain = real(0.3);                       ///< paper grain: absorbency multipliers in [1 - grain, 1 + grain], in [0, 0.9]
-  real grain_cell = real(1e-3);                 ///< grain texture cell, m
+  real max_diffusivity = real(2e-5);  ///< curvature_fick D_max, m^2/s
+  real porosity = real(0.6);          ///< paper void fraction
+  real paper_thickness = real(0.01);  ///< m: scaled up (real sheets: 0.2 mm) so the pores hold all the liquid of the scene
+  real grain = real(0.3);             ///< paper grain: absorbency multipliers in [1 - grain, 1 + grain], in [0, 0.9]
+  real grain_cell = real(1e-3);       ///< grain texture cell, m
 
   // --- pigments: 0 quinacridone rose, 1 ultramarine, 2 cadmium yellow (mass fractions) ---------------
   std::array<real, 3> petal_pigment{real(0.1), real(0), real(0)};       ///< petal paint concentrations
@@ -158,33 +155,22 @@ struct flower {
     validate::in_range("flower.drop_gap", drop_gap, real(0), real(20));
     validate::in_range("flower.drop_speed", drop_speed, real(0), real(10));
     validate::in_range("flower.gravity", gravity, real(0), real(100));
-    validate::in_range("flower.omega_scale", omega_scale, real(0), real(1));
     validate::in_range("flower.grain", grain, real(0), real(0.9));
     validate::in_range("flower.grain_cell", grain_cell, real(1e-6), real(1));
   }
 
   /// The solvent of the wash (Table 1 solvent).
   [[nodiscard]] fluid_material solvent() const {
-    fluid_material m;
+    fluid_material m = table1::material(solvent_liquid, spacing);
     m.name = "watercolor solvent";
-    m.kinematic_viscosity = solvent_mu_v / m.rest_density;
-    m.dynamic_viscosity = solvent_mu_v;
-    m.diffusivity_weight = solvent_omega_d * omega_scale;
-    m.surface_tension = solvent_gamma;
-    m.absorbable_fraction = 1;
     m.concentrations.assign(pigment_count, real(0));
     return m;
   }
 
   /// Watercolor binder carrying pigment concentrations `c` (Table 1 binder).
   [[nodiscard]] fluid_material binder(const std::array<real, 3>& c, const std::string& name) const {
-    fluid_material m;
+    fluid_material m = table1::material(binder_liquid, spacing);
     m.name = name;
-    m.kinematic_viscosity = binder_mu_v / m.rest_density;
-    m.dynamic_viscosity = binder_mu_v;
-    m.diffusivity_weight = binder_omega_d * omega_scale;
-    m.surface_tension = binder_gamma;
-    m.absorbable_fraction = binder_absorbable_fraction;
     m.concentrations.assign(c.begin(), c.end());
     return m;
   }

@@ -14,26 +14,18 @@
 /// (the builder needs one particle of every material), the others are added by release() with
 /// basic_simulation::add_particles.
 ///
-/// Parameter mapping (paper -> SI; docs/architecture.md, "Scene parameter mapping"):
-/// - mu_v = 40 (the paint): Eq. 4 carries m / (rho_i rho_j), so mu_v is a dynamic viscosity, Pa s, as in
-///   elasticity::pollock_binder(); nu = mu_v / rho0 = 0.04 m^2/s. Viscous only: mu_e = 0 (elasticity::none).
-///   The paper gives no solvent viscosity for Figure 8. Table 1's solvent (mu_v = 5, nu = 5e-3 m^2/s) made the
-///   pool so viscous that the letters stopped flat on its surface (measured: the letters' bottoms never went
-///   more than about 2 mm below it); nu = 1e-4 m^2/s, the numerical viscosity examples/drop_on_paper uses for
-///   water at this resolution, lets them plunge and keeps their shapes. Water's 1e-6 is below what particles
-///   of a millimetre resolve (scenes.hpp).
-/// - omega_D = 0.01 (solvent), 0.002 (binder): Eq. 8's weight has units m^3/s (D = omega kappa, kappa in 1/m);
-///   the paper states no unit. omega_SI = omega_paper * 1e-6 m^3/s (the paper's values read as cm^3/s), which
-///   gives D ~ 1e-6 .. 1e-5 m^2/s at millimetre fronts (kappa ~ 1/h): pigment spreads a few millimetres in a
-///   second, visible at this scale, and the curvature_fick clamp D_max = 1e-5 m^2/s is rarely reached. The
-///   5:1 ratio of the paper is kept. Real pigment in water (~1e-9 m^2/s) would not move in the animation.
+/// Parameter mapping: table1::material() (core/table1.hpp, the one mapping of every scene; docs/architecture.md,
+/// "Table 1 mapping") of table1::logo_paint (mu_v = 40 Pa s -> nu 0.04 m^2/s, viscous only; omega_D = 0.002 ->
+/// 2e-9 m^3/s; a binder: 0.9 of it soaks in, the gum stays as residue) and table1::logo_solvent (the paper gives
+/// no viscosity: water's 1e-3 Pa s for absorption, flow viscosity raised to the resolution floor
+/// table1::viscosity_floor(spacing), 9.7e-5 m^2/s at 1.2 mm; omega_D = 0.01 -> 1e-8 m^3/s). Table 1's flower
+/// solvent (5e-3 m^2/s) made the pool so viscous that the letters stopped flat on its surface (measured: their
+/// bottoms never went more than about 2 mm below it).
 /// - r_c = 2.5e-4 (solvent), read as metres (the valid range is [0, 1e-3] m): capillaries of 0.25 mm, wide for
-///   real paper (1-10 um), so the solvent in contact soaks in within a few sub-steps until the sheet's pores
-///   are full (thickness 0.2 mm, porosity 0.5: 0.1 mm of liquid). The solvent soaks in with water's
-///   mu = 1e-3 Pa s (with mu = mu_v = 5 Pa s, as the flower scene reads Table 1, a particle would need
-///   about 3 s at 1.2 mm spacing). The binder is not absorbed (the paper's r_c
-///   is a property of each liquid, ours of the sheet; absorbable_fraction = 0 stands for r_c = 0): it only
-///   settles pigment onto the paper it touches (absorption::lucas_washburn, contact deposition).
+///   real paper (1-10 um). The sheet is 5 mm thick at porosity 0.5 (2.5 mm of liquid): the paper's front is per
+///   place and a particle leaves the fluid once the place has drawn its whole volume, so a place must hold at
+///   least one particle (porosity * thickness >= spacing); a real 0.2 mm sheet holds 0.1 mm and would keep every
+///   particle standing once its front reached the back.
 /// - gamma: the Table 1 values, 0.07275 N/m (solvent) and 0.028 N/m (binder).
 /// - Densities: the paper gives none; both 1000 kg/m^3. A heavier paint (1300 kg/m^3, tried with the Table 1
 ///   solvent) did not sink either and halved the pigment that reached the solvent within 1.2 s (9.6% against
@@ -53,6 +45,7 @@
 #include "paintsph/absorption/lucas_washburn.hpp"
 #include "paintsph/builder.hpp"
 #include "paintsph/core/image.hpp"
+#include "paintsph/core/table1.hpp"
 #include "paintsph/diffusion/curvature_fick.hpp"
 #include "paintsph/forces/implicit_viscosity.hpp"
 #include "paintsph/io/png.hpp"
@@ -96,16 +89,12 @@ struct logo_into_solvent {
   std::size_t max_pigments = 4;          ///< pigment components K = min(letters, this), in [1, 8]
   real concentration = real(0.25);       ///< pigment mass fraction of the paint, in (0, 1]
 
-  // Materials (paper values mapped to SI, see the file comment).
-  real binder_viscosity = real(0.04);    ///< paint nu, m^2/s (paper mu_v = 40 Pa s / rho0)
-  real solvent_viscosity = real(1e-4);   ///< solvent nu, m^2/s (numerical; Table 1 solvent 5e-3 stopped the letters)
-  real binder_weight = real(2e-9);       ///< paint omega_D, m^3/s (paper 0.002)
-  real solvent_weight = real(1e-8);      ///< solvent omega_D, m^3/s (paper 0.01)
-  real binder_density = 1000;            ///< paint rho0, kg/m^3
-  real solvent_density = 1000;           ///< solvent rho0, kg/m^3
-  real capillary_radius = real(2.5e-4);  ///< paper r_c, m (paper 2.5e-4)
-  real paper_thickness = real(2e-4);     ///< sheet thickness, m (its pores hold porosity * thickness of liquid)
-  real paper_porosity = real(0.5);       ///< sheet void fraction
+  // Materials in the paper's numbers, mapped by table1::material() (see the file comment).
+  table1::liquid paint_liquid = table1::logo_paint;      ///< the letters' paint
+  table1::liquid solvent_liquid = table1::logo_solvent;  ///< the pool
+  real capillary_radius = real(2.5e-4);                  ///< paper r_c, m (paper 2.5e-4)
+  real paper_thickness = real(5e-3);                     ///< sheet thickness, m (pores hold porosity * thickness; see the file comment)
+  real paper_porosity = real(0.5);                       ///< sheet void fraction
 
   std::vector<logo_letter> letters;  ///< filled by configure(): the letters in release order (left to right)
 
@@ -135,28 +124,16 @@ struct logo_into_solvent {
   /// Number of pigment components K.
   [[nodiscard]] std::size_t pigment_count() const { return std::max<std::size_t>(1, std::min(letters.size(), max_pigments)); }
 
-  /// The solvent: Table 1's solvent surface tension, mapped viscosity and omega_D (material 0).
+  /// The solvent (material 0): table1::material(solvent_liquid, spacing).
   [[nodiscard]] fluid_material solvent() const {
-    fluid_material m;
+    fluid_material m = table1::material(solvent_liquid, spacing);
     m.name = "solvent";
-    m.rest_density = solvent_density;
-    m.kinematic_viscosity = solvent_viscosity;
-    m.dynamic_viscosity = real(1e-3);  // water's, for absorption (the flow viscosity is exaggerated, see materials.hpp)
-    m.surface_tension = real(0.07275);
-    m.diffusivity_weight = solvent_weight;
-    m.absorbable_fraction = 1;
     return m;
   }
-  /// The paint (material 1): viscous binder with letter 0's pigment; not absorbed (paper r_c = 0 for it).
+  /// The paint (material 1): table1::material(paint_liquid, spacing), a viscous binder with letter 0's pigment.
   [[nodiscard]] fluid_material binder() const {
-    fluid_material m;
+    fluid_material m = table1::material(paint_liquid, spacing);
     m.name = "binder";
-    m.rest_density = binder_density;
-    m.kinematic_viscosity = binder_viscosity;
-    m.dynamic_viscosity = binder_viscosity * binder_density;
-    m.surface_tension = real(0.028);
-    m.diffusivity_weight = binder_weight;
-    m.absorbable_fraction = 0;
     m.concentrations.assign(pigment_count(), real(0));
     if (!letters.empty()) m.concentrations[letters.front().pigment] = concentration;
     return m;

@@ -4,21 +4,13 @@
 /// Pollock's action painting (Lee et al. 2013, §6, Figure 6, Table 1). Shared by examples/pollock and
 /// tests/scenes/pollock_test.cpp.
 ///
-/// Parameter mapping (Table 1, "Jackson Pollock, binder": mu_v = 80, mu_e = 1000, omega_D = 0.001, r_c = 0,
-/// gamma = 0.028), also in docs/architecture.md ("Scene parameter mapping"):
-///  - mu_v = 80, mu_e = 1000 -> elasticity::pollock_binder(): the paper's Eq. 4 and 5 carry m/(rho_i rho_j),
-///    so its mu_v is a dynamic viscosity (Pa s) and its mu_e a modulus (Pa); divided by rho0 = 1000 kg/m^3:
-///    kinematic_viscosity 0.08 m^2/s, elasticity 1.0 m^2/s^2 (80 Pa s is in the range of real acrylic
-///    paint, 10-100 Pa s). dynamic_viscosity (absorption only) = rho0 nu = 80 Pa s for consistency.
-///  - omega_D = 0.001 -> diffusivity_weight = omega_D x 1e-7 m^3/s = 1e-10 m^3/s, the scale the flower scene
-///    uses (flower::omega_scale), so the two scenes keep Table 1's ratios (the flower's binder diffuses 38 times
-///    faster). The paper gives no unit; Eq. 8 needs m^3/s for D in m^2/s, and read literally 0.001 m^3/s with
-///    curvatures -lap c/|grad c| ~ 1/h ~ 100 /m would give D ~ 0.1 m^2/s, mixing the colours across the
-///    canvas in milliseconds, while Figure 6 keeps them distinct. Here D ~ 1e-8 m^2/s: pigment moves about a
-///    tenth of a millimetre per second and the colours stay apart. max_diffusivity (the clamp of Eq. 8, which
-///    also sets the diffusion sub-cycles) is 1e-6 m^2/s.
-///  - gamma = 0.028 N/m -> surface_tension 0.028 (already SI). The library has no surface-tension force; gamma
-///    only enters Lucas-Washburn absorption, which r_c = 0 switches off.
+/// Parameter mapping: table1::material(table1::pollock_binder) (core/table1.hpp, the one mapping every scene
+/// uses; docs/architecture.md, "Table 1 mapping"): mu_v = 80 Pa s -> kinematic_viscosity 0.08 m^2/s and
+/// dynamic_viscosity 80 Pa s (in the range of real acrylic paint, 10-100 Pa s); mu_e = 1000 Pa -> elasticity
+/// 1.0 m^2/s^2; omega_D = 0.001 -> diffusivity_weight 0.001 x 1e-6 m^3/s = 1e-9 m^3/s, so D ~ 1e-7 m^2/s:
+/// pigment moves about 0.3 mm per second and the colours stay apart, as in Figure 6.
+/// max_diffusivity (the clamp of Eq. 8, which also sets the diffusion sub-cycles) is 1e-6 m^2/s;
+/// gamma = 0.028 N/m (surface tension acts only with a surface_tension policy, not used here).
 ///  - r_c = 0 -> the canvas is a paper_material with capillary_radius 0 and the scene runs with
 ///    absorption::none. lucas_washburn with r_c = 0 would do exactly nothing (it skips sealed sheets before
 ///    any transfer) yet still search every particle's paper contacts each sub-step; a scene pays only for the
@@ -72,7 +64,6 @@ struct pollock {
   real sweep = real(0.6);                   ///< path amplitude as a fraction of the canvas half-extent, in [0, 0.9]
   real path_frequency = real(6);            ///< angular frequency of the nozzle paths, rad/s, in [0, 100]
   real pigment_concentration = real(0.25);  ///< pigment mass fraction of each colour's paint, in (0, 1]
-  real diffusivity_weight = real(1e-10);    ///< omega_D of Eq. 8, m^3/s (Table 1's 0.001 x 1e-7 m^3/s), in [0, 1]
   real max_diffusivity = real(1e-6);        ///< clamp of Eq. 8's D, m^2/s, in [1e-15, 1]
   /// Colours, one nozzle and one pigment each: names of render::pigments presets (1 to 8 of them).
   std::vector<std::string> colours{"ivory black", "cadmium yellow", "alizarin crimson"};
@@ -95,7 +86,6 @@ struct pollock {
     validate::in_range("pollock.sweep", sweep, real(0), real(0.9));
     validate::in_range("pollock.path_frequency", path_frequency, real(0), real(100));
     validate::in_range("pollock.pigment_concentration", pigment_concentration, real(1e-6), real(1));
-    validate::in_range("pollock.diffusivity_weight", diffusivity_weight, real(0), real(1));
     validate::in_range("pollock.max_diffusivity", max_diffusivity, real(1e-15), real(1));
     validate::in_range("pollock.colours.size()", colours.size(), std::size_t{1}, std::size_t{8});
     for (std::size_t k = 0; k < colours.size(); ++k) (void)render::pigments::by_name(colours[k]);
@@ -107,8 +97,6 @@ struct pollock {
   [[nodiscard]] fluid_material paint(std::size_t k) const {
     fluid_material m = elasticity::pollock_binder();
     m.name = colours.at(k);
-    m.dynamic_viscosity = m.rest_density * m.kinematic_viscosity;  // 80 Pa s
-    m.diffusivity_weight = diffusivity_weight;
     m.concentrations.assign(colours.size(), real(0));
     m.concentrations[k] = pigment_concentration;
     return m;

@@ -1,0 +1,66 @@
+// Cost of step_context::separation() on a scene without periodic axes: the explicit viscosity (a pair loop that
+// does little besides reading the separation) against a copy of the same loop with the plain x_i - x_j, on a
+// 40 x 40 x 12 block. Results must be bitwise equal. Hidden: a timing, not a check of correctness of timing.
+// Run: build/<dir>/tests/test_periodic "[.separation_cost]"
+#include <fmt/format.h>
+#include <catch2/catch.hpp>
+
+#include <chrono>
+
+#include "forces/force_fixture.hpp"
+
+using namespace forces_test;
+
+namespace {
+
+// viscosity::explicit_laplacian::apply with x[i] - x[j] in place of ctx.separation() (fluid pairs only).
+template <class Ctx>
+void plain_viscosity(Ctx& ctx, real factor) {
+  const auto x = ctx.fluid.positions();
+  const auto v = ctx.fluid.velocities();
+  const auto m = ctx.fluid.masses();
+  const auto rho = ctx.fluid.densities();
+  const auto mat = ctx.fluid.materials();
+  const real h = ctx.kernel.support(), eta2 = real(0.01) * h * h;
+  ps::parallel_for_each(ctx.fluid.size(), [&](std::size_t i) {
+    const real nu_i = ctx.materials[mat[i]].kinematic_viscosity;
+    vec3 acc = vec3::Zero();
+    for (const std::uint32_t j : ctx.fluid_neighbors.of(i)) {
+      const real nu = real(0.5) * (nu_i + ctx.materials[mat[j]].kinematic_viscosity);
+      const vec3 d = x[i] - x[j];
+      const real c = ps::viscosity::central_coefficient(ctx.kernel, d.squaredNorm(), eta2, factor);
+      acc -= (nu * ps::viscosity::pair_volume(m[j], rho[i], rho[j]) * c * d.dot(v[i] - v[j])) * d;
+    }
+    ctx.acceleration[i] += acc;
+  });
+}
+
+}  // namespace
+
+TEST_CASE("separation cost on a non-periodic scene", "[.separation_cost]") {
+  ps::fluid_material mat;
+  mat.kinematic_viscosity = real(0.01);
+  fixture f(block(40, 40, 12, real(0.01), real(0.1)), real(0.01), mat);
+  for (std::size_t i = 0; i < f.fluid.size(); ++i) f.fluid.velocities()[i] = vec3(f.fluid.positions()[i].y(), 0, 0);
+  ps::viscosity::explicit_laplacian visc;
+  visc.settings.wall_friction = 0;  // fluid pairs only, as in the copy
+  const real factor = ps::viscosity::lattice_central_factor(f.kernel, f.spacing);
+  auto ctx = f.context(real(1e-4));
+  std::vector<vec3> a_lib, a_plain;
+  double best_lib = 1e9, best_plain = 1e9;
+  for (int round = 0; round < 15; ++round) {
+    std::fill(f.accel.begin(), f.accel.end(), vec3::Zero());
+    auto t0 = std::chrono::steady_clock::now();
+    for (int k = 0; k < 10; ++k) visc.apply(ctx);
+    best_lib = std::min(best_lib, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / 10);
+    a_lib = f.accel;
+    std::fill(f.accel.begin(), f.accel.end(), vec3::Zero());
+    t0 = std::chrono::steady_clock::now();
+    for (int k = 0; k < 10; ++k) plain_viscosity(ctx, factor);
+    best_plain = std::min(best_plain, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / 10);
+    a_plain = f.accel;
+  }
+  fmt::print("explicit viscosity on {} particles ({} pairs): with separation() {:.3f} ms, plain x_i - x_j {:.3f} ms (best of 15 x 10)\n",
+             f.fluid.size(), f.ff.pairs(), 1e3 * best_lib, 1e3 * best_plain);
+  CHECK(a_lib == a_plain);
+}
