@@ -2,7 +2,9 @@
 // vs Fig. 6): the paper drinks the watercolor and keeps a thin, flat stain; the canvas barely absorbs and
 // the acrylic stands as a thick blob. Writes the paper pigment map and the standing-layer height as a PNG.
 // Surface tension (surface_tension::akinci, each material's gamma in N/m) holds both drops round: they spread
-// only as the sheet absorbs and the paper's adhesion wets it, not by slumping like a dam break.
+// only as the sheet absorbs and the paper's adhesion wets it, not by slumping like a dam break. The viscosity
+// is implicit: the explicit central operator's limit 0.015 h^2/nu is 29 us for the acrylic at 0.7 mm (681
+// sub-steps per 20 ms frame, against about 90 with viscosity::implicit).
 //
 //   drop_on_paper [--out DIR] [--time SECONDS]      (default out/drop_on_paper/, 0.4 s)
 #include <algorithm>
@@ -23,8 +25,8 @@ using ps::real;
 using ps::vec3;
 
 using sim_type = ps::basic_simulation<
-    ps::policies<ps::neighbor::uniform_grid, ps::pressure::pcisph, ps::viscosity::explicit_laplacian, ps::elasticity::none,
-                 ps::diffusion::none, ps::absorption::lucas_washburn, ps::kernels::cubic_spline, ps::surface_tension::akinci>>;
+    ps::policies<ps::neighbor::uniform_grid, ps::pressure::pcisph, ps::viscosity::implicit, ps::elasticity::none, ps::diffusion::none,
+                 ps::absorption::lucas_washburn, ps::kernels::cubic_spline, ps::surface_tension::akinci>>;
 
 int main(int argc, char** argv) {
   std::filesystem::path out = "out/drop_on_paper";
