@@ -1,11 +1,7 @@
-// Cost of step_context::separation() on a scene without periodic axes: the explicit viscosity (a pair loop that
-// does little besides reading the separation) against a copy of the same loop with the plain x_i - x_j, on a
-// 40 x 40 x 12 block. Results must be bitwise equal. Hidden: a timing, not a check of correctness of timing.
-// Run: build/<dir>/tests/test_periodic "[.separation_cost]"
-#include <fmt/format.h>
+// step_context::separation() on a scene without periodic axes is the plain x_i - x_j: the explicit viscosity
+// (a pair loop that does little besides reading the separation) gives bitwise the accelerations of a copy of
+// the same loop written with x[i] - x[j], on a 40 x 40 x 12 block.
 #include <catch2/catch.hpp>
-
-#include <chrono>
 
 #include "forces/force_fixture.hpp"
 
@@ -37,7 +33,7 @@ void plain_viscosity(Ctx& ctx, real factor) {
 
 }  // namespace
 
-TEST_CASE("separation cost on a non-periodic scene", "[.separation_cost]") {
+TEST_CASE("separation() without periodic axes is bitwise the plain pair vector", "[periodic]") {
   ps::fluid_material mat;
   mat.kinematic_viscosity = real(0.01);
   fixture f(block(40, 40, 12, real(0.01), real(0.1)), real(0.01), mat);
@@ -46,21 +42,10 @@ TEST_CASE("separation cost on a non-periodic scene", "[.separation_cost]") {
   visc.settings.wall_friction = 0;  // fluid pairs only, as in the copy
   const real factor = ps::viscosity::lattice_central_factor(f.kernel, f.spacing);
   auto ctx = f.context(real(1e-4));
-  std::vector<vec3> a_lib, a_plain;
-  double best_lib = 1e9, best_plain = 1e9;
-  for (int round = 0; round < 15; ++round) {
-    std::fill(f.accel.begin(), f.accel.end(), vec3::Zero());
-    auto t0 = std::chrono::steady_clock::now();
-    for (int k = 0; k < 10; ++k) visc.apply(ctx);
-    best_lib = std::min(best_lib, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / 10);
-    a_lib = f.accel;
-    std::fill(f.accel.begin(), f.accel.end(), vec3::Zero());
-    t0 = std::chrono::steady_clock::now();
-    for (int k = 0; k < 10; ++k) plain_viscosity(ctx, factor);
-    best_plain = std::min(best_plain, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / 10);
-    a_plain = f.accel;
-  }
-  fmt::print("explicit viscosity on {} particles ({} pairs): with separation() {:.3f} ms, plain x_i - x_j {:.3f} ms (best of 15 x 10)\n",
-             f.fluid.size(), f.ff.pairs(), 1e3 * best_lib, 1e3 * best_plain);
-  CHECK(a_lib == a_plain);
+  std::fill(f.accel.begin(), f.accel.end(), vec3::Zero());
+  visc.apply(ctx);
+  const std::vector<vec3> a_lib = f.accel;
+  std::fill(f.accel.begin(), f.accel.end(), vec3::Zero());
+  plain_viscosity(ctx, factor);
+  CHECK(a_lib == f.accel);
 }
