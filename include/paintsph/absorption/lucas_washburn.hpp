@@ -75,6 +75,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <span>
 #include <tuple>
 #include <vector>
 
@@ -226,6 +227,9 @@ class lucas_washburn {
     const bool use_pressure = settings.hydrostatic == hydrostatic_model::particle_pressure;
     const double area = static_cast<double>(map.cell_area());
     touched_.clear();
+    // The footprint cells of each standing particle, in order_ order: computed once here, read again in step 3.
+    foot_.clear();
+    foot_offsets_.assign(1, 0);
     for (const auto& [y, id, i] : order_) {
       const fluid_material& liquid = ctx.materials[mat[i]];
       const double rho0 = static_cast<double>(liquid.rest_density);
@@ -238,6 +242,8 @@ class lucas_washburn {
       // particles, not islands of their own size): footprint^2 V^(2/3).
       const double wetted = side * side * static_cast<double>(settings.footprint) * static_cast<double>(settings.footprint);
       sheet_.footprint(x[i].x(), x[i].z(), static_cast<real>(side) * settings.footprint, cells_);
+      foot_.insert(foot_.end(), cells_.begin(), cells_.end());
+      foot_offsets_.push_back(foot_.size());
       for (const cell_weight& w : cells_) {
         cell_sum& s = cover_[w.cell];
         if (!(s.coverage > 0)) touched_.push_back(w.cell);
@@ -272,25 +278,28 @@ class lucas_washburn {
       demand_[c] = 0;
       offer_[c] = sheet_.pending(c);
     }
-    for (const auto& [y, id, i] : order_) {
+    const auto footprint_of = [&](std::size_t q) {
+      return std::span<const cell_weight>(foot_.data() + foot_offsets_[q], foot_offsets_[q + 1] - foot_offsets_[q]);
+    };
+    for (std::size_t q = 0; q < order_.size(); ++q) {
+      const auto& [y, id, i] = order_[q];
       const fluid_material& liquid = ctx.materials[mat[i]];
       const double volume = static_cast<double>(m[i]) / static_cast<double>(liquid.rest_density);
       const double need = std::max(0.0, static_cast<double>(liquid.absorbable_fraction) * volume - static_cast<double>(absorbed[i]));
-      sheet_.footprint(x[i].x(), x[i].z(), static_cast<real>(std::cbrt(volume)) * settings.footprint, cells_);
-      for (const cell_weight& w : cells_) {
+      for (const cell_weight& w : footprint_of(q)) {
         if (low_[w.cell] == std::numeric_limits<double>::infinity()) low_[w.cell] = static_cast<double>(y);
         if (static_cast<double>(y) < low_[w.cell] + band) demand_[w.cell] += w.weight * need;
       }
     }
     residue_.assign(n, 0.0);
-    for (const auto& [y, id, i] : order_) {
+    for (std::size_t q = 0; q < order_.size(); ++q) {
+      const auto& [y, id, i] = order_[q];
       const fluid_material& liquid = ctx.materials[mat[i]];
       const double volume = static_cast<double>(m[i]) / static_cast<double>(liquid.rest_density);
       const double soak = static_cast<double>(liquid.absorbable_fraction) * volume;
-      sheet_.footprint(x[i].x(), x[i].z(), static_cast<real>(std::cbrt(volume)) * settings.footprint, cells_);
       double charged = std::min(static_cast<double>(absorbed[i]), soak);
       const double need = soak - charged;
-      for (const cell_weight& w : cells_) {
+      for (const cell_weight& w : footprint_of(q)) {
         const std::size_t c = w.cell;
         if (!(static_cast<double>(y) < low_[c] + band) || !(demand_[c] > 0)) continue;
         const double share = w.weight * need;
@@ -303,6 +312,8 @@ class lucas_washburn {
         continue;
       }
       absorbed[i] = static_cast<real>(soak);
+      const auto foot = footprint_of(q);
+      cells_.assign(foot.begin(), foot.end());
       for (cell_weight& w : cells_) w.weight *= soak;  // its liquid goes into the sheet under it
       sheet_.deposit_volumes(cells_, static_cast<double>(liquid.surface_tension) / static_cast<double>(liquid.dynamic_viscosity));
       residue_[i] = volume - soak;
@@ -407,7 +418,8 @@ class lucas_washburn {
   std::vector<double> weights_, residue_;
   std::vector<cell_sum> cover_;
   std::vector<double> low_, demand_, offer_;  // per cell: lowest standing particle (m), bottom layer's need and pending (m^3)
-  std::vector<cell_weight> cells_;
+  std::vector<cell_weight> cells_, foot_;     // scratch; the footprints of the standing particles (foot_offsets_)
+  std::vector<std::size_t> foot_offsets_;     // order_ entry q covers foot_[foot_offsets_[q], foot_offsets_[q + 1])
   std::vector<std::size_t> touched_;
   std::vector<std::tuple<real, particle_id, std::size_t>> order_;
 };
