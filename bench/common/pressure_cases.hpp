@@ -64,9 +64,11 @@ struct case_result {
 };
 
 /// Pressure settings of each solver from the sweep's parameter (eta for PCISPH and DFSPH, c in m/s for WCSPH).
+/// PCISPH: mean compression tolerance eta, max compression tolerance 10 eta (capped at 0.999; the defaults are 1% and 1%).
 inline ps::pressure::pcisph::settings_type pcisph_settings(double eta) {
   ps::pressure::pcisph::settings_type s;
   s.tolerance = static_cast<ps::real>(eta);
+  s.max_tolerance = static_cast<ps::real>(std::min(0.999, 10 * eta));
   return s;
 }
 /// DFSPH: mean compression tolerance eta, max compression tolerance 10 eta (capped at 1; the defaults are 0.1% and 1%),

@@ -129,6 +129,10 @@ options parse(int argc, char** argv) {
       o.pcisph.gravity_dt_factor = static_cast<real>(std::stod(value()));
     } else if (a == "--pcisph-cold") {
       o.pcisph.warm_start = false;
+    } else if (a == "--pcisph-warm") {
+      o.pcisph.warm_start = true;
+    } else if (a == "--pcisph-mirrored") {
+      o.pcisph.wall = ps::pressure::wall_model::mirrored;
     } else if (a == "--verbose") {
       o.verbose = true;
     } else if (a == "--wide") {

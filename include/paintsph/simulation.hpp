@@ -176,11 +176,12 @@ class basic_simulation {
         r.frame_carried = true;
         break;
       }
-      if (dt >= remaining * (1 - 1e-6)) {
+      // The rest of the frame in equal sub-steps: a constraint solver's cold-started pressure scales as 1 / dt^2,
+      // so a frame of 3 x 2.26 + 2 x 1.61 ms kicked a resting column at every short step (docs/architecture.md).
+      if (dt < remaining * (1 - 1e-6))
+        dt = remaining / std::ceil(remaining / dt * (1 - 1e-6));
+      else
         dt = remaining;
-      } else if (1.5 * dt > remaining) {
-        dt = remaining / 2;  // two even steps rather than a full one and a sliver
-      }
       substep(static_cast<real>(dt), static_cast<real>(t), r);
       if (!state_finite()) {
         fluid_ = snapshot_;

@@ -17,6 +17,7 @@ struct column_errors {
   double mean_compression = 0;  // mean of max(0, rho - rho0) / rho0 over all particles
   double max_compression = 0;
   std::size_t crossed = 0;  // particles outside the inner tank
+  double deepest = 0;       // farthest a particle centre went past the inner tank's faces, m
   double kinetic_peak = 0, kinetic_end = 0;
   double kinetic_mean = 0;  // mean over the last 1 s (100 samples), J
   double top_share = 0;     // mean share of that energy in the top two particle layers
@@ -56,7 +57,10 @@ column_errors settle(Sim& sim, const ps::scenes::hydrostatic_column& scene, int 
         e.speed_max = std::max(e.speed_max, vmax);
       }
     }
-    for (const auto& x : sim.particles().positions()) e.crossed += tank.contains(x) ? 0 : 1;
+    for (const auto& x : sim.particles().positions()) {
+      e.crossed += tank.contains(x) ? 0 : 1;
+      e.deepest = std::max(e.deepest, static_cast<double>((tank.lo - x).cwiseMax(x - tank.hi).maxCoeff()));
+    }
     e.kinetic_peak = std::max(e.kinetic_peak, kinetic_energy(sim.particles()));
   }
   e.kinetic_end = kinetic_energy(sim.particles());
@@ -100,6 +104,32 @@ TEST_CASE("hydrostatic column (PCISPH)", "[validation][pcisph]") {
              e.kinetic_mean, std::sqrt(2 * e.kinetic_mean / 2.0), 100 * e.top_share, e.speed_max);
   CHECK(e.kinetic_end <= e.kinetic_peak);
   CHECK(v_rms < 0.01 * std::sqrt(9.81 * 0.2));
+}
+
+// Item 4 of issue 15: water as a user builds it (water's viscosity, no numerical viscosity, the default settings and
+// PCISPH defaults: eta = 1% mean and 1% max compression, equal sub-steps at the gravity limit), 20 layers, 3 s.
+TEST_CASE("hydrostatic column at the library defaults (PCISPH)", "[validation][pcisph]") {
+  ps::scenes::hydrostatic_column scene;
+  scene.viscosity = real(1e-6);
+  ps::simulation_builder<> b;
+  scene.configure(b);
+  auto sim = b.build();
+  const auto e = settle(sim, scene, 30);
+  fmt::print(
+      "hydrostatic column (PCISPH defaults, water, {} particles, 3 s): pressure RMS error {:.2f}% of rho0 g H averaged over the last "
+      "1 s ({:.2f}% in the last sub-step alone), compression mean {:.3f}% max {:.3f}%, outside the tank {}, kinetic energy peak "
+      "{:.2e} J -> {:.2e} J, fastest in the last 1 s {:.3f} m/s, deepest past a wall face {:.2f} spacings\n",
+      sim.particles().size(), 100 * e.pressure_rms, 100 * e.instant_rms, 100 * e.mean_compression, 100 * e.max_compression, e.crossed,
+      e.kinetic_peak, e.kinetic_end, e.speed_max, e.deepest / static_cast<double>(scene.spacing));
+  CHECK(e.pressure_rms < 0.03);
+  CHECK(e.max_compression <= 0.01);
+  // The jitter of water at rest (about 0.2 m/s at the fastest) can carry a particle centre just past a wall face at
+  // a frame's end (3 of the 30 frame ends, measured); none may reach the first wall layer's centre, half a spacing
+  // beyond the face (the dam break test's crossing).
+  CHECK(e.deepest < 0.5 * static_cast<double>(scene.spacing));
+  CHECK_FALSE(e.last.any_flag());
+  // No energy pump: the mirrored wall took this column from 2e-3 J to 0.9 J within 0.6 s (docs/architecture.md).
+  CHECK(e.kinetic_end < 0.01);
 }
 
 TEST_CASE("hydrostatic column holds under WCSPH", "[validation][wcsph]") {

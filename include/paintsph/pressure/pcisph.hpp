@@ -10,9 +10,12 @@
 /// Convergence is measured on compression only (each particle's error clamped at >= 0), because the
 /// signed mean is pulled down by under-dense free-surface particles and stops the solver too early.
 /// The loop stops after at least `min_iterations` when the MEAN compression is at or under `tolerance` and the
-/// largest one at or under `max_tolerance` (the mean alone accepts 36-66% local compression as converged;
-/// max_tolerance is off by default, see its comment).
+/// largest one at or under `max_tolerance` (the mean alone accepts 36-66% local compression as converged).
 /// Each sub-step starts from zero pressure unless warm_start is set.
+///
+/// Walls carry the pressure extrapolated from the fluid next to them (Adami et al. 2012, wall_pressure.hpp),
+/// recomputed after every correction; `wall = wall_model::mirrored` gives the earlier p_b = p_i, which pumps
+/// energy into a resting column (docs/architecture.md, "Wall pressure").
 
 #include <algorithm>
 #include <cmath>
@@ -21,6 +24,7 @@
 #include "paintsph/core/parallel.hpp"
 #include "paintsph/policies.hpp"
 #include "paintsph/pressure/pressure_force.hpp"
+#include "paintsph/pressure/wall_pressure.hpp"
 
 PAINTSPH_NAMESPACE_BEGIN
 
@@ -69,9 +73,9 @@ class pcisph {
   /// Settings.
   struct settings_type {
     real tolerance = real(0.01);  ///< eta: the mean relative compression must be <= this to stop, in [1e-6, 1)
-    /// and the largest relative compression of any particle <= this, in [tolerance, 1). Off (0.999) by default:
-    /// at 0.01 the logo scene (tests/scenes/logo_test.cpp) hit the iteration cap in 11 of its 12 frames.
-    real max_tolerance = real(0.999);
+    /// and the largest relative compression of any particle <= this, in [tolerance, 1). With the mean alone the
+    /// bottom corners of a resting column sat 2-4% compressed and later needed the 100-iteration cap.
+    real max_tolerance = real(0.01);
     std::size_t min_iterations = 3;    ///< at least this many corrections, in [1, max_iterations]
     std::size_t max_iterations = 100;  ///< cap; the step flags pressure_not_converged when reached, in [1, 10000]
     bool warm_start = false;           ///< start from the previous sub-step's pressure (off: it lets pressure noise
@@ -85,6 +89,7 @@ class pcisph {
     /// limit) hit the 100-iteration cap after 0.08 s and threw a particle out of the tank; with the warm start
     /// it diverges at 4.5 ms too (bench/sweeps/column_depth_sweep). 0.05 gives 2.3 ms there.
     real gravity_dt_factor = real(0.05);
+    wall_model wall = wall_model::extrapolated;  ///< the wall pressure (see the file comment)
     /// Throws config_error when out of range.
     void validate() const {
       validate::in_range("pcisph.tolerance", tolerance, real(1e-6), real(0.999));
@@ -117,10 +122,18 @@ class pcisph {
     if (!settings.warm_start) std::fill(p.begin(), p.end(), real(0));
 
     // Pressure acceleration at the current positions with the current densities (the symmetric form
-    // p_i/rho_i^2 + p_j/rho_j^2, walls mirroring the particle's own pressure; pressure_force.hpp).
+    // p_i/rho_i^2 + p_j/rho_j^2; pressure_force.hpp), the wall pressure updated from the fluid's first.
     const auto rho = f.densities();
+    const bool extrapolated = settings.wall == wall_model::extrapolated;
+    if (extrapolated) walls_.prepare(ctx);
     auto pressure_accel = [&] {
-      parallel_for_each(n, [&](std::size_t i) { ap_[i] = symmetric_pressure_acceleration(ctx, i, x, m, p, rho); });
+      if (extrapolated) {
+        walls_.update(p);
+        const auto pw = walls_.pressures();
+        parallel_for_each(n, [&](std::size_t i) { ap_[i] = symmetric_pressure_acceleration(ctx, i, x, m, p, rho, pw); });
+      } else {
+        parallel_for_each(n, [&](std::size_t i) { ap_[i] = symmetric_pressure_acceleration(ctx, i, x, m, p, rho); });
+      }
     };
     // Without a warm start p = 0, so the first pressure acceleration is zero: skip that neighbour pass.
     if (settings.warm_start)
@@ -172,6 +185,7 @@ class pcisph {
   prototype_gradient_cache grad_sum_;
   std::vector<vec3> xp_, ap_;
   std::vector<real> err_;
+  extrapolated_wall_pressure walls_;
 };
 
 static_assert(pressure_policy<pcisph>);

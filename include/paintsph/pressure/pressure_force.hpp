@@ -39,6 +39,23 @@ template <class Ctx>
   return a;
 }
 
+/// The same with each wall particle b carrying its own pressure p_wall[b] (Pa; extrapolated_wall_pressure,
+/// wall_pressure.hpp) instead of mirroring p_i: the wall term is rho0_i V_b (p_i / rho_i^2 + p_b / rho0_i^2) grad W, m/s^2.
+template <class Ctx>
+[[nodiscard]] vec3 symmetric_pressure_acceleration(const Ctx& ctx, std::size_t i, std::span<const vec3> x, std::span<const real> m,
+                                                   std::span<const real> p, std::span<const real> rho, std::span<const real> p_wall) {
+  const real pi = p[i] / (rho[i] * rho[i]);
+  vec3 a = vec3::Zero();
+  for (const std::uint32_t j : ctx.fluid_neighbors.of(i))
+    a -= m[j] * (pi + p[j] / (rho[j] * rho[j])) * ctx.kernel.gradient(ctx.separation(x[i], x[j]));
+  const real r0i = ctx.rest_density(i);
+  const real inv_r0i2 = real(1) / (r0i * r0i);
+  const auto& b = ctx.boundary;
+  for (const std::uint32_t k : ctx.boundary_neighbors.of(i))
+    a -= r0i * b.volumes[k] * (pi + p_wall[k] * inv_r0i2) * ctx.kernel.gradient(ctx.separation(x[i], b.positions[k]));
+  return a;
+}
+
 }  // namespace pressure
 
 PAINTSPH_NAMESPACE_END

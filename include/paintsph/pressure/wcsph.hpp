@@ -2,7 +2,8 @@
 /// @file
 /// pressure::wcsph: weakly compressible SPH with the Tait equation (Becker & Teschner 2007),
 /// p = B ((rho / rho0)^gamma - 1), B = rho0 c^2 / gamma, clamped at >= 0. Explicit: the sub-step must
-/// resolve the speed of sound c, dt <= cfl * h / c.
+/// resolve the speed of sound c, dt <= cfl * h / c. Walls carry the pressure extrapolated from the fluid
+/// (wall_pressure.hpp) unless `wall = wall_model::mirrored`.
 
 #include <algorithm>
 #include <cmath>
@@ -10,6 +11,7 @@
 #include "paintsph/core/parallel.hpp"
 #include "paintsph/policies.hpp"
 #include "paintsph/pressure/pressure_force.hpp"
+#include "paintsph/pressure/wall_pressure.hpp"
 
 PAINTSPH_NAMESPACE_BEGIN
 
@@ -21,9 +23,10 @@ class wcsph {
   static constexpr bool enabled = true;  ///< always runs
   /// Settings.
   struct settings_type {
-    real speed_of_sound = 20;  ///< c, m/s, in (0, 1e4]; about 10x the largest flow speed keeps compression near 1%
-    real exponent = 7;         ///< Tait gamma, dimensionless, in [1, 10]
-    real cfl = real(0.2);      ///< acoustic limit dt <= cfl * h / c (h = kernel support), in (0, 1]
+    real speed_of_sound = 20;                    ///< c, m/s, in (0, 1e4]; about 10x the largest flow speed keeps compression near 1%
+    real exponent = 7;                           ///< Tait gamma, dimensionless, in [1, 10]
+    real cfl = real(0.2);                        ///< acoustic limit dt <= cfl * h / c (h = kernel support), in (0, 1]
+    wall_model wall = wall_model::extrapolated;  ///< the wall pressure (wall_pressure.hpp)
     /// Throws config_error when out of range.
     void validate() const {
       validate::in_range("wcsph.speed_of_sound", speed_of_sound, real(1e-3), real(1e4));
@@ -50,8 +53,15 @@ class wcsph {
       const real r0 = ctx.rest_density(i);
       p[i] = std::max(real(0), r0 * c2 / g * (std::pow(rho[i] / r0, g) - real(1)));
     });
-    // The symmetric pressure acceleration, walls mirroring the particle's pressure (pressure_force.hpp).
-    parallel_for_each(n, [&](std::size_t i) { ctx.acceleration[i] += symmetric_pressure_acceleration(ctx, i, x, m, p, rho); });
+    // The symmetric pressure acceleration (pressure_force.hpp).
+    if (settings.wall == wall_model::extrapolated) {
+      walls_.prepare(ctx);
+      walls_.update(p);
+      const auto pw = walls_.pressures();
+      parallel_for_each(n, [&](std::size_t i) { ctx.acceleration[i] += symmetric_pressure_acceleration(ctx, i, x, m, p, rho, pw); });
+    } else {
+      parallel_for_each(n, [&](std::size_t i) { ctx.acceleration[i] += symmetric_pressure_acceleration(ctx, i, x, m, p, rho); });
+    }
     measure_compression(
         n, [&](std::size_t i) { return rho[i] / ctx.rest_density(i) - real(1); }, res);
     return res;
@@ -62,6 +72,9 @@ class wcsph {
   [[nodiscard]] real max_dt(const Ctx& ctx) const noexcept {
     return settings.cfl * ctx.kernel.support() / settings.speed_of_sound;
   }
+
+ private:
+  extrapolated_wall_pressure walls_;
 };
 
 static_assert(pressure_policy<wcsph>);

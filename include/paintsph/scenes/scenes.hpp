@@ -135,7 +135,10 @@ inline constexpr std::array<std::array<double, 2>, 9> martin_moyce{{{0.832, 1.21
 
 /// Martin & Moyce dam break: a water column a wide and 2a high (n^2 = 2) released at one end of a tank.
 struct dam_break {
-  real spacing = real(0.01);     ///< m
+  /// m. Use a spacing that divides a, 2a, depth and tank_length (a / 10, a / 20, a / 30, ...): at 0.0033 m the
+  /// column is 1% short of a x 2a and the fluid lattice sits off the wall lattice, and the run flagged
+  /// pressure_not_converged and particles_left_domain (bench/sweeps/dam_break_sweep.cpp; a / 30 did not).
+  real spacing = real(0.01);
   real a = real(0.1);            ///< column width, m (the column is 2a high)
   real tank_length = real(0.9);  ///< m, along x (9 a: the reference data reach z = 8 a)
   real depth = real(0.1);        ///< tank extent along z, m

@@ -1,0 +1,106 @@
+#pragma once
+/// @file
+/// pressure::extrapolated_wall_pressure: the pressure of wall particles extrapolated from the fluid next to them
+/// (Adami, Hu & Adams 2012, "A generalized wall boundary condition for smoothed particle hydrodynamics"):
+///
+///   p_b = max(0, (sum_f p_f W_bf + g . sum_f rho_f (x_b - x_f) W_bf) / sum_f W_bf)
+///
+/// over the fluid particles f within the support of wall particle b, with g the gravity (m/s^2). The second term
+/// is the hydrostatic rise of the pressure from the fluid to the wall, so a wall under a resting column carries
+/// the pressure of its own depth. The wall then enters the symmetric pair term as a fluid particle would,
+///
+///   a_i -= rho0_i V_b (p_i / rho_i^2 + p_b / rho0_i^2) grad W(x_i - x_b),
+///
+/// which is a pair force between i and b with b's own pressure: unlike the mirrored wall (p_b = p_i), a particle's
+/// push on the wall does not grow with the particle's own pressure alone, and the wall term no longer pumps energy
+/// into a fluid at rest (bench/sweeps/column_depth_sweep, docs/architecture.md "Wall pressure").
+///
+/// The wall accelerations are not known to the solver: moving walls are treated as if at rest in this term.
+/// Walls with no fluid neighbour carry no pressure and cost nothing.
+
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "paintsph/core/parallel.hpp"
+#include "paintsph/core/vec.hpp"
+
+PAINTSPH_NAMESPACE_BEGIN
+
+namespace pressure {
+
+/// How a pressure solver's walls push back (pcisph, wcsph).
+enum class wall_model {
+  extrapolated,  ///< p_b extrapolated from the fluid plus the hydrostatic rise (Adami et al. 2012): a pair force
+  mirrored,      ///< p_b = p_i, rho_b = rho0_i (the wall mirrors each particle's own pressure): not a pair force
+  akinci,        ///< p_b = 0: the single term rho0_i V_b p_i / rho_i^2 grad W (Akinci et al. 2012); dfsph only
+};
+
+/// Wall pressures extrapolated from the fluid (see the file comment). prepare() once per sub-step at the
+/// positions and densities the solver reads; update() after every change of the fluid pressure.
+class extrapolated_wall_pressure {
+ public:
+  /// Builds the wall -> fluid lists (the fluid -> wall lists transposed, in fluid order, so every sum is bitwise
+  /// deterministic), their kernel weights and the hydrostatic term, at ctx's current positions and densities.
+  template <class Ctx>
+  void prepare(const Ctx& ctx) {
+    const auto& b = ctx.boundary;
+    const std::size_t n = ctx.fluid.size(), nb = b.size();
+    const auto x = ctx.fluid.positions();
+    const auto rho = ctx.fluid.densities();
+    count_.assign(nb + 1, 0);
+    for (std::size_t i = 0; i < n; ++i)
+      for (const std::uint32_t k : ctx.boundary_neighbors.of(i)) ++count_[k + 1];
+    active_.clear();
+    for (std::size_t k = 0; k < nb; ++k)
+      if (count_[k + 1] > 0) active_.push_back(static_cast<std::uint32_t>(k));
+    for (std::size_t k = 0; k < nb; ++k) count_[k + 1] += count_[k];
+    fluid_.resize(count_[nb]);
+    weight_.resize(count_[nb]);
+    fill_.assign(count_.begin(), count_.end() - 1);
+    for (std::size_t i = 0; i < n; ++i)
+      for (const std::uint32_t k : ctx.boundary_neighbors.of(i)) {
+        const std::uint32_t q = fill_[k]++;
+        fluid_[q] = static_cast<std::uint32_t>(i);
+        weight_[q] = ctx.kernel.value(ctx.separation(b.positions[k], x[i]).norm());
+      }
+    weight_sum_.resize(active_.size());
+    hydrostatic_.resize(active_.size());
+    pressures_.assign(nb, real(0));
+    parallel_for_each(active_.size(), [&](std::size_t a) {
+      const std::uint32_t k = active_[a];
+      real sw = 0;
+      vec3 sr = vec3::Zero();
+      for (std::uint32_t q = count_[k]; q < count_[k + 1]; ++q) {
+        sw += weight_[q];
+        sr += rho[fluid_[q]] * weight_[q] * ctx.separation(b.positions[k], x[fluid_[q]]);
+      }
+      weight_sum_[a] = sw;
+      hydrostatic_[a] = sw > 0 ? ctx.gravity.dot(sr) / sw : real(0);
+    });
+  }
+
+  /// Recomputes every wall pressure from the fluid pressures p (Pa, one per fluid particle).
+  void update(std::span<const real> p) {
+    parallel_for_each(active_.size(), [&](std::size_t a) {
+      const std::uint32_t k = active_[a];
+      real sp = 0;
+      for (std::uint32_t q = count_[k]; q < count_[k + 1]; ++q) sp += weight_[q] * p[fluid_[q]];
+      const real sw = weight_sum_[a];
+      pressures_[k] = sw > 0 ? std::max(real(0), sp / sw + hydrostatic_[a]) : real(0);
+    });
+  }
+
+  /// The wall pressures of the last update(), Pa, one per boundary particle (0 where no fluid is near).
+  [[nodiscard]] std::span<const real> pressures() const noexcept { return pressures_; }
+
+ private:
+  std::vector<std::uint32_t> count_, fill_, fluid_, active_;
+  std::vector<real> weight_, weight_sum_, hydrostatic_, pressures_;
+};
+
+}  // namespace pressure
+
+PAINTSPH_NAMESPACE_END
