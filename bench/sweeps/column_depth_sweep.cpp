@@ -6,7 +6,7 @@
 // holds the 20- and 80-layer columns); `--wide` makes the 160-layer column 25 x 25 wide (100k particles).
 //
 //   column_depth_sweep [--quick | --full] [--out FILE.csv] [--layers 20,40,80,160] [--solver pcisph|dfsph|wcsph|all]
-//                      [--seconds 3] [--wide] [--verbose]
+//                      [--seconds 3] [--wide] [--verbose] [--pcisph-* | --dfsph-* settings, see parse()]
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
@@ -33,6 +33,7 @@ struct options {
   double seconds = 3;
   bool wide = false, verbose = false;
   ps::pressure::pcisph::settings_type pcisph;  // --pcisph-* flags
+  ps::pressure::dfsph::settings_type dfsph;    // --dfsph-* flags
   std::string out;
 };
 
@@ -133,6 +134,33 @@ options parse(int argc, char** argv) {
       o.pcisph.warm_start = true;
     } else if (a == "--pcisph-mirrored") {
       o.pcisph.wall = ps::pressure::wall_model::mirrored;
+    } else if (a == "--dfsph-tolerance") {
+      o.dfsph.tolerance = static_cast<real>(std::stod(value()));
+    } else if (a == "--dfsph-max-tolerance") {
+      o.dfsph.max_tolerance = static_cast<real>(std::stod(value()));
+    } else if (a == "--dfsph-divergence-tolerance") {
+      o.dfsph.divergence_tolerance = static_cast<real>(std::stod(value()));
+    } else if (a == "--dfsph-max-iterations") {
+      o.dfsph.max_iterations = static_cast<std::size_t>(std::stoul(value()));
+    } else if (a == "--dfsph-max-divergence-iterations") {
+      o.dfsph.max_divergence_iterations = static_cast<std::size_t>(std::stoul(value()));
+    } else if (a == "--dfsph-relaxation") {
+      o.dfsph.relaxation = static_cast<real>(std::stod(value()));
+    } else if (a == "--dfsph-warm-start-factor") {
+      o.dfsph.warm_start_factor = static_cast<real>(std::stod(value()));
+    } else if (a == "--dfsph-min-correction-time") {
+      o.dfsph.min_correction_time = static_cast<real>(std::stod(value()));
+    } else if (a == "--dfsph-min-iterations") {
+      o.dfsph.min_iterations = static_cast<std::size_t>(std::stoul(value()));
+    } else if (a == "--dfsph-cold") {
+      o.dfsph.warm_start = false;
+    } else if (a == "--dfsph-wall" || a == "--dfsph-divergence-wall") {
+      const std::string w = value();
+      const auto model = w == "extrapolated" ? ps::pressure::wall_model::extrapolated
+                         : w == "mirrored"   ? ps::pressure::wall_model::mirrored
+                         : w == "akinci"     ? ps::pressure::wall_model::akinci
+                                             : throw std::invalid_argument(fmt::format("{}: extrapolated, mirrored or akinci", a));
+      (a == "--dfsph-wall" ? o.dfsph.wall : o.dfsph.divergence_wall) = model;
     } else if (a == "--verbose") {
       o.verbose = true;
     } else if (a == "--wide") {
@@ -160,7 +188,7 @@ int main(int argc, char** argv) try {
   for (const std::size_t layers : o.layers) {
     if (o.solver == "pcisph" || o.solver == "all") row("pcisph", layers, run<ps::policies<>>(layers, o, o.pcisph));
     if (o.solver == "dfsph" || o.solver == "all")
-      row("dfsph", layers, run<ps::policies<ps::neighbor::uniform_grid, ps::pressure::dfsph>>(layers, o, {}));
+      row("dfsph", layers, run<ps::policies<ps::neighbor::uniform_grid, ps::pressure::dfsph>>(layers, o, o.dfsph));
     if (o.solver == "wcsph" || o.solver == "all")
       row("wcsph", layers,
           run<ps::policies<ps::neighbor::uniform_grid, ps::pressure::wcsph>>(

@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include <fmt/format.h>
+#include <tbb/global_control.h>
 
 #include "paintsph/pressure/dfsph.hpp"
 #include "paintsph/scenes/scenes.hpp"
@@ -21,7 +23,8 @@ double max_speed(const ps::particle_set& p) {
 }
 
 struct column_run {
-  ps::scenes::hydrostatic_column::errors e;
+  ps::scenes::hydrostatic_column::errors e;  ///< the pressure averaged over the last 1 s
+  double instant_rms = 0;                    ///< the pressure RMS error of the last sub-step alone
   std::size_t substeps = 0, iterations = 0, flagged = 0, crossed = 0;
   std::size_t not_converged = 0, left_domain = 0, non_finite = 0;  ///< frames with each flag
   std::size_t past_wall = 0;  ///< particle centres past the centre of the first wall layer (as the dam break validation counts)
@@ -57,6 +60,7 @@ column_run rest(Sim& sim, const ps::scenes::hydrostatic_column& scene) {
   }
   run.speed_end = max_speed(sim.particles());
   run.stats = sim.pressure_policy().stats();
+  run.instant_rms = scene.measure(sim).pressure_rms;
   run.e = scene.measure(sim, &average);
   return run;
 }
@@ -75,13 +79,14 @@ column_run run_column(real height, real width) {
   const column_run run = rest(sim, scene);
   const double ns = static_cast<double>(std::max<std::size_t>(run.stats.solves, 1));
   fmt::print(
-      "hydrostatic column (DFSPH, {} layers, {} particles, 3 s): pressure RMS error {:.2f}% of rho0 g H (averaged over the last 1 s), "
+      "hydrostatic column (DFSPH, {} layers, {} particles, 3 s): pressure RMS error {:.2f}% of rho0 g H (averaged over the last 1 s; "
+      "{:.2f}% in the last sub-step), "
       "compression mean {:.3f}% max {:.3f}%, {} sub-steps, dt {:.2f}..{:.2f} ms, iterations per sub-step {:.2f} (divergence {:.2f}, "
       "density {:.2f}), flagged frames {} (pressure not converged {}, left the domain {}, non-finite {}) of 120, particle centres outside "
       "the inner tank {} (summed over the 30 frames; {} at the end), past "
       "the first wall layer {}, fastest particle at the end {:.4f} m/s\n",
-      static_cast<int>(std::lround(height / scene.spacing)), sim.particles().size(), 100 * run.e.pressure_rms, 100 * run.e.mean_compression,
-      100 * run.e.max_compression, run.substeps, 1e3 * run.dt_min, 1e3 * run.dt_max,
+      static_cast<int>(std::lround(height / scene.spacing)), sim.particles().size(), 100 * run.e.pressure_rms, 100 * run.instant_rms,
+      100 * run.e.mean_compression, 100 * run.e.max_compression, run.substeps, 1e3 * run.dt_min, 1e3 * run.dt_max,
       static_cast<double>(run.iterations) / static_cast<double>(std::max<std::size_t>(run.substeps, 1)),
       static_cast<double>(run.stats.divergence_iterations) / ns, static_cast<double>(run.stats.density_iterations) / ns, run.flagged,
       run.not_converged, run.left_domain, run.non_finite, run.crossed, run.e.outside, run.past_wall, run.speed_end);
@@ -104,29 +109,54 @@ TEST_CASE("dfsph settings validate", "[pressure][dfsph]") {
 
 TEST_CASE("hydrostatic column at rest under DFSPH, 20 layers", "[pressure][dfsph][hydrostatic]") {
   const column_run run = run_column(real(0.2), real(0.1));
-  // What the method meets here, not the 3% / 1% targets of issue 15: without numerical viscosity the column never
-  // comes to rest (the cold start lets it fall until the compression reaches the tolerances, and nothing damps
-  // the motion; rms speed about 0.1 m/s), and with Akinci walls (wall_factor 1) the wall layer carries about twice
-  // the hydrostatic pressure. Averaged over layers and 0.5 s the bulk pressure was within about 10% of
-  // rho0 g (H - y); per particle (this measure) the noise of the moving column dominates: 35% measured.
-  // A density solve now and then reaches the 100-iteration cap (1 of 120 frames in one run, 0 in another).
+  // What the method meets here, with extrapolated walls (the default), against issue 15's targets (no flagged
+  // frame, max compression <= 1%, time-averaged pressure RMS <= 3% and <= 5% per sub-step). Measured: 2 frames
+  // flagged (density solve at its 100-iteration cap), max compression 0.67%, RMS 2.95% averaged but 22% in the last
+  // sub-step: the sub-step's pressure jitters (dfsph.hpp, known limits). The same scene in column_depth_sweep
+  // (whose H is computed as 20 * 0.01 m) measured 2 flagged, 0.93%, 3.03% and 37%. Earlier, with Akinci walls,
+  // this case measured 35% averaged and particles crowded into the wall.
   CHECK(run.not_converged <= 3);
   CHECK(run.left_domain == 0);
   CHECK(run.non_finite == 0);
   CHECK(run.past_wall == 0);
-  CHECK(run.e.max_compression <= 0.02);
-  CHECK(run.e.pressure_rms <= 0.40);
+  CHECK(run.e.max_compression <= 0.015);
+  CHECK(run.e.pressure_rms <= 0.045);
+  CHECK(run.instant_rms <= 0.5);
 }
 
-// Hidden ([.]): it fails. The cold-started Jacobi solve cannot build the pressure of 80 layers before the column
-// has fallen onto the bottom; the bottom layer is pushed through the wall and the column blows up within 0.1 s
-// at the default dt (4.5 ms). Run it by name to see the numbers.
+// Hidden ([.]): it fails. With extrapolated walls and the warm start the 80-layer column (5 particles wide) still
+// breaks up: 116 of 120 frames flagged, 5,052 particle centres outside the tank over the 30 frames, pressure RMS
+// error 616%. The Jacobi solve cannot follow the pressure changes of a column this deep (dfsph.hpp, known limits).
+// Run it by name to see the numbers.
 TEST_CASE("hydrostatic column at rest under DFSPH, 80 layers", "[.][pressure][dfsph][hydrostatic]") {
   const column_run run = run_column(real(0.8), real(0.05));
   CHECK(run.flagged == 0);
   CHECK(run.crossed == 0);
   CHECK(run.e.max_compression <= 0.01);
   CHECK(run.e.pressure_rms <= 0.03);
+}
+
+TEST_CASE("dfsph is bitwise identical at 1 and 2 threads", "[pressure][dfsph][determinism]") {
+  // A 10-layer column (1,000 particles: four parallel blocks) for 0.05 s from its cold start, with the extrapolated
+  // walls of both solves: every sum runs in neighbour-list order, so the thread count must not change a bit.
+  auto run = [](std::size_t threads) {
+    tbb::global_control gc(tbb::global_control::max_allowed_parallelism, threads);
+    ps::scenes::hydrostatic_column scene;
+    scene.height = real(0.1);
+    scene.viscosity = real(1e-6);
+    ps::simulation_builder<dfsph_policies> b;
+    scene.configure(b);
+    auto sim = b.build();
+    for (int f = 0; f < 5; ++f) sim.advance(real(0.01));
+    std::vector<real> state;
+    const auto& p = sim.particles();
+    for (std::size_t i = 0; i < p.size(); ++i)
+      state.insert(state.end(), {p.positions()[i].x(), p.positions()[i].y(), p.positions()[i].z(), p.pressures()[i]});
+    return state;
+  };
+  const auto one = run(1), two = run(2);
+  REQUIRE(one.size() == two.size());
+  CHECK(one == two);
 }
 
 TEST_CASE("dam break front under DFSPH against Martin and Moyce", "[pressure][dfsph][dam_break]") {

@@ -93,6 +93,14 @@ TEST_CASE("builder rejects out-of-range policy settings", "[builder]") {
   CHECK_THROWS_WITH(b.build(), Contains("pcisph.tolerance"));
 }
 
+TEST_CASE("builder rejects a wall model the pressure solver does not have", "[builder]") {
+  auto b = small_scene();
+  ps::pressure::pcisph::settings_type st;
+  st.wall = ps::pressure::wall_model::akinci;
+  b.pressure(st);
+  CHECK_THROWS_WITH(b.build(), Contains("pcisph.wall") && Contains("akinci"));
+}
+
 TEST_CASE("shapes sample a lattice inside box, sphere, cylinder and their union", "[shapes]") {
   const real s = real(0.01);
   CHECK(ps::shapes::sample(ps::shapes::box(ps::vec3::Zero(), ps::vec3(real(0.1), real(0.05), real(0.02))), s).size() == 10 * 5 * 2);

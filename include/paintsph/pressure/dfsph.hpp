@@ -3,9 +3,10 @@
 /// pressure::dfsph: divergence-free SPH (Bender & Koschier 2015, 2017) as one pressure policy.
 ///
 /// Each sub-step, at the fresh positions and densities:
-///  1. the factor alpha_i = rho_i / D_i, D_i = (G_i^f + w G_i^b) . (G_i^f + G_i^b) + m_i sum_j m_j |grad W_ij|^2,
-///     G_i^f = sum_j m_j grad W_ij (fluid), G_i^b = sum_b rho0_i V_b grad W_ib (Akinci walls), w = wall_factor:
-///     the diagonal of the linearised density-rate equations, so kappa_i = alpha_i * residual / dt^k;
+///  1. the factor alpha_i = rho_i / D_i, D_i = (G_i^f + G_i^w) . (G_i^f + G_i^b) + m_i sum_j m_j |grad W_ij|^2,
+///     G_i^f = sum_j m_j grad W_ij (fluid), G_i^b = sum_b rho0_i V_b grad W_ib, and G_i^w the wall part of the
+///     velocity change of kappa_i (below): the diagonal of the linearised density-rate equations, so
+///     kappa_i = alpha_i * residual / dt^k;
 ///  2. the divergence-free solve on the current velocities (the paper's end-of-step solve, done here where
 ///     the neighbours and densities are fresh): Jacobi on the stiffness kappa^v until the mean (and the max, if
 ///     max_divergence_tolerance < 1) compressing divergence max(0, D rho / Dt) * dt / rho0 is under its tolerance;
@@ -15,17 +16,31 @@
 ///  4. ctx.acceleration += (dv_div + dv_density) / dt, and ctx.fluid.pressures() = (kappa + kappa^v) rho, Pa (at
 ///     dt < tau only the warm-started part of kappa counts in full; see below).
 ///
-/// The velocity change of a stiffness field kappa (m^2/s^2) is
-///   dv_i = -dt [ sum_j m_j (kappa_i / rho_i + kappa_j / rho_j) grad W_ij + w sum_b rho0_i V_b (kappa_i / rho_i) grad W_ib ],
-/// the symmetric pressure acceleration of pressure_force.hpp with p = kappa rho. w = 1 is Akinci's wall (as in
-/// Bender & Koschier's SPlisHSPlasH); w = 2 would mirror the pressure into the wall as pcisph and wcsph do, but
-/// it makes the system unsymmetric and the Jacobi iteration lost the resting column (rms speed 0.37 m/s, against
-/// 0.15 at w = 1). With w = 1 the wall layer carries about twice the hydrostatic pressure.
+/// The velocity change of a stiffness field kappa (m^2/s^2, pressure / density) is the symmetric pressure
+/// acceleration of pressure_force.hpp with p = kappa rho, times dt:
+///   dv_i = -dt [ sum_j m_j (kappa_i / rho_i + kappa_j / rho_j) grad W_ij + sum_b V_b (rho0_i kappa_i / rho_i + p_b / rho0_i) grad W_ib ].
+/// The wall pressure p_b (Pa) depends on `wall` (the density solve) and `divergence_wall` (the divergence solve):
+///  - wall_model::extrapolated (default, both): p_b is extrapolated from the fluid next to the wall (Adami, Hu &
+///    Adams 2012; wall_pressure.hpp) from p_f = kappa_f rho_f, with the hydrostatic rise g . sum rho_f (x_b - x_f)
+///    W / sum W in the density solve and without it in the divergence solve (kappa^v removes motion; it has no
+///    hydrostatic part). p_b is recomputed after every Jacobi correction and its change is applied with the
+///    correction. It enters D_i through G_i^w = G_i^b + sum_b rho0_i V_b (rho_i^2 W_ib / (rho0_i^2 sum_f W_bf)) grad W_ib
+///    (p_b rises with kappa_i by rho_i W_ib / sum_f W_bf); the route through p_b to the neighbours' velocities is
+///    left out of the diagonal, as the fluid neighbours' cross terms are. This is the wall that holds deep columns:
+///    40 layers resting for 1 s went from 5 particles out of the tank and a 29% time-averaged pressure RMS error
+///    (Akinci walls) to 0 out and 2.5% (bench/sweeps/column_depth_sweep).
+///  - wall_model::akinci: p_b = 0, the single term rho0_i V_b kappa_i / rho_i grad W of Akinci et al. 2012 (Bender &
+///    Koschier's SPlisHSPlasH), G_i^w = G_i^b. The wall layer carries about twice the hydrostatic pressure and
+///    particles crowd into the wall.
+///  - wall_model::mirrored: p_b = p_i rho0_i^2 / rho_i^2 (the wall mirrors the particle's own pressure),
+///    G_i^w = 2 G_i^b. Not a pair force: it makes the system unsymmetric, and the Jacobi iteration lost the
+///    resting column (rms speed 0.37 m/s, against 0.15 with Akinci walls).
 ///
 /// Both solves are projected Jacobi iterations, kappa_i <- max(0, kappa_i + omega alpha_i r_i / dt^k) on the signed
 /// residual r_i, so a stiffness carried over by the warm start that pushes too hard is taken back and the free
 /// surface (under-dense, r < 0) never pulls. omega = 0.5 by default: at 1 the iteration diverged on the resting
-/// column (the error grew 15% per iteration). The stopping tests measure the complementarity residual: the
+/// column (the error grew 15% per iteration), and with extrapolated walls at 0.75 the 20-layer column did not get
+/// through 1 s in 9 CPU-minutes (10 s at 0.5). The stopping tests measure the complementarity residual: the
 /// compression still to remove, plus the push of a positive stiffness where the fluid already expands (without
 /// it a warm start that pushes too hard is accepted at once and pumps energy into a resting column).
 /// Both are warm-started from the previous sub-step's stiffness, matched by particle id (particles are
@@ -49,20 +64,30 @@
 /// existing error (beta = 1), so they equal the solver's residual at ordinary steps and honestly show an error
 /// that a short step left partly in place.
 ///
-/// Known limit: the Jacobi solve propagates pressure a few particle layers per iteration. A cold-started deep
-/// column (80 layers at the default 4.5 ms step) falls onto the bottom before its pressure is built, is pushed
-/// through the wall and blows up (tests/pressure/dfsph_test.cpp, hidden case).
+/// Known limits. The Jacobi solve propagates pressure a few particle layers per iteration, so the density solve
+/// of a deep column needs many iterations whenever its pressure must change as a whole: in the cold start (a
+/// 40-layer column at 3.3 ms steps capped its density solve at 100 iterations in sub-steps 3 to 7, predicted
+/// compression up to 16%), and in the column's slow breathing afterwards (10 to 70 iterations per sub-step, the
+/// mean compression swinging between 0 and the 0.1% tolerance). Deeper, it loses the column: 80 layers (8,000
+/// particles) capped the density solve in the second 10 ms frame and blew up in the third (predicted compression
+/// 540%, 4,667 particles above the tank at 0.3 s; column_depth_sweep --layers 80 --seconds 0.3 --verbose), and 80
+/// layers 5 particles wide broke up too (116 of 120 frames flagged in 3 s; tests/pressure/dfsph_test.cpp, hidden case). With max_iterations
+/// = 1000 that column's first capped solves grew the predicted compression to 820% instead: run that long, the projected Jacobi iteration
+/// (omega 0.5, the diagonal above) is not convergent on it. The sub-step's pressure also jitters: one sub-step's pressure RMS error was
+/// 20-37% of rho0 g H in resting 20- and 40-layer columns against 2-3% averaged over 1 s.
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <span>
 #include <vector>
 
 #include "paintsph/core/parallel.hpp"
 #include "paintsph/core/validate.hpp"
 #include "paintsph/policies.hpp"
 #include "paintsph/pressure/pcisph.hpp"
+#include "paintsph/pressure/wall_pressure.hpp"
 
 PAINTSPH_NAMESPACE_BEGIN
 
@@ -104,9 +129,12 @@ class dfsph {
     /// omega in kappa += omega alpha r / dt^k, in (0, 1]. 1 is Bender & Koschier's update, which diverged in the
     /// projected form on the resting column (see the file comment).
     real relaxation = real(0.5);
-    /// w: how much of the particle's own stiffness the wall pushes back with, in [1, 2]. 1 is Akinci et al. 2012;
-    /// 2 mirrors the pressure into the wall (p_b = p_i, rho_b = rho0) as pressure_force.hpp does for pcisph and wcsph.
-    real wall_factor = 1;
+    /// The density solve's wall pressure (see the file comment): extrapolated from the fluid with the hydrostatic
+    /// rise (default), akinci (p_b = 0) or mirrored (p_b = p_i).
+    wall_model wall = wall_model::extrapolated;
+    /// The divergence solve's wall pressure: extrapolated (default; without the hydrostatic rise), akinci or
+    /// mirrored. Akinci's term here let 4 particles out of a 40-layer column within 0.5 s; extrapolated kept all in.
+    wall_model divergence_wall = wall_model::extrapolated;
 
     /// Throws config_error when out of range.
     void validate() const {
@@ -121,7 +149,6 @@ class dfsph {
       validate::in_range("dfsph.warm_start_factor", warm_start_factor, real(0), real(1));
       validate::in_range("dfsph.min_correction_time", min_correction_time, real(0), real(1));
       validate::in_range("dfsph.relaxation", relaxation, real(1e-3), real(1));
-      validate::in_range("dfsph.wall_factor", wall_factor, real(1), real(2));
     }
   };
   settings_type settings;  ///< settings
@@ -157,18 +184,37 @@ class dfsph {
     const auto rho = f.densities();
     const auto ids = f.ids();
     const auto& b = ctx.boundary;
-    const real wf = settings.wall_factor;
+    const std::size_t nb = b.size();
     const real omega = settings.relaxation;
+    const wall_model wd = settings.wall, wv = settings.divergence_wall;
     alpha_.resize(n);
+    alphav_.resize(n);
     kappa_.resize(n);
     kappav_.resize(n);
     dk_.resize(n);
     vw_.resize(n);
     dvp_.resize(n);
 
-    // 1. alpha_i from the current positions.
+    // Extrapolated walls: the density solve's with the hydrostatic rise, the divergence solve's without it; and
+    // sum_f W_bf of every wall particle (in fluid order, as the extrapolation sums), for the diagonal.
+    const bool any_extrapolated = wd == wall_model::extrapolated || wv == wall_model::extrapolated;
+    if (wd == wall_model::extrapolated) walls_.prepare(ctx);
+    if (wv == wall_model::extrapolated) {
+      Ctx still = ctx;
+      still.gravity = vec3::Zero();
+      walls_v_.prepare(still);
+    }
+    if (any_extrapolated) {
+      pk_.resize(n);
+      wsum_.assign(nb, real(0));
+      for (std::size_t i = 0; i < n; ++i)
+        for (const std::uint32_t k : ctx.boundary_neighbors.of(i))
+          wsum_[k] += ctx.kernel.value(ctx.separation(b.positions[k], x[i]).norm());
+    }
+
+    // 1. alpha_i from the current positions, for each solve's wall model.
     parallel_for_each(n, [&](std::size_t i) {
-      vec3 gf = vec3::Zero(), gb = vec3::Zero();
+      vec3 gf = vec3::Zero(), gb = vec3::Zero(), gx = vec3::Zero();
       real sq = 0;
       for (const std::uint32_t j : ctx.fluid_neighbors.of(i)) {
         const vec3 g = ctx.kernel.gradient(ctx.separation(x[i], x[j]));
@@ -176,29 +222,58 @@ class dfsph {
         sq += m[j] * g.squaredNorm();
       }
       const real r0 = ctx.rest_density(i);
-      for (const std::uint32_t k : ctx.boundary_neighbors.of(i))
-        gb += r0 * b.volumes[k] * ctx.kernel.gradient(ctx.separation(x[i], b.positions[k]));
-      // The sum term is positive and dominates; the product can dip below zero only for odd wall geometries.
+      const real q = rho[i] * rho[i] / (r0 * r0);
+      for (const std::uint32_t k : ctx.boundary_neighbors.of(i)) {
+        const vec3 d = ctx.separation(x[i], b.positions[k]);
+        const vec3 g = r0 * b.volumes[k] * ctx.kernel.gradient(d);
+        gb += g;
+        // An extrapolated wall's stiffness rises with kappa_i by rho_i W_ib / (rho0_i sum_f W_bf) (in kappa units).
+        if (any_extrapolated && wsum_[k] > 0) gx += (q * ctx.kernel.value(d.norm()) / wsum_[k]) * g;
+      }
+      // The velocity change of kappa_i dotted with the density rate's gradient (gf + gb), plus the neighbours'
+      // own term. The sum term is positive and dominates; the product can dip below zero only for odd wall geometries.
       const real own = m[i] * sq;
-      const real d = std::max((gf + wf * gb).dot(gf + gb) + own, real(0.5) * own);
-      alpha_[i] = d > real(1e-6) * m[i] * m[i] * grad_sum ? rho[i] / d : real(0);
+      auto factor = [&](wall_model w) {
+        const vec3 gv = w == wall_model::mirrored       ? vec3(gf + real(2) * gb)
+                        : w == wall_model::extrapolated ? vec3(gf + gb + gx)
+                                                        : vec3(gf + gb);
+        const real d = std::max(gv.dot(gf + gb) + own, real(0.5) * own);
+        return d > real(1e-6) * m[i] * m[i] * grad_sum ? rho[i] / d : real(0);
+      };
+      alpha_[i] = factor(wd);
+      alphav_[i] = wv == wd ? alpha_[i] : factor(wv);
     });
 
-    // The velocity change of the stiffness increments dk_ (m^2/s^2), added to vw_ and dvp_; kappa_ += dk_.
-    auto apply = [&] {
+    // The velocity change of the stiffness increments dk_ (m^2/s^2), added to vw_ and dvp_; kappa_ += dk_. With an
+    // extrapolated wall (ex) the wall pressures are recomputed from kappa_ + dk_ and their change is applied too.
+    auto apply = [&](wall_model w, extrapolated_wall_pressure& ex) {
+      const bool extrapolated = w == wall_model::extrapolated;
+      if (extrapolated) {
+        parallel_for_each(n, [&](std::size_t i) { pk_[i] = (kappa_[i] + dk_[i]) * rho[i]; });
+        ex.update(pk_);
+      }
+      const std::span<const real> pw = extrapolated ? ex.pressures() : std::span<const real>{};
+      const real wf = w == wall_model::mirrored ? real(2) : real(1);
       parallel_for_each(n, [&](std::size_t i) {
         const real ki = dk_[i] / rho[i];
         vec3 s = vec3::Zero();
         for (const std::uint32_t j : ctx.fluid_neighbors.of(i))
           s += m[j] * (ki + dk_[j] / rho[j]) * ctx.kernel.gradient(ctx.separation(x[i], x[j]));
         const real r0 = ctx.rest_density(i);
-        for (const std::uint32_t k : ctx.boundary_neighbors.of(i))
-          s += wf * r0 * b.volumes[k] * ki * ctx.kernel.gradient(ctx.separation(x[i], b.positions[k]));
+        if (extrapolated) {
+          const real inv_r0 = real(1) / r0;
+          for (const std::uint32_t k : ctx.boundary_neighbors.of(i))
+            s += b.volumes[k] * (r0 * ki + (pw[k] - pb_[k]) * inv_r0) * ctx.kernel.gradient(ctx.separation(x[i], b.positions[k]));
+        } else {
+          for (const std::uint32_t k : ctx.boundary_neighbors.of(i))
+            s += wf * r0 * b.volumes[k] * ki * ctx.kernel.gradient(ctx.separation(x[i], b.positions[k]));
+        }
         const vec3 dv = -dt * s;
         vw_[i] += dv;
         dvp_[i] += dv;
         kappa_[i] += dk_[i];
       });
+      if (extrapolated) std::copy(pw.begin(), pw.end(), pb_.begin());
     };
     // D rho_i / Dt of the working velocities vw_, kg/(m^3 s).
     auto density_rate = [&](std::size_t i) {
@@ -210,21 +285,27 @@ class dfsph {
         d += r0 * b.volumes[k] * (vw_[i] - b.velocities[k]).dot(ctx.kernel.gradient(ctx.separation(x[i], b.positions[k])));
       return d;
     };
-    // Warm start: dk_ = the stored stiffness (scaled by `scale`), kappa_ = 0, then one apply().
-    auto warm = [&](const std::vector<real>& by_id, real scale) {
+    // Warm start: dk_ = the stored stiffness (scaled by `scale`), kappa_ = 0 and the wall pressures 0, then one
+    // apply() (always with an extrapolated wall, whose hydrostatic part pushes at zero stiffness too).
+    auto warm = [&](const std::vector<real>& by_id, real scale, wall_model w, extrapolated_wall_pressure& ex) {
       std::fill(kappa_.begin(), kappa_.end(), real(0));
-      if (!settings.warm_start) return false;
-      const bool any = parallel_reduce_each(
-          n, false,
-          [&](std::size_t i) {
-            const std::size_t id = ids[i];
-            const real k = id < by_id.size() ? by_id[id] * scale : real(0);
-            dk_[i] = std::isfinite(k) && k > 0 ? k : real(0);
-            return dk_[i] > 0;
-          },
-          [](bool a, bool c) { return a || c; });
-      if (any) apply();
-      return any;
+      const bool extrapolated = w == wall_model::extrapolated;
+      if (extrapolated) pb_.assign(nb, real(0));
+      bool any = false;
+      if (settings.warm_start) {
+        any = parallel_reduce_each(
+            n, false,
+            [&](std::size_t i) {
+              const std::size_t id = ids[i];
+              const real k = id < by_id.size() ? by_id[id] * scale : real(0);
+              dk_[i] = std::isfinite(k) && k > 0 ? k : real(0);
+              return dk_[i] > 0;
+            },
+            [](bool a, bool c) { return a || c; });
+      } else {
+        std::fill(dk_.begin(), dk_.end(), real(0));
+      }
+      if (any || extrapolated) apply(w, ex);
     };
     auto store = [&](std::vector<real>& by_id, real scale) {
       const std::size_t top = static_cast<std::size_t>(*std::max_element(ids.begin(), ids.end())) + 1;
@@ -251,18 +332,18 @@ class dfsph {
     std::fill(dvp_.begin(), dvp_.end(), vec3::Zero());
     std::size_t div_it = 0;
     if (settings.max_divergence_iterations > 0) {
-      warm(kappav_by_id_, settings.warm_start_factor);
+      warm(kappav_by_id_, settings.warm_start_factor, wv, walls_v_);
       for (;;) {
         // The residual and the speculative increment (applied only if the loop goes on).
         const error_sums s = parallel_reduce_each(
             n, error_sums{},
             [&](std::size_t i) {
               const real d = density_rate(i);
-              dk_[i] = std::max(real(0), kappa_[i] + omega * alpha_[i] * d / dt) - kappa_[i];
+              dk_[i] = std::max(real(0), kappa_[i] + omega * alphav_[i] * d / dt) - kappa_[i];
               // Complementarity residual: compression still to remove, or stiffness pushing where the fluid
               // already expands (what the projected update would take back), as a relative density change.
               const real c =
-                  (alpha_[i] > 0 ? std::abs(dk_[i]) * dt / (omega * alpha_[i]) : std::max(real(0), d)) * dt / ctx.rest_density(i);
+                  (alphav_[i] > 0 ? std::abs(dk_[i]) * dt / (omega * alphav_[i]) : std::max(real(0), d)) * dt / ctx.rest_density(i);
               return error_sums{c, c, 0, 0};
             },
             combine);
@@ -273,7 +354,7 @@ class dfsph {
           ++stats_.divergence_capped;
           break;
         }
-        apply();
+        apply(wv, walls_v_);
         ++div_it;
       }
       store(kappav_by_id_, share);
@@ -284,7 +365,7 @@ class dfsph {
 
     // 3. Constant-density solve on v* = v + dv_div + dt a.
     parallel_for_each(n, [&](std::size_t i) { vw_[i] += dt * ctx.acceleration[i]; });
-    warm(kappa_by_id_, settings.warm_start_factor);
+    warm(kappa_by_id_, settings.warm_start_factor, wd, walls_);
     kw_.assign(kappa_.begin(), kappa_.end());
     std::size_t it = 0;
     const real inv_dt2 = real(1) / (dt * dt);
@@ -310,7 +391,7 @@ class dfsph {
         ++stats_.density_not_converged;
         break;
       }
-      apply();
+      apply(wd, walls_);
       ++it;
     }
 
@@ -354,7 +435,9 @@ class dfsph {
   }
 
   prototype_gradient_cache grad_sum_;
-  std::vector<real> alpha_, kappa_, kappav_, kw_, dk_;
+  std::vector<real> alpha_, alphav_, kappa_, kappav_, kw_, dk_;
+  std::vector<real> pk_, pb_, wsum_;            // fluid pressures of kappa_ + dk_ (Pa); applied wall pressures (Pa); sum_f W_bf
+  extrapolated_wall_pressure walls_, walls_v_;  // the density solve's walls (hydrostatic rise) and the divergence solve's
   std::vector<vec3> vw_, dvp_;
   std::vector<real> kappa_by_id_, kappav_by_id_;  // density and divergence stiffness by particle id, m^2/s^2
   statistics stats_;

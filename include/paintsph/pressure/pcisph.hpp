@@ -98,6 +98,7 @@ class pcisph {
       validate::in_range("pcisph.min_iterations", min_iterations, std::size_t{1}, max_iterations);
       validate::in_range("pcisph.relaxation", relaxation, real(1e-3), real(1));
       validate::in_range("pcisph.gravity_dt_factor", gravity_dt_factor, real(0), real(1));
+      require_pressure_field_wall("pcisph.wall", wall);
     }
   };
   settings_type settings;  ///< settings

@@ -24,6 +24,7 @@
 #include <span>
 #include <vector>
 
+#include "paintsph/core/error.hpp"
 #include "paintsph/core/parallel.hpp"
 #include "paintsph/core/vec.hpp"
 
@@ -31,12 +32,18 @@ PAINTSPH_NAMESPACE_BEGIN
 
 namespace pressure {
 
-/// How a pressure solver's walls push back (pcisph, wcsph).
+/// How a pressure solver's walls push back (pcisph, wcsph, dfsph).
 enum class wall_model {
   extrapolated,  ///< p_b extrapolated from the fluid plus the hydrostatic rise (Adami et al. 2012): a pair force
   mirrored,      ///< p_b = p_i, rho_b = rho0_i (the wall mirrors each particle's own pressure): not a pair force
   akinci,        ///< p_b = 0: the single term rho0_i V_b p_i / rho_i^2 grad W (Akinci et al. 2012); dfsph only
 };
+
+/// Throws config_error unless `w` is extrapolated or mirrored (the models of pcisph and wcsph); `field` names the setting.
+inline void require_pressure_field_wall(const char* field, wall_model w) {
+  if (w != wall_model::extrapolated && w != wall_model::mirrored)
+    throw config_error(field, "wall_model::akinci", "wall_model::extrapolated or wall_model::mirrored (akinci is dfsph only)");
+}
 
 /// Wall pressures extrapolated from the fluid (see the file comment). prepare() once per sub-step at the
 /// positions and densities the solver reads; update() after every change of the fluid pressure.

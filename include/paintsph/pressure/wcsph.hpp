@@ -32,6 +32,7 @@ class wcsph {
       validate::in_range("wcsph.speed_of_sound", speed_of_sound, real(1e-3), real(1e4));
       validate::in_range("wcsph.exponent", exponent, real(1), real(10));
       validate::in_range("wcsph.cfl", cfl, real(1e-3), real(1));
+      require_pressure_field_wall("wcsph.wall", wall);
     }
   };
   settings_type settings;  ///< settings
