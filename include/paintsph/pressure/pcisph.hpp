@@ -136,7 +136,8 @@ class pcisph {
         parallel_for_each(n, [&](std::size_t i) { ap_[i] = symmetric_pressure_acceleration(ctx, i, x, m, p, rho); });
       }
     };
-    // Without a warm start p = 0, so the first pressure acceleration is zero: skip that neighbour pass.
+    // Without a warm start p = 0, so the first pressure acceleration is zero but for the walls' hydrostatic part,
+    // which the first correction adds: skip that neighbour pass.
     if (settings.warm_start)
       pressure_accel();
     else
