@@ -195,22 +195,14 @@ class dfsph {
     vw_.resize(n);
     dvp_.resize(n);
 
-    // Extrapolated walls: the density solve's with the hydrostatic rise, the divergence solve's without it; and
-    // sum_f W_bf of every wall particle (in fluid order, as the extrapolation sums), for the diagonal.
+    // Extrapolated walls (one set of wall -> fluid lists for both solves: the density solve's pressure has the
+    // hydrostatic rise, the divergence solve's not), and their sum_f W_bf for the diagonal.
     const bool any_extrapolated = wd == wall_model::extrapolated || wv == wall_model::extrapolated;
-    if (wd == wall_model::extrapolated) walls_.prepare(ctx);
-    if (wv == wall_model::extrapolated) {
-      Ctx still = ctx;
-      still.gravity = vec3::Zero();
-      walls_v_.prepare(still);
-    }
     if (any_extrapolated) {
+      walls_.prepare(ctx);
       pk_.resize(n);
-      wsum_.assign(nb, real(0));
-      for (std::size_t i = 0; i < n; ++i)
-        for (const std::uint32_t k : ctx.boundary_neighbors.of(i))
-          wsum_[k] += ctx.kernel.value(ctx.separation(b.positions[k], x[i]).norm());
     }
+    const std::span<const real> wsum = any_extrapolated ? walls_.weight_sums() : std::span<const real>{};
 
     // 1. alpha_i from the current positions, for each solve's wall model.
     parallel_for_each(n, [&](std::size_t i) {
@@ -228,7 +220,7 @@ class dfsph {
         const vec3 g = r0 * b.volumes[k] * ctx.kernel.gradient(d);
         gb += g;
         // An extrapolated wall's stiffness rises with kappa_i by rho_i W_ib / (rho0_i sum_f W_bf) (in kappa units).
-        if (any_extrapolated && wsum_[k] > 0) gx += (q * ctx.kernel.value(d.norm()) / wsum_[k]) * g;
+        if (any_extrapolated && wsum[k] > 0) gx += (q * ctx.kernel.value(d.norm()) / wsum[k]) * g;
       }
       // The velocity change of kappa_i dotted with the density rate's gradient (gf + gb), plus the neighbours'
       // own term. The sum term is positive and dominates; the product can dip below zero only for odd wall geometries.
@@ -246,13 +238,13 @@ class dfsph {
 
     // The velocity change of the stiffness increments dk_ (m^2/s^2), added to vw_ and dvp_; kappa_ += dk_. With an
     // extrapolated wall (ex) the wall pressures are recomputed from kappa_ + dk_ and their change is applied too.
-    auto apply = [&](wall_model w, extrapolated_wall_pressure& ex) {
+    auto apply = [&](wall_model w, bool hydrostatic) {
       const bool extrapolated = w == wall_model::extrapolated;
       if (extrapolated) {
         parallel_for_each(n, [&](std::size_t i) { pk_[i] = (kappa_[i] + dk_[i]) * rho[i]; });
-        ex.update(pk_);
+        walls_.update(pk_, hydrostatic);
       }
-      const std::span<const real> pw = extrapolated ? ex.pressures() : std::span<const real>{};
+      const std::span<const real> pw = extrapolated ? walls_.pressures() : std::span<const real>{};
       const real wf = w == wall_model::mirrored ? real(2) : real(1);
       parallel_for_each(n, [&](std::size_t i) {
         const real ki = dk_[i] / rho[i];
@@ -287,7 +279,7 @@ class dfsph {
     };
     // Warm start: dk_ = the stored stiffness (scaled by `scale`), kappa_ = 0 and the wall pressures 0, then one
     // apply() (always with an extrapolated wall, whose hydrostatic part pushes at zero stiffness too).
-    auto warm = [&](const std::vector<real>& by_id, real scale, wall_model w, extrapolated_wall_pressure& ex) {
+    auto warm = [&](const std::vector<real>& by_id, real scale, wall_model w, bool hydrostatic) {
       std::fill(kappa_.begin(), kappa_.end(), real(0));
       const bool extrapolated = w == wall_model::extrapolated;
       if (extrapolated) pb_.assign(nb, real(0));
@@ -305,7 +297,7 @@ class dfsph {
       } else {
         std::fill(dk_.begin(), dk_.end(), real(0));
       }
-      if (any || extrapolated) apply(w, ex);
+      if (any || extrapolated) apply(w, hydrostatic);
     };
     auto store = [&](std::vector<real>& by_id, real scale) {
       const std::size_t top = static_cast<std::size_t>(*std::max_element(ids.begin(), ids.end())) + 1;
@@ -332,7 +324,7 @@ class dfsph {
     std::fill(dvp_.begin(), dvp_.end(), vec3::Zero());
     std::size_t div_it = 0;
     if (settings.max_divergence_iterations > 0) {
-      warm(kappav_by_id_, settings.warm_start_factor, wv, walls_v_);
+      warm(kappav_by_id_, settings.warm_start_factor, wv, false);
       for (;;) {
         // The residual and the speculative increment (applied only if the loop goes on).
         const error_sums s = parallel_reduce_each(
@@ -354,7 +346,7 @@ class dfsph {
           ++stats_.divergence_capped;
           break;
         }
-        apply(wv, walls_v_);
+        apply(wv, false);
         ++div_it;
       }
       store(kappav_by_id_, share);
@@ -365,7 +357,7 @@ class dfsph {
 
     // 3. Constant-density solve on v* = v + dv_div + dt a.
     parallel_for_each(n, [&](std::size_t i) { vw_[i] += dt * ctx.acceleration[i]; });
-    warm(kappa_by_id_, settings.warm_start_factor, wd, walls_);
+    warm(kappa_by_id_, settings.warm_start_factor, wd, true);
     kw_.assign(kappa_.begin(), kappa_.end());
     std::size_t it = 0;
     const real inv_dt2 = real(1) / (dt * dt);
@@ -391,7 +383,7 @@ class dfsph {
         ++stats_.density_not_converged;
         break;
       }
-      apply(wd, walls_);
+      apply(wd, true);
       ++it;
     }
 
@@ -436,8 +428,8 @@ class dfsph {
 
   prototype_gradient_cache grad_sum_;
   std::vector<real> alpha_, alphav_, kappa_, kappav_, kw_, dk_;
-  std::vector<real> pk_, pb_, wsum_;            // fluid pressures of kappa_ + dk_ (Pa); applied wall pressures (Pa); sum_f W_bf
-  extrapolated_wall_pressure walls_, walls_v_;  // the density solve's walls (hydrostatic rise) and the divergence solve's
+  std::vector<real> pk_, pb_;         // fluid pressures of kappa_ + dk_ (Pa); applied wall pressures (Pa)
+  extrapolated_wall_pressure walls_;  // the wall -> fluid lists of both solves
   std::vector<vec3> vw_, dvp_;
   std::vector<real> kappa_by_id_, kappav_by_id_;  // density and divergence stiffness by particle id, m^2/s^2
   statistics stats_;

@@ -73,7 +73,7 @@ class extrapolated_wall_pressure {
         fluid_[q] = static_cast<std::uint32_t>(i);
         weight_[q] = ctx.kernel.value(ctx.separation(b.positions[k], x[i]).norm());
       }
-    weight_sum_.resize(active_.size());
+    weight_sum_.assign(nb, real(0));
     hydrostatic_.resize(active_.size());
     pressures_.assign(nb, real(0));
     parallel_for_each(active_.size(), [&](std::size_t a) {
@@ -84,24 +84,27 @@ class extrapolated_wall_pressure {
         sw += weight_[q];
         sr += rho[fluid_[q]] * weight_[q] * ctx.separation(b.positions[k], x[fluid_[q]]);
       }
-      weight_sum_[a] = sw;
+      weight_sum_[k] = sw;
       hydrostatic_[a] = sw > 0 ? ctx.gravity.dot(sr) / sw : real(0);
     });
   }
 
-  /// Recomputes every wall pressure from the fluid pressures p (Pa, one per fluid particle).
-  void update(std::span<const real> p) {
+  /// Recomputes every wall pressure from the fluid pressures p (Pa, one per fluid particle); without
+  /// `hydrostatic` the rise g . sum rho_f (x_b - x_f) W / sum W is left out (dfsph's divergence solve).
+  void update(std::span<const real> p, bool hydrostatic = true) {
     parallel_for_each(active_.size(), [&](std::size_t a) {
       const std::uint32_t k = active_[a];
       real sp = 0;
       for (std::uint32_t q = count_[k]; q < count_[k + 1]; ++q) sp += weight_[q] * p[fluid_[q]];
-      const real sw = weight_sum_[a];
-      pressures_[k] = sw > 0 ? std::max(real(0), sp / sw + hydrostatic_[a]) : real(0);
+      const real sw = weight_sum_[k];
+      pressures_[k] = sw > 0 ? std::max(real(0), hydrostatic ? sp / sw + hydrostatic_[a] : sp / sw) : real(0);
     });
   }
 
   /// The wall pressures of the last update(), Pa, one per boundary particle (0 where no fluid is near).
   [[nodiscard]] std::span<const real> pressures() const noexcept { return pressures_; }
+  /// sum_f W_bf of each boundary particle at prepare()'s positions, 1/m^3 (0 where no fluid is near).
+  [[nodiscard]] std::span<const real> weight_sums() const noexcept { return weight_sum_; }
 
  private:
   std::vector<std::uint32_t> count_, fill_, fluid_, active_;
