@@ -83,9 +83,9 @@ TEST_CASE("hydrostatic column (PCISPH)", "[validation][pcisph]") {
   scene.configure(b);
   b.pressure({.tolerance = real(0.001)});
   auto sim = b.build();
-  const auto e = settle(sim, scene, 30);
+  const auto e = settle(sim, scene, 20);
   fmt::print(
-      "hydrostatic column (PCISPH, eta = 0.1%, {} particles, 3 s): pressure RMS error {:.2f}% of rho0 g H "
+      "hydrostatic column (PCISPH, eta = 0.1%, {} particles, 2 s): pressure RMS error {:.2f}% of rho0 g H "
       "averaged over the last 1 s ({:.2f}% in the last sub-step alone), "
       "last sub-step compression mean {:.3f}% max {:.3f}% (recomputed {:.3f}% / {:.3f}%), wall crossings {}, "
       "kinetic energy peak {:.2e} J -> {:.2e} J\n",

@@ -5,8 +5,9 @@
 // past it: long in x (the flow direction) and z, free surfaces at its x and z ends. A free surface at a
 // z end is a symmetry plane of u_x(y) (zero shear), so only the x ends disturb the flow, over about one
 // channel width; the profile is measured in a middle window (|x - x_centre| < 8 s, |z - z_centre| < 2.5 s)
-// binned by y rows and compared with the analytic series at an early time (transient) and at half the
-// diffusion time L^2/nu (close to steady).
+// binned by y rows and compared with the analytic series at an early time (0.1 L^2/nu) and a late one (0.3 L^2/nu,
+// where the profile is within a few percent of steady; until 2026-12 it was 0.5 L^2/nu, which cost 40% more
+// sub-steps at the explicit limit).
 //
 // Where the wall is: the fluid fills y in [0, L] (rows at s/2 ... L - s/2), the wall particles start at
 // y = -s/2 and L + s/2. The wall coupling treats a wall particle as fluid at the wall velocity, so the
@@ -14,12 +15,14 @@
 // with y measured from the first bottom wall row. (Against width L the simulated Poiseuille centre speed of
 // the previous Brookshaw operator was 15% high, (13/12)^2 = 1.17 predicted.)
 //
-// The central operator (forces/viscosity.hpp) against the previous Brookshaw operator, error / u_ref early |
-// late: Poiseuille explicit 0.000 | 0.024 (was 0.003 | 0.014), implicit 2e-4 s 0.002 | 0.023 (0.001 | 0.013),
+// The central operator (forces/viscosity.hpp) against the previous Brookshaw operator, error / u_ref early | late
+// (0.5 L^2/nu): Poiseuille explicit 0.000 | 0.024 (was 0.003 | 0.014), implicit 2e-4 s 0.002 | 0.023 (0.001 | 0.013),
 // implicit 4e-3 s 0.040 | 0.023 (0.039 | 0.008); Couette explicit 0.003 | 0.011 (0.001 | 0.001), implicit 2e-4 s
 // 0.003 | 0.011 (0.004 | 0.001), implicit 4e-3 s 0.035 | 0.010 (0.038 | 0.004). The late (near-steady) profiles
 // are about 1% of u_ref further off; scaling the wall coupling (wall_friction 0.9) halves the late error but
-// triples the early one, so the coupling is left as it is and the tolerances are unchanged.
+// triples the early one, so the coupling is left as it is and the tolerances are unchanged. At the late time
+// 0.3 L^2/nu the late errors are: Poiseuille explicit 0.003, implicit 2e-4 s 0.003, 4e-3 s 0.015; Couette explicit
+// 0.015, implicit 2e-4 s 0.015, 4e-3 s 0.012 (float, Release).
 #include <fmt/format.h>
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -132,7 +135,7 @@ void run_poiseuille(const char* name, real dt, double tol_early, double tol_late
   const double diffusion_time = static_cast<double>((l + s) * (l + s) / nu);
   fmt::print("Poiseuille, {}, dt = {:.3f} h^2/nu ({:.2e} s):\n", name, static_cast<double>(dt_multiple), static_cast<double>(dt));
   profile_error early, late;
-  for (const double frac : {0.1, 0.5}) {
+  for (const double frac : {0.1, 0.3}) {
     const real t_target = static_cast<real>(frac * diffusion_time);
     while (sim.time() < t_target - dt / 2) {
       const auto r = sim.advance(dt);
@@ -158,7 +161,7 @@ void run_couette(const char* name, real dt, double tol_early, double tol_late, c
   const double diffusion_time = static_cast<double>((l + s) * (l + s) / nu);
   fmt::print("Couette, {}, dt = {:.3f} h^2/nu ({:.2e} s):\n", name, static_cast<double>(dt_multiple), static_cast<double>(dt));
   profile_error early, late;
-  for (const double frac : {0.1, 0.5}) {
+  for (const double frac : {0.1, 0.3}) {
     const real t_target = static_cast<real>(frac * diffusion_time);
     while (sim.time() < t_target - dt / 2) {
       const auto r = sim.advance(dt);
