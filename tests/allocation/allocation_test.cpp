@@ -1,0 +1,189 @@
+// No allocation in the step (issue 17, item 3): after a few warm-up frames, basic_simulation::advance() makes no
+// heap allocation while the particle count does not grow. Each scene turns on a different set of policies, so
+// that together they cover every policy of every slot:
+//
+//   paint on paper   pcisph, implicit viscosity, von_mises, curvature_fick, lucas_washburn, akinci
+//   dfsph on paper   dfsph, explicit_laplacian, von_mises, fick, lucas_washburn, akinci; reorder every sub-step
+//   wcsph plate      wcsph, explicit_laplacian; move_boundaries (a moving plate), remove_outside (an open tank)
+//   clavet ink       clavet_relaxation, clavet_impulses, clavet_springs
+//   periodic channel pcisph, explicit_laplacian on a domain periodic in x and z (a Couette plate)
+//
+// The count is every call of the global operator new, on any thread (counting_new.cpp). oneTBB's own task
+// storage does not come from operator new (it uses malloc or tbbmalloc), so it is not counted here; the report
+// of issue 17 item 3 says how that was checked.
+
+#include <catch2/catch.hpp>
+#include <cstddef>
+#include <new>
+#include <string>
+
+#include <fmt/format.h>
+#include <paintsph/paintsph.hpp>
+#include <tbb/global_control.h>
+
+#include "counting_new.hpp"
+
+namespace {
+
+namespace ps = paintsph;
+using ps::real;
+using ps::vec3;
+
+constexpr double frame = 1.0 / 60;
+
+// A point or vector from double literals, m (or m/s).
+vec3 v3(double x, double y, double z) { return {static_cast<real>(x), static_cast<real>(y), static_cast<real>(z)}; }
+
+struct allocations {
+  std::size_t count = 0;  // operator new calls
+  std::size_t bytes = 0;  // bytes they asked for
+};
+
+// Runs `warmup` frames, then counts the allocations of the next `frames` ones.
+template <class Sim>
+allocations count_frames(Sim& sim, int warmup, int frames) {
+  for (int f = 0; f < warmup; ++f) (void)sim.advance(frame);
+  const std::size_t c0 = counting_new::count(), b0 = counting_new::bytes();
+  counting_new::arm_trace(true);
+  for (int f = 0; f < frames; ++f) (void)sim.advance(frame);
+  counting_new::arm_trace(false);
+  return {counting_new::count() - c0, counting_new::bytes() - b0};
+}
+
+// 100 frames at the default thread count, then 20 on one thread: none may allocate.
+template <class Sim>
+void check_no_allocation(const std::string& name, Sim& sim) {
+  const std::size_t n0 = sim.particles().size();
+  const allocations a = count_frames(sim, 5, 100);
+  fmt::print("{}: {} -> {} fluid particles, {} boundary; {} allocations ({} bytes) in 100 frames\n", name, n0, sim.particles().size(),
+             sim.boundary().size(), a.count, a.bytes);
+  CHECK(sim.particles().size() > 0);
+  CHECK(a.count == 0);
+  CHECK(a.bytes == 0);
+  const tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+  const allocations b = count_frames(sim, 2, 20);
+  fmt::print("{} (1 thread): {} allocations ({} bytes) in 20 frames\n", name, b.count, b.bytes);
+  CHECK(b.count == 0);
+}
+
+// Liquid carrying two pigments; elastic (binder) when `elasticity` > 0 (m^2/s^2).
+ps::fluid_material paint(real elasticity) {
+  ps::fluid_material m;
+  m.name = "paint";
+  m.kinematic_viscosity = real(1e-4);
+  m.elasticity = elasticity;
+  m.diffusivity = real(1e-7);
+  m.diffusivity_weight = real(1e-9);
+  m.concentrations = {real(0.1), real(0.05)};
+  return m;
+}
+
+// A slowly absorbing sheet: a 1 mm particle soaks in over about a second, so the drop lasts the whole test.
+ps::paper_material paper() {
+  ps::paper_material p;
+  p.capillary_radius = real(1e-7);
+  p.porosity = real(0.5);
+  p.thickness = real(0.02);
+  return p;
+}
+
+// A drop of paint of radius 4 mm falling on a 2 cm wide sheet at 1 mm spacing (about 270 fluid and 1,200
+// paper particles).
+template <class P>
+typename ps::simulation_builder<P>::simulation_type paint_on_paper(ps::simulation_settings s) {
+  const real dx = real(1e-3);
+  s.spacing = dx;
+  s.max_dt = real(1e-3);
+  return ps::simulation_builder<P>{}
+      .settings(s)
+      .add_paper(paper(), ps::shapes::box(v3(-10 * dx, -3 * dx, -10 * dx), v3(10 * dx, 0, 10 * dx)))
+      .add_fluid(paint(real(0.5)), ps::shapes::sphere(v3(0, 5 * dx, 0), 4 * dx), v3(0, real(-0.3), 0))
+      .build();
+}
+
+}  // namespace
+
+TEST_CASE("the counting operator new counts") {
+  // Direct calls: a new-expression whose result does not escape may be elided by the compiler.
+  const std::size_t c0 = counting_new::count(), b0 = counting_new::bytes();
+  void* p = ::operator new(24);
+  ::operator delete(p, std::size_t{24});
+  void* q = ::operator new[](40, std::align_val_t{64});
+  ::operator delete[](q, std::align_val_t{64});
+  CHECK(counting_new::count() - c0 == 2);
+  CHECK(counting_new::bytes() - b0 == 64);
+}
+
+TEST_CASE("allocation: paint on paper (pcisph, implicit viscosity, von Mises, curvature Fick, Lucas-Washburn, Akinci)") {
+  using pol = ps::policies<ps::neighbor::uniform_grid, ps::pressure::pcisph, ps::viscosity::implicit, ps::elasticity::von_mises,
+                           ps::diffusion::curvature_fick, ps::absorption::lucas_washburn, ps::kernels::cubic_spline,
+                           ps::surface_tension::akinci>;
+  auto sim = paint_on_paper<pol>({});
+  check_no_allocation("paint on paper", sim);
+}
+
+TEST_CASE("allocation: dfsph on paper (dfsph, explicit viscosity, von Mises, Fick, Lucas-Washburn, Akinci, reorder)") {
+  using pol = ps::policies<ps::neighbor::uniform_grid, ps::pressure::dfsph, ps::viscosity::explicit_laplacian, ps::elasticity::von_mises,
+                           ps::diffusion::fick, ps::absorption::lucas_washburn, ps::kernels::cubic_spline, ps::surface_tension::akinci>;
+  ps::simulation_settings s;
+  s.reorder_interval = 1;
+  auto sim = paint_on_paper<pol>(s);
+  check_no_allocation("dfsph on paper", sim);
+}
+
+TEST_CASE("allocation: wcsph with a moving plate and an open tank (move_boundaries, remove_outside)") {
+  using pol = ps::policies<ps::neighbor::uniform_grid, ps::pressure::wcsph, ps::viscosity::explicit_laplacian>;
+  const real dx = real(0.01);
+  ps::simulation_settings s;
+  s.spacing = dx;
+  s.move_boundaries = true;
+  s.remove_outside = true;
+  s.domain = ps::aabb{v3(-0.04, -0.04, -0.04), v3(0.34, 0.3, 0.1)};
+  ps::fluid_material water;
+  water.kinematic_viscosity = real(1e-3);
+  auto sim = ps::simulation_builder<pol>{}
+                 .settings(s)
+                 .add_wall(ps::shapes::container(v3(0, 0, 0), v3(0.3, 0.15, 0.06), 3 * dx))
+                 .add_wall(ps::shapes::box(v3(0.02, 0, 0), v3(0.05, 0.12, 0.06)))
+                 .add_fluid(water, ps::shapes::box(v3(0.06, 0, 0), v3(0.16, 0.08, 0.06)))
+                 .build();
+  // The plate (x in [0.02, 0.05]) pushes the water towards the far wall.
+  auto& b = sim.boundary();
+  for (std::size_t k = 0; k < b.size(); ++k)
+    if (b.positions[k].x() > real(0.015) && b.positions[k].x() < real(0.055) && b.positions[k].y() > 0) b.velocities[k] = v3(0.02, 0, 0);
+  check_no_allocation("wcsph plate", sim);
+}
+
+TEST_CASE("allocation: clavet ink (clavet_relaxation, clavet_impulses, clavet_springs)") {
+  using pol = ps::policies<ps::neighbor::uniform_grid, ps::pressure::clavet_relaxation, ps::viscosity::clavet_impulses,
+                           ps::elasticity::clavet_springs>;
+  const real dx = real(0.01);
+  auto sim = ps::simulation_builder<pol>{}
+                 .spacing(dx)
+                 .add_wall(ps::shapes::box(v3(-0.12, -0.03, -0.12), v3(0.12, 0, 0.12)))
+                 .add_fluid(ps::fluid_material{}, ps::shapes::sphere(v3(0, 0.07, 0), 6 * dx))
+                 .build();
+  check_no_allocation("clavet ink", sim);
+}
+
+TEST_CASE("allocation: periodic channel (pcisph, explicit viscosity, periodic x and z)") {
+  using pol = ps::policies<ps::neighbor::uniform_grid, ps::pressure::pcisph, ps::viscosity::explicit_laplacian>;
+  const real dx = real(0.01), l = 8 * dx, lx = 6 * dx;
+  ps::simulation_settings s;
+  s.spacing = dx;
+  s.gravity = vec3::Zero();
+  s.periodic = {true, false, true};
+  s.domain = ps::aabb{v3(0, -6 * dx, 0), v3(lx, l + 6 * dx, lx)};
+  ps::fluid_material m;
+  m.kinematic_viscosity = real(1e-3);
+  auto sim = ps::simulation_builder<pol>{}
+                 .settings(s)
+                 .add_fluid(m, ps::shapes::box(v3(0, 0, 0), v3(lx, l, lx)))
+                 .add_wall(ps::shapes::box(v3(0, -3 * dx, 0), v3(lx, 0, lx)))
+                 .add_wall(ps::shapes::box(v3(0, l, 0), v3(lx, l + 3 * dx, lx)))
+                 .build();
+  auto& b = sim.boundary();
+  for (std::size_t k = 0; k < b.size(); ++k)
+    if (b.positions[k].y() > l) b.velocities[k] = v3(0.01, 0, 0);
+  check_no_allocation("periodic channel", sim);
+}
