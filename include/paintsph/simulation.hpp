@@ -309,7 +309,7 @@ class basic_simulation {
     auto& grid = grid_;
     if (settings_.reorder_interval > 0 && (steps_ % settings_.reorder_interval) == 0 && fluid_.size() > 0) {
       index_points(grid, fluid_.positions());
-      fluid_.reorder(grid.cell_order());
+      fluid_.reorder(grid.cell_order(), reorder_scratch_);
     }
     const auto stats = index_points(grid, fluid_.positions());
     outside_ = stats.outside;
@@ -443,6 +443,7 @@ class basic_simulation {
   std::vector<fluid_material> materials_;
   std::vector<paper_material> papers_;
   particle_set fluid_, snapshot_;
+  particle_set reorder_scratch_;  // the arrays fluid_.reorder() permutes into (swapped in; kept between calls)
   boundary_set boundary_, snapshot_boundary_;
   kernel_type kernel_;
   typename P::neighbor_type grid_, boundary_grid_;

@@ -20,15 +20,24 @@ void particle_set::reserve(std::size_t n) {
 }
 
 void particle_set::reorder(std::span<const std::uint32_t> order) {
+  particle_set scratch(pigments_);
+  reorder(order, scratch);
+}
+
+void particle_set::reorder(std::span<const std::uint32_t> order, particle_set& scratch) {
   PAINTSPH_ASSERT(order.size() == size());
-  for_each_field([order](std::string_view, auto& v, std::size_t stride) {
-    std::remove_reference_t<decltype(v)> out(v.size());
-    for (std::size_t k = 0; k < order.size(); ++k) {
-      std::copy_n(v.begin() + static_cast<std::ptrdiff_t>(order[k] * stride), stride,
-                  out.begin() + static_cast<std::ptrdiff_t>(k * stride));
-    }
-    v.swap(out);
-  });
+  PAINTSPH_ASSERT(&scratch != this);
+  fields_of(
+      pigments_,
+      [order](std::string_view, std::size_t stride, auto& v, auto& out) {
+        out.resize(v.size());
+        for (std::size_t k = 0; k < order.size(); ++k) {
+          std::copy_n(v.begin() + static_cast<std::ptrdiff_t>(order[k] * stride), stride,
+                      out.begin() + static_cast<std::ptrdiff_t>(k * stride));
+        }
+        v.swap(out);
+      },
+      *this, scratch);
 }
 
 std::size_t particle_set::remove_if(std::span<const std::uint8_t> remove) {

@@ -16,7 +16,7 @@ constexpr std::size_t max_chunks = 8;       // enough for a few cores; more rows
 }  // namespace
 
 void counting_sort(std::span<const std::uint32_t> keys, std::size_t buckets, std::vector<std::uint32_t>& start,
-                   std::vector<std::uint32_t>& order, std::vector<std::uint32_t>& scratch) {
+                   std::vector<std::uint32_t>& order, std::vector<std::uint32_t>& scratch, std::vector<std::uint64_t>& sums) {
   const std::size_t n = keys.size();
   // The histogram rows cost chunks * buckets; keep that within the number of points so that a sparse grid
   // (many more cells than points) falls back to one chunk.
@@ -44,14 +44,16 @@ void counting_sort(std::span<const std::uint32_t> keys, std::size_t buckets, std
   start.resize(buckets + 1);
   start[0] = 0;
   const std::size_t nblocks = (buckets + bucket_block - 1) / bucket_block;
-  std::vector<std::uint64_t> block_sum(nblocks + 1, 0);
+  sums.assign(nblocks + 1, 0);
+  std::uint64_t* const block_sum = sums.data();
   tbb::parallel_for(
       tbb::blocked_range<std::size_t>(0, nblocks, 1),
       [&](const tbb::blocked_range<std::size_t>& r) {
-        std::vector<std::uint32_t> total(bucket_block);
         for (std::size_t blk = r.begin(); blk != r.end(); ++blk) {
           const std::size_t b0 = blk * bucket_block, len = std::min(buckets, b0 + bucket_block) - b0;
-          std::fill(total.begin(), total.begin() + static_cast<std::ptrdiff_t>(len), 0u);
+          // The running total of bucket b0 + b over the chunks is kept in start[b0 + b + 1] (its final value).
+          std::uint32_t* const total = start.data() + b0 + 1;
+          std::fill(total, total + len, 0u);
           for (std::size_t t = 0; t < chunks; ++t) {
             std::uint32_t* row = hist + t * buckets + b0;
             for (std::size_t b = 0; b < len; ++b) {
@@ -61,10 +63,7 @@ void counting_sort(std::span<const std::uint32_t> keys, std::size_t buckets, std
             }
           }
           std::uint64_t s = 0;
-          for (std::size_t b = 0; b < len; ++b) {
-            start[b0 + b + 1] = total[b];
-            s += total[b];
-          }
+          for (std::size_t b = 0; b < len; ++b) s += total[b];
           block_sum[blk + 1] = s;
         }
       },

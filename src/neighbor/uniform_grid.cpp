@@ -88,7 +88,7 @@ index_stats uniform_grid::index(std::span<const vec3> points, real cell_size, co
   const auto invalid_cell = static_cast<std::uint32_t>(cells);  // non-finite points: one extra bucket no query visits
   const auto dx = static_cast<std::uint32_t>(dims_.x()), dxy = dx * static_cast<std::uint32_t>(dims_.y());
   keys_.resize(n);
-  std::vector<std::pair<std::size_t, std::size_t>> counts(blocks_of(n));  // (outside, non-finite) per block
+  block_stats_.resize(blocks_of(n));
 
   // Cell of each point (each block writes its own slots; integer counts sum the same in any order).
   tbb::parallel_for(
@@ -108,18 +108,18 @@ index_stats uniform_grid::index(std::span<const vec3> points, real cell_size, co
             keys_[i] = static_cast<std::uint32_t>(c.z()) * dxy + static_cast<std::uint32_t>(c.y()) * dx + static_cast<std::uint32_t>(c.x());
             outside += domain.contains(p) ? 0 : 1;
           }
-          counts[b] = {outside, bad};
+          block_stats_[b] = {outside, bad};
         }
       },
       tbb::simple_partitioner{});
   index_stats stats;
-  for (const auto& [o, b] : counts) {
-    stats.outside += o;
-    stats.non_finite += b;
+  for (const index_stats& b : block_stats_) {
+    stats.outside += b.outside;
+    stats.non_finite += b.non_finite;
   }
 
   // Counting sort by cell (stable: points keep their input order inside a cell).
-  detail::counting_sort(keys_, cells + 1, cell_start_, sorted_, hist_);
+  detail::counting_sort(keys_, cells + 1, cell_start_, sorted_, hist_, sort_sums_);
 
   sx_.resize(n);
   sy_.resize(n);

@@ -11,7 +11,6 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
-#include <memory>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -49,33 +48,23 @@ constexpr std::size_t chunk = 1024;  // sorted queries per task (fixed partition
 constexpr std::size_t pad = 16;
 constexpr bool prune = false;  // candidate buffers and outputs have this much slack (SIMD width)
 
-// Output of one chunk; grows without zero-filling (std::vector::resize would write every slot twice).
-struct id_buffer {
-  std::unique_ptr<std::uint32_t[]> data;
-  std::size_t capacity = 0;
-  void ensure(std::size_t used, std::size_t need) {
-    if (need <= capacity) return;
-    const std::size_t cap = std::max(need, 2 * capacity);
-    std::unique_ptr<std::uint32_t[]> grown(new std::uint32_t[cap]);
-    if (used > 0) std::memcpy(grown.get(), data.get(), used * sizeof(std::uint32_t));
-    data = std::move(grown);
-    capacity = cap;
-  }
-};
+using chunk_scratch = detail::list_chunk_scratch;
 
-struct candidates {
-  std::vector<real> x, y, z;
-  std::vector<std::uint32_t> id;
-  std::size_t size = 0;
-  void reserve(std::size_t m) {
-    if (x.size() >= m + pad) return;
-    const std::size_t cap = std::max(m + pad, 2 * x.size());
-    x.resize(cap);
-    y.resize(cap);
-    z.resize(cap);
-    id.resize(cap);
-  }
-};
+// Makes room for m candidates (plus the SIMD slack); grows only.
+void reserve_candidates(chunk_scratch& c, std::size_t m) {
+  if (c.x.size() >= m + pad) return;
+  const std::size_t cap = std::max(m + pad, 2 * c.x.size());
+  c.x.resize(cap);
+  c.y.resize(cap);
+  c.z.resize(cap);
+  c.id.resize(cap);
+}
+
+// Makes room for `need` output ids, keeping those already written; grows only (geometrically).
+void reserve_output(chunk_scratch& c, std::size_t need) {
+  if (need <= c.out.size()) return;
+  c.out.resize(std::max(need, 2 * c.out.size()));
+}
 
 #if PAINTSPH_GRID_AVX2
 // For each 8-bit mask, the lanes to keep packed to the front (3 bits each), for _mm256_permutevar8x32_epi32.
@@ -96,7 +85,7 @@ constexpr compress_table compress_lut{};
 
 // Writes the ids of the candidates with squared distance < r2 from p to out (which has m + pad slack);
 // returns how many.
-std::size_t filter(const candidates& c, real px, real py, real pz, real r2, std::uint32_t* out) noexcept {
+std::size_t filter(const chunk_scratch& c, real px, real py, real pz, real r2, std::uint32_t* out) noexcept {
   const std::size_t m = c.size;
   std::size_t cnt = 0;
 #if PAINTSPH_GRID_AVX512
@@ -182,7 +171,8 @@ void uniform_grid::fill_lists(const sorted_queries& q, bool exclude_self, neighb
   }
   const std::size_t valid = q.start[cells];  // sorted queries in real cells; the non-finite ones follow
   const std::size_t chunks = (valid + chunk - 1) / chunk;
-  std::vector<id_buffer> found(chunks);
+  // Never shrunk: a chunk's buffers are kept for the next call.
+  if (chunks_.size() < chunks) chunks_.resize(chunks);
   const real r2 = cell_ * cell_;
   const real far = real(4) * cell_;
   const auto dx = static_cast<std::size_t>(dims_.x()), dxy = dx * static_cast<std::size_t>(dims_.y());
@@ -190,11 +180,10 @@ void uniform_grid::fill_lists(const sorted_queries& q, bool exclude_self, neighb
   tbb::parallel_for(
       tbb::blocked_range<std::size_t>(0, chunks, 1),
       [&](const tbb::blocked_range<std::size_t>& br) {
-        candidates cand;
         for (std::size_t b = br.begin(); b != br.end(); ++b) {
-          auto& buf = found[b];
+          chunk_scratch& cand = chunks_[b];
           std::size_t used = 0;
-          buf.ensure(0, chunk * 40 + pad);
+          reserve_output(cand, chunk * 40 + pad);
           const std::size_t kb = b * chunk, ke = std::min(valid, kb + chunk);
           std::size_t k = kb;
           while (k < ke) {
@@ -209,7 +198,7 @@ void uniform_grid::fill_lists(const sorted_queries& q, bool exclude_self, neighb
               // The same gather over the wrapped runs, each moved to the image nearest to cell cc. The run of cc
               // itself is unshifted and appears once (at least 3 cells on a periodic axis).
               visit_rows_wrapped(cc, [&](std::uint32_t rb, std::uint32_t re, const vec3&) { total += re - rb; });
-              cand.reserve(total);
+              reserve_candidates(cand, total);
               visit_rows_wrapped(cc, [&](std::uint32_t rb, std::uint32_t re, const vec3& shift) {
                 const std::size_t len = re - rb;
                 if (exclude_self && rb <= run_b && run_b < re) self_base = m + (run_b - rb);
@@ -223,7 +212,7 @@ void uniform_grid::fill_lists(const sorted_queries& q, bool exclude_self, neighb
               });
             } else {
               visit_rows(cc, [&](std::uint32_t rb, std::uint32_t re) { total += re - rb; });
-              cand.reserve(total);
+              reserve_candidates(cand, total);
               // Gather the 9 row ranges into one contiguous buffer (pruning it to the run's box + radius was
               // measured slower than filtering the 30% extra candidates).
               visit_rows(cc, [&](std::uint32_t rb, std::uint32_t re) {
@@ -238,7 +227,7 @@ void uniform_grid::fill_lists(const sorted_queries& q, bool exclude_self, neighb
             }
             cand.size = m;
             for (std::size_t i = run_b; i < run_e; ++i) {
-              buf.ensure(used, used + m + pad);
+              reserve_output(cand, used + m + pad);
               const real px = q.x[i], py = q.y[i], pz = q.z[i];
               std::size_t cnt;
               if (exclude_self) {
@@ -247,10 +236,10 @@ void uniform_grid::fill_lists(const sorted_queries& q, bool exclude_self, neighb
                 const std::size_t s = self_base + (i - run_b);
                 const real keep = cand.x[s];
                 cand.x[s] = px + (std::abs(px) + far);
-                cnt = filter(cand, px, py, pz, r2, buf.data.get() + used);
+                cnt = filter(cand, px, py, pz, r2, cand.out.data() + used);
                 cand.x[s] = keep;
               } else {
-                cnt = filter(cand, px, py, pz, r2, buf.data.get() + used);
+                cnt = filter(cand, px, py, pz, r2, cand.out.data() + used);
               }
               out.offsets[q.id[i] + 1] = static_cast<std::uint32_t>(cnt);
               used += cnt;
@@ -267,7 +256,7 @@ void uniform_grid::fill_lists(const sorted_queries& q, bool exclude_self, neighb
       tbb::blocked_range<std::size_t>(0, chunks, 1),
       [&](const tbb::blocked_range<std::size_t>& br) {
         for (std::size_t b = br.begin(); b != br.end(); ++b) {
-          const std::uint32_t* src = found[b].data.get();
+          const std::uint32_t* src = chunks_[b].out.data();
           const std::size_t ke = std::min(valid, (b + 1) * chunk);
           for (std::size_t i = b * chunk; i < ke; ++i) {
             const std::uint32_t id = q.id[i];
@@ -293,7 +282,8 @@ void uniform_grid::build_query_lists(std::span<const vec3> queries, neighbor_lis
     out.indices.clear();
     return;
   }
-  std::vector<std::uint32_t> keys(n), start, order, scratch;
+  std::vector<std::uint32_t>&keys = q_keys_, &start = q_start_, &order = q_order_;
+  keys.resize(n);
   const auto dx = static_cast<std::uint32_t>(dims_.x()), dxy = dx * static_cast<std::uint32_t>(dims_.y());
   tbb::parallel_for(
       tbb::blocked_range<std::size_t>(0, n, chunk),
@@ -309,8 +299,11 @@ void uniform_grid::build_query_lists(std::span<const vec3> queries, neighbor_lis
         }
       },
       tbb::simple_partitioner{});
-  detail::counting_sort(keys, cells + 1, start, order, scratch);
-  std::vector<real> x(n), y(n), z(n);
+  detail::counting_sort(keys, cells + 1, start, order, q_hist_, q_sums_);
+  std::vector<real>&x = qx_, &y = qy_, &z = qz_;
+  x.resize(n);
+  y.resize(n);
+  z.resize(n);
   tbb::parallel_for(
       tbb::blocked_range<std::size_t>(0, n, chunk),
       [&](const tbb::blocked_range<std::size_t>& r) {

@@ -57,8 +57,12 @@ class particle_set {
   void reserve(std::size_t n);
 
   /// Applies a permutation: new particle k is old particle order[k]. `order` must be a permutation of
-  /// [0, size()); every field moves.
+  /// [0, size()); every field moves. Allocates a new array per field; see the overload with scratch.
   void reorder(std::span<const std::uint32_t> order);
+  /// As reorder(order), permuting each field into the same field of `scratch` and swapping the two, so that
+  /// nothing is allocated when scratch's fields already have the capacity (a scratch set kept between calls:
+  /// after the first call it holds the previous arrays). Its contents are left unspecified. Must not be *this.
+  void reorder(std::span<const std::uint32_t> order, particle_set& scratch);
   /// Removes the particles whose flag is non-zero (keeps the survivors' relative order); returns how many.
   std::size_t remove_if(std::span<const std::uint8_t> remove);
   /// Index of the particle with the given id, or size() when it is not present. O(N).
@@ -109,20 +113,27 @@ class particle_set {
   /// Calls f(name, vector, components_per_particle) for every per-particle field: the one registry.
   template <class F>
   void for_each_field(F&& f) {
-    f(std::string_view("position"), position_, std::size_t{1});
-    f(std::string_view("velocity"), velocity_, std::size_t{1});
-    f(std::string_view("mass"), mass_, std::size_t{1});
-    f(std::string_view("density"), density_, std::size_t{1});
-    f(std::string_view("pressure"), pressure_, std::size_t{1});
-    f(std::string_view("material"), material_, std::size_t{1});
-    f(std::string_view("id"), id_, std::size_t{1});
-    f(std::string_view("concentration"), concentration_, pigments_);
-    f(std::string_view("strain"), strain_, std::size_t{1});
-    f(std::string_view("penetration"), penetration_, std::size_t{1});
-    f(std::string_view("absorbed_volume"), absorbed_, std::size_t{1});
+    fields_of(pigments_, [&](std::string_view name, std::size_t stride, auto& v) { f(name, v, stride); }, *this);
   }
 
  private:
+  // The registry: f(name, components_per_particle, field of s...) for every per-particle field, the same field
+  // of each set in `s` side by side (k = pigment count, the concentration stride).
+  template <class F, class... S>
+  static void fields_of(std::size_t k, F&& f, S&... s) {
+    f(std::string_view("position"), std::size_t{1}, s.position_...);
+    f(std::string_view("velocity"), std::size_t{1}, s.velocity_...);
+    f(std::string_view("mass"), std::size_t{1}, s.mass_...);
+    f(std::string_view("density"), std::size_t{1}, s.density_...);
+    f(std::string_view("pressure"), std::size_t{1}, s.pressure_...);
+    f(std::string_view("material"), std::size_t{1}, s.material_...);
+    f(std::string_view("id"), std::size_t{1}, s.id_...);
+    f(std::string_view("concentration"), k, s.concentration_...);
+    f(std::string_view("strain"), std::size_t{1}, s.strain_...);
+    f(std::string_view("penetration"), std::size_t{1}, s.penetration_...);
+    f(std::string_view("absorbed_volume"), std::size_t{1}, s.absorbed_...);
+  }
+
   std::size_t pigments_ = 0;
   particle_id next_id_ = 0;
   std::vector<vec3> position_, velocity_;

@@ -51,6 +51,18 @@ struct index_stats {
   std::size_t non_finite = 0;  ///< points with a NaN or infinite coordinate (left out of every cell)
 };
 
+namespace detail {
+/// Scratch of one chunk of the neighbour-list build (uniform_grid_lists.cpp): the candidates gathered from the
+/// 27 cells around a run of queries (SoA, with SIMD slack) and the ids the chunk found. Kept by the grid between
+/// calls so that a build of lists no larger than the last one allocates nothing.
+struct list_chunk_scratch {
+  std::vector<real> x, y, z;       ///< candidate coordinates, m
+  std::vector<std::uint32_t> id;   ///< candidate indices
+  std::size_t size = 0;            ///< candidates in use
+  std::vector<std::uint32_t> out;  ///< the chunk's neighbour ids, in sorted-query order (only a prefix is used)
+};
+}  // namespace detail
+
 /// Largest number of cells a grid may have (the domain divided by the cell size).
 inline constexpr std::size_t max_cells = std::size_t{1} << 26;
 
@@ -72,10 +84,12 @@ class uniform_grid {
 
   /// Builds the neighbour lists of the indexed points among themselves (self excluded), radius = cell size:
   /// j is in out.of(i) when |x_i - x_j| < cell size. Lists are in the original numbering (or the one set by
-  /// renumber()); the order inside a list is fixed (cell order of the neighbours). Reuses out's storage.
+  /// renumber()); the order inside a list is fixed (cell order of the neighbours). Reuses out's storage and the
+  /// grid's own scratch, so a build no larger than an earlier one allocates nothing; for that reason two list
+  /// builds must not run at the same time on one grid (they may on different grids).
   void build_self_lists(neighbor_lists& out) const;
   /// Builds, for each query point, the list of indexed points within the cell size of it (strictly less).
-  /// Non-finite queries get empty lists. Reuses out's storage.
+  /// Non-finite queries get empty lists. Reuses out's storage and the grid's scratch (see build_self_lists).
   void build_query_lists(std::span<const vec3> queries, neighbor_lists& out) const;
 
   /// Calls f(j) for every indexed point j with |x_j - p| < radius (radius <= cell size), in a fixed order (on
@@ -133,6 +147,13 @@ class uniform_grid {
   std::vector<std::uint32_t> sorted_;       // original index of the k-th point in cell order
   std::vector<real> sx_, sy_, sz_;          // coordinates in cell order (SoA for vectorised distance tests)
   std::vector<std::uint32_t> keys_, hist_;  // index() scratch, kept to avoid page faults on every call
+  std::vector<std::uint64_t> sort_sums_;    // counting-sort scratch of index()
+  std::vector<index_stats> block_stats_;    // index() scratch: what each block of points found
+  // List-build scratch (build_self_lists, build_query_lists), kept so that a step allocates nothing.
+  mutable std::vector<detail::list_chunk_scratch> chunks_;  // one per chunk of sorted queries
+  mutable std::vector<std::uint32_t> q_keys_, q_start_, q_order_, q_hist_;
+  mutable std::vector<std::uint64_t> q_sums_;
+  mutable std::vector<real> qx_, qy_, qz_;
 };
 
 /// The neighbour-search policy slot.
