@@ -75,7 +75,11 @@ bool paper_sheet::init(const boundary_set& b, std::span<const paper_material> pa
   dirty_.assign(n, 0);
   wet_list_.clear();
   dirty_list_.clear();
+  // Each list holds a cell at most once: room for all of them, so marking cells never allocates.
+  wet_list_.reserve(n);
+  dirty_list_.reserve(n);
   fresh_.clear();
+  fresh_.reserve(n);
   return true;
 }
 

@@ -7,6 +7,7 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
 #include <tbb/parallel_sort.h>
 
 #include "counting_sort.hpp"
@@ -120,6 +121,14 @@ index_stats uniform_grid::index(std::span<const vec3> points, real cell_size, co
 
   // Counting sort by cell (stable: points keep their input order inside a cell).
   detail::counting_sort(keys_, cells + 1, cell_start_, sorted_, hist_, sort_sums_);
+  // The fullest cell bounds the candidates a list build gathers (27 cells), so it can size them up front.
+  max_cell_points_ = tbb::parallel_reduce(
+      tbb::blocked_range<std::size_t>(0, cells, 16 * block), std::uint32_t{0},
+      [&](const tbb::blocked_range<std::size_t>& r, std::uint32_t m) {
+        for (std::size_t c = r.begin(); c != r.end(); ++c) m = std::max(m, cell_start_[c + 1] - cell_start_[c]);
+        return m;
+      },
+      [](std::uint32_t a, std::uint32_t b) { return std::max(a, b); });
 
   sx_.resize(n);
   sy_.resize(n);

@@ -16,6 +16,7 @@
 #include <tbb/parallel_for.h>
 
 #include "counting_sort.hpp"
+#include "paintsph/core/storage.hpp"
 #include "paintsph/neighbor/uniform_grid.hpp"
 
 #if !PAINTSPH_DOUBLE && defined(__AVX512F__)
@@ -184,6 +185,9 @@ void uniform_grid::fill_lists(const sorted_queries& q, bool exclude_self, neighb
           chunk_scratch& cand = chunks_[b];
           std::size_t used = 0;
           reserve_output(cand, chunk * 40 + pad);
+          // Room for the most candidates any run can gather, so that a run over fuller cells than the last call's
+          // (a moving wall's lattice across the cells) finds it.
+          reserve_candidates(cand, std::min<std::size_t>(27 * std::size_t{max_cell_points_}, sorted_.size()));
           const std::size_t kb = b * chunk, ke = std::min(valid, kb + chunk);
           std::size_t k = kb;
           while (k < ke) {
@@ -251,6 +255,7 @@ void uniform_grid::fill_lists(const sorted_queries& q, bool exclude_self, neighb
       tbb::simple_partitioner{});
 
   for (std::size_t i = 0; i < n; ++i) out.offsets[i + 1] += out.offsets[i];
+  reserve_growing(out.indices, out.offsets[n]);
   out.indices.resize(out.offsets[n]);
   tbb::parallel_for(
       tbb::blocked_range<std::size_t>(0, chunks, 1),

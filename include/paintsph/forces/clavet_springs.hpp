@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "paintsph/core/parallel.hpp"
+#include "paintsph/core/storage.hpp"
 #include "paintsph/core/validate.hpp"
 #include "paintsph/policies.hpp"
 #include "paintsph/pressure/clavet_relaxation.hpp"
@@ -76,9 +77,11 @@ class clavet_springs {
     particle_id max_id = 0;
     for (const particle_id id : ids) max_id = std::max(max_id, id);
 
+    reserve_growing(xp_, n);
     xp_.resize(n);
     parallel_for_each(n, [&](std::size_t i) { xp_[i] = x[i] + dt * (v[i] + dt * ctx.acceleration[i]); });
     // A: the new rest length of every owned pair slot (-1: no spring).
+    reserve_growing(slot_rest_, nl.indices.size());
     slot_rest_.assign(nl.indices.size(), real(-1));
     parallel_for_each(n, [&](std::size_t i) {
       const std::uint32_t b = nl.offsets[i], e = nl.offsets[i + 1];
@@ -124,6 +127,7 @@ class clavet_springs {
     });
     // C: the new table, rows by owner id.
     const std::size_t rows = n == 0 ? 0 : static_cast<std::size_t>(max_id) + 1;
+    reserve_growing(new_row_, rows + 1);
     new_row_.assign(rows + 1, 0);
     for (std::size_t i = 0; i < n; ++i) {
       std::uint32_t c = 0;
@@ -131,6 +135,8 @@ class clavet_springs {
       new_row_[ids[i] + 1] = c;
     }
     for (std::size_t r = 0; r < rows; ++r) new_row_[r + 1] += new_row_[r];
+    reserve_growing(new_partner_, new_row_[rows]);
+    reserve_growing(new_rest_, new_row_[rows]);
     new_partner_.resize(new_row_[rows]);
     new_rest_.resize(new_row_[rows]);
     parallel_for_each(n, [&](std::size_t i) {

@@ -147,6 +147,7 @@ class uniform_grid {
   std::vector<std::uint32_t> sorted_;       // original index of the k-th point in cell order
   std::vector<real> sx_, sy_, sz_;          // coordinates in cell order (SoA for vectorised distance tests)
   std::vector<std::uint32_t> keys_, hist_;  // index() scratch, kept to avoid page faults on every call
+  std::uint32_t max_cell_points_ = 0;       // points in the fullest cell
   std::vector<std::uint64_t> sort_sums_;    // counting-sort scratch of index()
   std::vector<index_stats> block_stats_;    // index() scratch: what each block of points found
   // List-build scratch (build_self_lists, build_query_lists), kept so that a step allocates nothing.
