@@ -18,13 +18,16 @@
 // storage does not come from operator new (it uses malloc, or tbbmalloc when that is loaded), so it is not
 // counted here.
 
+#include <algorithm>
 #include <catch2/catch.hpp>
+#include <chrono>
 #include <cstddef>
 #include <new>
 #include <string>
 
 #include <fmt/format.h>
 #include <paintsph/paintsph.hpp>
+#include <paintsph/scenes/scenes.hpp>
 #include <tbb/global_control.h>
 
 #include "counting_new.hpp"
@@ -194,4 +197,48 @@ TEST_CASE("allocation: periodic channel (pcisph, explicit viscosity, periodic x 
   for (std::size_t k = 0; k < b.size(); ++k)
     if (b.positions[k].y() > l) b.velocities[k] = v3(0.01, 0, 0);
   check_no_allocation("periodic channel", sim);
+}
+
+// Not run by default (hidden tag): the cost of the roll-back copies next to the frame they guard, for the
+// 2,000-particle dam break of scenes.hpp. Run: test_allocation "[rollback_cost]".
+TEST_CASE("allocation: roll-back copy cost of the dam break", "[.][rollback_cost]") {
+  using clock = std::chrono::steady_clock;
+  ps::scenes::dam_break scene;
+  ps::simulation_builder<> b;
+  scene.configure(b);
+  auto sim = b.build();
+  for (int f = 0; f < 5; ++f) (void)sim.advance(frame);
+  const auto a0 = clock::now();
+  const std::size_t c0 = counting_new::count();
+  std::size_t substeps = 0;
+  constexpr int frames = 20;
+  counting_new::arm_trace(true);
+  for (int f = 0; f < frames; ++f) substeps += sim.advance(frame).substeps;
+  counting_new::arm_trace(false);
+  const std::size_t frame_allocations = counting_new::count() - c0;
+  const double frame_s = std::chrono::duration<double>(clock::now() - a0).count() / frames;
+  // What advance() copies at the start of every call, into storage kept from the call before.
+  ps::particle_set fluid_copy = sim.particles();
+  ps::boundary_set boundary_copy = sim.boundary();
+  constexpr int copies = 2000;
+  const std::size_t c1 = counting_new::count();
+  const auto t0 = clock::now();
+  for (int k = 0; k < copies; ++k) {
+    fluid_copy = sim.particles();
+    boundary_copy = sim.boundary();
+  }
+  const double copy_s = std::chrono::duration<double>(clock::now() - t0).count() / copies;
+  const std::size_t copy_allocations = counting_new::count() - c1;
+  const auto t1 = clock::now();
+  for (int k = 0; k < copies; ++k) {
+    std::copy(sim.particles().positions().begin(), sim.particles().positions().end(), fluid_copy.positions().begin());
+    std::copy(sim.particles().velocities().begin(), sim.particles().velocities().end(), fluid_copy.velocities().begin());
+  }
+  const double xv_s = std::chrono::duration<double>(clock::now() - t1).count() / copies;
+  fmt::print(
+      "dam break: {} fluid, {} boundary particles; advance(1/60): {:.3f} ms ({:.1f} sub-steps, {} allocations per frame); "
+      "fluid + boundary copy: {:.2f} us ({:.3f}% of a frame, {} allocations); positions + velocities only: {:.2f} us\n",
+      sim.particles().size(), sim.boundary().size(), frame_s * 1e3, static_cast<double>(substeps) / frames,
+      static_cast<double>(frame_allocations) / frames, copy_s * 1e6, 100 * copy_s / frame_s, copy_allocations, xv_s * 1e6);
+  CHECK(copy_allocations == 0);
 }
