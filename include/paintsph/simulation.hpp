@@ -156,6 +156,11 @@ class basic_simulation {
       r.invalid_frame_dt = true;
       return r;
     }
+    // The roll-back state. Copy assignment reuses the snapshot's arrays, so after the first frame this allocates
+    // nothing while the particle count does not grow. It is the whole state because a sub-step can change any
+    // field and the particle count (absorption, remove_outside); it costs little next to the frame it guards: 19-41
+    // us for the 2,000-particle dam break with its 20,508 wall particles, 0.03-0.04% of a 58-93 ms frame on a
+    // 2-core Xeon (tests/allocation "[rollback_cost]"), of which copying positions and velocities alone is 0.6 us.
     snapshot_ = fluid_;
     snapshot_boundary_ = boundary_;
     const double carried = carried_;

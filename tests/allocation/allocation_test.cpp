@@ -26,9 +26,9 @@
 #include <string>
 
 #include <fmt/format.h>
+#include <tbb/global_control.h>
 #include <paintsph/paintsph.hpp>
 #include <paintsph/scenes/scenes.hpp>
-#include <tbb/global_control.h>
 
 #include "counting_new.hpp"
 
@@ -116,7 +116,7 @@ TEST_CASE("the counting operator new counts") {
   // Direct calls: a new-expression whose result does not escape may be elided by the compiler.
   const std::size_t c0 = counting_new::count(), b0 = counting_new::bytes();
   void* p = ::operator new(24);
-  ::operator delete(p, std::size_t{24});
+  ::operator delete (p, std::size_t{24});
   void* q = ::operator new[](40, std::align_val_t{64});
   ::operator delete[](q, std::align_val_t{64});
   CHECK(counting_new::count() - c0 == 2);
@@ -124,9 +124,9 @@ TEST_CASE("the counting operator new counts") {
 }
 
 TEST_CASE("allocation: paint on paper (pcisph, implicit viscosity, von Mises, curvature Fick, Lucas-Washburn, Akinci)") {
-  using pol = ps::policies<ps::neighbor::uniform_grid, ps::pressure::pcisph, ps::viscosity::implicit, ps::elasticity::von_mises,
-                           ps::diffusion::curvature_fick, ps::absorption::lucas_washburn, ps::kernels::cubic_spline,
-                           ps::surface_tension::akinci>;
+  using pol =
+      ps::policies<ps::neighbor::uniform_grid, ps::pressure::pcisph, ps::viscosity::implicit, ps::elasticity::von_mises,
+                   ps::diffusion::curvature_fick, ps::absorption::lucas_washburn, ps::kernels::cubic_spline, ps::surface_tension::akinci>;
   auto sim = paint_on_paper<pol>({});
   check_no_allocation("paint on paper", sim);
 }

@@ -113,7 +113,8 @@ class particle_set {
   /// Calls f(name, vector, components_per_particle) for every per-particle field: the one registry.
   template <class F>
   void for_each_field(F&& f) {
-    fields_of(pigments_, [&](std::string_view name, std::size_t stride, auto& v) { f(name, v, stride); }, *this);
+    fields_of(
+        pigments_, [&](std::string_view name, std::size_t stride, auto& v) { f(name, v, stride); }, *this);
   }
 
  private:
