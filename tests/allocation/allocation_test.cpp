@@ -96,8 +96,8 @@ ps::paper_material paper() {
   return p;
 }
 
-// A drop of paint of radius 4 mm falling on a 2 cm wide sheet at 1 mm spacing (about 270 fluid and 1,200
-// paper particles).
+// A drop of paint of radius 3 mm falling on a 14 mm wide sheet at 1 mm spacing (about 120 fluid and 590 paper
+// particles).
 template <class P>
 typename ps::simulation_builder<P>::simulation_type paint_on_paper(ps::simulation_settings s) {
   const real dx = real(1e-3);
@@ -105,8 +105,8 @@ typename ps::simulation_builder<P>::simulation_type paint_on_paper(ps::simulatio
   s.max_dt = real(1e-3);
   return ps::simulation_builder<P>{}
       .settings(s)
-      .add_paper(paper(), ps::shapes::box(v3(-10 * dx, -3 * dx, -10 * dx), v3(10 * dx, 0, 10 * dx)))
-      .add_fluid(paint(real(0.5)), ps::shapes::sphere(v3(0, 5 * dx, 0), 4 * dx), v3(0, real(-0.3), 0))
+      .add_paper(paper(), ps::shapes::box(v3(-7 * dx, -3 * dx, -7 * dx), v3(7 * dx, 0, 7 * dx)))
+      .add_fluid(paint(real(0.5)), ps::shapes::sphere(v3(0, 4 * dx, 0), 3 * dx), v3(0, real(-0.3), 0))
       .build();
 }
 
@@ -146,13 +146,13 @@ TEST_CASE("allocation: wcsph water in an open tank (remove_outside)") {
   ps::simulation_settings s;
   s.spacing = dx;
   s.remove_outside = true;
-  s.domain = ps::aabb{v3(-0.04, -0.04, -0.04), v3(0.14, 0.2, 0.1)};
+  s.domain = ps::aabb{v3(-0.04, -0.04, -0.04), v3(0.1, 0.14, 0.08)};
   ps::fluid_material water;
   water.kinematic_viscosity = real(2e-3);
   auto sim = ps::simulation_builder<pol>{}
                  .settings(s)
-                 .add_wall(ps::shapes::container(v3(0, 0, 0), v3(0.1, 0.15, 0.06), 3 * dx))
-                 .add_fluid(water, ps::shapes::box(v3(0, 0, 0), v3(0.1, 0.08, 0.06)))
+                 .add_wall(ps::shapes::container(v3(0, 0, 0), v3(0.06, 0.1, 0.04), 3 * dx))
+                 .add_fluid(water, ps::shapes::box(v3(0, 0, 0), v3(0.06, 0.05, 0.04)))
                  .build();
   check_no_allocation("wcsph tank", sim);
 }
