@@ -1,4 +1,5 @@
-# One test program per module folder (tests/<folder>/*.cpp), sharing one precompiled Catch2 main.
+# One test program per module folder (tests/<folder>/*.cpp), sharing one precompiled Catch2 main. (tests/allocation
+# is one on purpose: it replaces the global operator new, which must not reach the other programs.)
 # Test cases are registered with ctest one by one, so `ctest -j` runs them in parallel.
 find_package(Catch2 2 REQUIRED)
 include(Catch)
@@ -27,7 +28,8 @@ foreach(_dir IN LISTS _test_dirs)
   set(_cost 0)
   if(_dir STREQUAL "validation")
     set(_cost 100)
-  elseif(_dir STREQUAL "scenes" OR _dir STREQUAL "forces" OR _dir STREQUAL "simulation" OR _dir STREQUAL "pressure")
+  elseif(_dir STREQUAL "scenes" OR _dir STREQUAL "forces" OR _dir STREQUAL "simulation" OR _dir STREQUAL "pressure"
+         OR _dir STREQUAL "allocation")
     set(_cost 50)
   endif()
   catch_discover_tests(${_exe} TEST_PREFIX "${_dir}: " DISCOVERY_TIMEOUT 60
