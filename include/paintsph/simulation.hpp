@@ -156,6 +156,11 @@ class basic_simulation {
       r.invalid_frame_dt = true;
       return r;
     }
+    // The roll-back state. Copy assignment reuses the snapshot's arrays, so after the first frame this allocates
+    // nothing while the particle count does not grow. It is the whole state because a sub-step can change any
+    // field and the particle count (absorption, remove_outside); it costs little next to the frame it guards: 19-41
+    // us for the 2,000-particle dam break with its 20,508 wall particles, 0.03-0.04% of a 58-93 ms frame on a
+    // 2-core Xeon (tests/allocation "[rollback_cost]"), of which copying positions and velocities alone is 0.6 us.
     snapshot_ = fluid_;
     snapshot_boundary_ = boundary_;
     const double carried = carried_;
@@ -309,7 +314,7 @@ class basic_simulation {
     auto& grid = grid_;
     if (settings_.reorder_interval > 0 && (steps_ % settings_.reorder_interval) == 0 && fluid_.size() > 0) {
       index_points(grid, fluid_.positions());
-      fluid_.reorder(grid.cell_order());
+      fluid_.reorder(grid.cell_order(), reorder_scratch_);
     }
     const auto stats = index_points(grid, fluid_.positions());
     outside_ = stats.outside;
@@ -443,6 +448,7 @@ class basic_simulation {
   std::vector<fluid_material> materials_;
   std::vector<paper_material> papers_;
   particle_set fluid_, snapshot_;
+  particle_set reorder_scratch_;  // the arrays fluid_.reorder() permutes into (swapped in; kept between calls)
   boundary_set boundary_, snapshot_boundary_;
   kernel_type kernel_;
   typename P::neighbor_type grid_, boundary_grid_;
