@@ -3,12 +3,15 @@
 #include <algorithm>
 #include <cmath>
 
+#include "paintsph/core/validate.hpp"
+
 PAINTSPH_NAMESPACE_BEGIN
 
 drag_handle grab(const particle_set& particles, const vec3& point, real radius) {
+  validate::finite("grab.point", point);
+  validate::positive("grab.radius", radius);
   drag_handle h;
   h.point = point;
-  if (!(radius > 0) || !all_finite(point)) return h;
   const auto x = particles.positions();
   const auto ids = particles.ids();
   const real r2 = radius * radius;
@@ -22,7 +25,13 @@ drag_handle grab(const particle_set& particles, const vec3& point, real radius) 
 }
 
 std::size_t drag(particle_set& particles, drag_handle& handle, const vec3& target, real stiffness, real dt) {
-  if (handle.empty() || !all_finite(target) || !(stiffness >= 0)) return 0;
+  validate::finite("drag.target", target);
+  validate::non_negative("drag.stiffness", stiffness);
+  if (std::isnan(dt)) throw config_error("drag.dt", "nan", "a frame time in s (> 0; a value <= 0 is ignored)");
+  if (handle.ids.size() != handle.offsets.size() || handle.ids.size() != handle.hints.size())
+    throw config_error("drag.handle", fmt::format("{} ids, {} offsets, {} hints", handle.ids.size(), handle.offsets.size(), handle.hints.size()),
+                       "a handle from grab() (as many offsets and hints as ids)");
+  if (handle.empty()) return 0;
   const auto ids = particles.ids();
   const auto x = particles.positions();
   const auto v = particles.velocities();

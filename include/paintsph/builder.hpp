@@ -60,10 +60,12 @@ class simulation_builder {
     settings_.periodic = {x, y, z};
     return *this;
   }
-  /// Replaces all scene settings (spacing, dt limits, ...). A domain in `s` with hi > lo is used as given.
+  /// Replaces all scene settings (spacing, dt limits, ...). A domain in `s` with lo == hi (the default, empty box)
+  /// is fitted around the shapes; any other domain is used as given, and build() rejects it unless it is finite
+  /// with hi - lo >= the spacing on every axis.
   simulation_builder& settings(const simulation_settings& s) {
     settings_ = s;
-    domain_set_ = (s.domain.hi.array() > s.domain.lo.array()).all();
+    domain_set_ = !(s.domain.lo == s.domain.hi);
     return *this;
   }
   /// Number of pigments K carried by every fluid particle (default: the longest material concentration list).
@@ -161,21 +163,22 @@ class simulation_builder {
       papers.push_back(papers_[i].material);
     }
 
-    // Sample every shape.
+    // Sample every shape (counting against settings.max_particles before and after each).
+    std::size_t total = 0;
     std::vector<std::vector<vec3>> fluid_pts(fluids_.size());
     aabb all = fluids_.front().region.bounds;
     for (std::size_t i = 0; i < fluids_.size(); ++i) {
-      fluid_pts[i] =
-          sample_checked("fluid[" + std::to_string(i) + "]", fluids_[i].region, s.spacing, jitter_, seed_ + static_cast<std::uint32_t>(i));
+      fluid_pts[i] = sample_checked("fluid[" + std::to_string(i) + "]", fluids_[i].region, s, jitter_, seed_ + static_cast<std::uint32_t>(i),
+                                    total);
       all = all.merged(fluids_[i].region.bounds);
     }
     std::vector<std::vector<vec3>> wall_pts(walls_.size()), paper_pts(papers_.size());
     for (std::size_t i = 0; i < walls_.size(); ++i) {
-      wall_pts[i] = sample_checked("wall[" + std::to_string(i) + "]", walls_[i], s.spacing, 0, 0);
+      wall_pts[i] = sample_checked("wall[" + std::to_string(i) + "]", walls_[i], s, 0, 0, total);
       all = all.merged(walls_[i].bounds);
     }
     for (std::size_t i = 0; i < papers_.size(); ++i) {
-      paper_pts[i] = sample_checked("paper[" + std::to_string(i) + "].shape", papers_[i].region, s.spacing, 0, 0);
+      paper_pts[i] = sample_checked("paper[" + std::to_string(i) + "].shape", papers_[i].region, s, 0, 0, total);
       all = all.merged(papers_[i].region.bounds);
     }
     if (!domain_set_) {
@@ -184,8 +187,11 @@ class simulation_builder {
     }
     validate::finite("settings.domain.lo", s.domain.lo);
     validate::finite("settings.domain.hi", s.domain.hi);
-    if (!(s.domain.hi.array() > s.domain.lo.array()).all())
-      throw config_error("settings.domain", "a box with hi <= lo on some axis", "hi > lo on every axis");
+    for (int a = 0; a < 3; ++a)
+      if (!(s.domain.hi[a] - s.domain.lo[a] >= s.spacing))
+        throw config_error(fmt::format("settings.domain ({} axis)", "xyz"[a]),
+                           fmt::format("[{}, {}] m, an extent of {} m", s.domain.lo[a], s.domain.hi[a], s.domain.hi[a] - s.domain.lo[a]),
+                           fmt::format("hi - lo >= the spacing {} m on every axis", s.spacing));
     if (neighbor::uniform_grid::cells_needed(s.domain, s.support()) > neighbor::max_cells)
       throw config_error("settings.domain",
                          fmt::format("extent ({}, {}, {}) m", s.domain.size().x(), s.domain.size().y(), s.domain.size().z()),
@@ -243,9 +249,23 @@ class simulation_builder {
     paintsph::shape region;
   };
 
-  static std::vector<vec3> sample_checked(const std::string& where, const shape& sh, real spacing, real jitter, std::uint32_t seed) {
+  static std::vector<vec3> sample_checked(const std::string& where, const shape& sh, const simulation_settings& settings, real jitter,
+                                          std::uint32_t seed, std::size_t& total) {
+    const real spacing = settings.spacing;
+    const std::size_t limit = settings.max_particles;
     validate::finite(where + ".bounds.lo", sh.bounds.lo);
     validate::finite(where + ".bounds.hi", sh.bounds.hi);
+    const auto too_many = [&](const std::string& what) {
+      return config_error(where + " (" + sh.name + ")", what + fmt::format(" beside {} particles of the shapes before it", total),
+                          fmt::format("a scene of at most settings.max_particles = {} particles", limit));
+    };
+    if (sh.points.empty() && sh.inside && !sh.lattice) {  // sample() visits every lattice point of the bounds
+      double n = 1;
+      for (int a = 0; a < 3; ++a) n *= std::max(0.0, std::floor(static_cast<double>(sh.bounds.size()[a]) / static_cast<double>(spacing) + 1e-3));
+      if (n + static_cast<double>(total) > static_cast<double>(limit))
+        throw too_many(fmt::format("{:.3g} lattice points in its bounding box at spacing {} m", n, spacing));
+    }
+    if (sh.points.size() > limit - std::min(limit, total)) throw too_many(fmt::format("{} points", sh.points.size()));
     if (sh.points.empty()) {
       const vec3 e = sh.bounds.size();
       if (e.minCoeff() < spacing)
@@ -254,6 +274,8 @@ class simulation_builder {
     }
     auto pts = shapes::sample(sh, spacing, jitter, seed);
     if (pts.empty()) throw config_error(where + " (" + sh.name + ")", "0 particles", "a shape that holds at least one lattice point");
+    if (pts.size() > limit - std::min(limit, total)) throw too_many(fmt::format("{} particles", pts.size()));
+    total += pts.size();
     for (const auto& p : pts) validate::finite(where + ".points", p);
     return pts;
   }

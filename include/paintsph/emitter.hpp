@@ -35,6 +35,7 @@
 
 #include "paintsph/core/error.hpp"
 #include "paintsph/core/particle_set.hpp"
+#include "paintsph/core/shapes.hpp"
 #include "paintsph/core/validate.hpp"
 #include "paintsph/core/vec.hpp"
 
@@ -75,14 +76,20 @@ class nozzle {
 
   /// Lattice points across the disc for particle spacing `spacing` (m), relative to the disc centre, m: the
   /// points s (i e1 + j e2) with |.| <= radius, e1, e2 an orthonormal basis of the plane normal to
-  /// direction (the first point is the centre). One layer of the stream.
+  /// direction (the first point is the centre). One layer of the stream. Throws config_error ("nozzle.radius")
+  /// for a spacing that is not > 0 or a disc of more than shapes::max_points lattice points.
   [[nodiscard]] std::vector<vec3> disc(real spacing) const {
     const vec3 d = settings.direction.normalized();
     const vec3 a = std::abs(d.x()) <= std::abs(d.y()) && std::abs(d.x()) <= std::abs(d.z()) ? vec3::UnitX()
                    : std::abs(d.y()) <= std::abs(d.z())                                     ? vec3::UnitY()
                                                                                             : vec3::UnitZ();
     const vec3 e1 = d.cross(a).normalized(), e2 = d.cross(e1);
-    const int m = static_cast<int>(std::ceil(settings.radius / spacing));
+    const double ratio = spacing > 0 ? std::ceil(static_cast<double>(settings.radius) / static_cast<double>(spacing)) : 0.0;
+    if (!(spacing > 0) || !((2 * ratio + 1) * (2 * ratio + 1) <= static_cast<double>(shapes::max_points)))
+      throw config_error("nozzle.radius", fmt::format("{} m at spacing {} m", settings.radius, spacing),
+                         fmt::format("a disc of at most shapes::max_points = {} lattice points (radius / spacing <= {})", shapes::max_points,
+                                     static_cast<int>(std::sqrt(static_cast<double>(shapes::max_points)) / 2 - 1)));
+    const int m = static_cast<int>(ratio);
     const double r2 = static_cast<double>(settings.radius) * static_cast<double>(settings.radius) * (1 + 1e-6);
     std::vector<vec3> pts{vec3::Zero()};
     for (int j = -m; j <= m; ++j)
@@ -105,8 +112,9 @@ class nozzle {
 
   /// Emits what flows out during the coming dt seconds (call it before sim.advance(dt)), then moves the
   /// nozzle by velocity dt. Returns the number of particles added (a multiple of the disc size). Throws
-  /// config_error on bad settings, dt <= 0, or (from add_particles, leaving the simulation unchanged) an
-  /// unknown material or a layer outside the domain.
+  /// config_error on bad settings, dt <= 0, a flow that would take the simulation past
+  /// simulation_settings::max_particles ("nozzle.rate", checked before any point is made), or (from
+  /// add_particles, leaving the simulation unchanged) an unknown material or a layer outside the domain.
   template <class Sim>
   std::size_t emit(Sim& sim, real dt) {
     settings.validate();
@@ -122,7 +130,16 @@ class nozzle {
     const double ds = static_cast<double>(s);
     const double rate_p = static_cast<double>(settings.rate) / (ds * ds * ds);  // particles per second
     const double before = owed_;
-    owed_ += rate_p * static_cast<double>(dt);
+    // The particles due now must fit under settings.max_particles: checked before any point is made, leaving
+    // the nozzle and the simulation unchanged.
+    const double due = owed_ + rate_p * static_cast<double>(dt);
+    const double room = static_cast<double>(sim.settings().max_particles) -
+                        static_cast<double>(sim.particles().size() + sim.boundary().size());
+    if (!(std::floor(due / n) * n <= room))
+      throw config_error("nozzle.rate", fmt::format("{} m^3/s over dt = {} s at spacing {} m ({:.3g} particles due)", settings.rate, dt, s, due),
+                         fmt::format("a flow that keeps the simulation within settings.max_particles = {} particles ({} held now)",
+                                     sim.settings().max_particles, sim.particles().size() + sim.boundary().size()));
+    owed_ = due;
     const vec3 d = settings.direction.normalized();
     const real speed = std::max(settings.exit_speed, static_cast<real>(static_cast<double>(settings.rate) / (n * ds * ds)));
 

@@ -31,12 +31,15 @@ struct drag_handle {
   [[nodiscard]] bool empty() const noexcept { return ids.empty(); }
 };
 
-/// Grabs every particle within `radius` (m, > 0) of `point` (m). An empty handle when none is near.
+/// Grabs every particle within `radius` (m, finite, > 0) of `point` (m, finite). An empty handle when none is
+/// near. Throws config_error ("grab.point", "grab.radius") on a non-finite point or a radius that is not > 0.
 [[nodiscard]] drag_handle grab(const particle_set& particles, const vec3& point, real radius);
 
 /// Sets the velocities of the handle's particles toward target + offset: v = min(stiffness, 1/dt) (goal - x).
 /// stiffness in 1/s (>= 0), dt the frame time in s (> 0; ignored when <= 0). Particles of the handle that
-/// no longer exist are skipped. Returns how many particles were driven.
+/// no longer exist are skipped. Returns how many particles were driven. Throws config_error, changing no
+/// velocity, on a non-finite target ("drag.target"), a negative or non-finite stiffness ("drag.stiffness"),
+/// a NaN dt ("drag.dt") or a handle whose offsets or hints do not match its ids ("drag.handle").
 std::size_t drag(particle_set& particles, drag_handle& handle, const vec3& target, real stiffness, real dt);
 
 PAINTSPH_NAMESPACE_END

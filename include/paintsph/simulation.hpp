@@ -56,6 +56,12 @@ struct simulation_settings {
   real min_substep_fraction = real(0.5);
   std::size_t max_substeps = 20000;   ///< per advance() call; reaching it sets frame_incomplete, in [1, 1e7]
   std::size_t reorder_interval = 25;  ///< sort particles into cell order every this many sub-steps (0 = never)
+  /// Most particles (fluid plus boundary) the scene may hold, in [1, 4294967295] (particle ids are 32-bit). build()
+  /// checks each shape's lattice count against it before sampling (an inside-test shape counts every lattice point of
+  /// its bounding box) and add_particles() checks the new total, so that a scene asking for 1e9 particles fails with a
+  /// config_error naming this field instead of std::bad_alloc or the out-of-memory killer. Raise it for bigger scenes
+  /// (about 0.5 to 1 kB of memory per particle).
+  std::size_t max_particles = 100'000'000;
   /// What happens to a fluid particle that leaves `domain` (a splash over a tray wall, a stream off the canvas):
   /// false keeps it (it falls on, sets step_report::particles_left_domain, and its speed can shrink the CFL step);
   /// true removes it at the end of the sub-step it left in and counts it in step_report::removed_outside.
@@ -87,6 +93,7 @@ struct simulation_settings {
     validate::in_range("settings.fixed_dt", fixed_dt, real(0), real(1));
     validate::in_range("settings.min_substep_fraction", min_substep_fraction, real(0.01), real(1));
     validate::in_range("settings.max_substeps", max_substeps, std::size_t{1}, std::size_t{10000000});
+    validate::in_range("settings.max_particles", max_particles, std::size_t{1}, std::size_t{4294967295});
     for (int a = 0; a < 3; ++a) {
       if (!periodic[static_cast<std::size_t>(a)]) continue;
       const std::string field = fmt::format("settings.periodic[{}] ({})", a, "xyz"[a]);
@@ -238,12 +245,17 @@ class basic_simulation {
   /// Adds fluid particles of an existing material at run time (emitters, pours), between advance()
   /// calls. Each gets the material's calibrated mass and initial concentrations, velocity `v` (m/s), a
   /// new stable id, and zero strain and penetration. Throws config_error, leaving the particles as they
-  /// were, when the material index is unknown or a position is non-finite or outside the domain.
+  /// were, when the material index is unknown, a position is non-finite or outside the domain, or the new
+  /// total would exceed settings.max_particles.
   /// Returns the index of the first new particle.
   std::size_t add_particles(std::uint16_t material, std::span<const vec3> positions, const vec3& v = vec3::Zero()) {
     if (material >= materials_.size())
       throw config_error("add_particles.material", std::to_string(material), fmt::format("an index below {}", materials_.size()));
     validate::finite("add_particles.velocity", v);
+    if (positions.size() > settings_.max_particles - std::min(settings_.max_particles, fluid_.size() + boundary_.size()))
+      throw config_error("add_particles.positions", fmt::format("{} new particles beside {} fluid and {} boundary ones", positions.size(),
+                                                                fluid_.size(), boundary_.size()),
+                         fmt::format("a total of at most settings.max_particles = {}", settings_.max_particles));
     for (const vec3& p : positions) {
       validate::finite("add_particles.positions", p);
       if (!settings_.domain.contains(p))

@@ -35,6 +35,7 @@ paper_map_spec paper_map_spec::covering(const vec3& lo, const vec3& hi, real cel
 
 paper_map::paper_map(const paper_map_spec& spec, std::size_t pigments) : spec_(spec), pigments_(pigments) {
   spec_.validate();
+  validate::in_range("paper_map.pigments", pigments, std::size_t{0}, max_pigments);
   const std::size_t n = static_cast<std::size_t>(spec_.columns) * static_cast<std::size_t>(spec_.rows);
   pigment_.assign(n * pigments_, real(0));
   residue_.assign(n, real(0));

@@ -5,6 +5,9 @@
 #include <cmath>
 #include <random>
 
+#include "paintsph/core/error.hpp"
+#include "paintsph/core/validate.hpp"
+
 PAINTSPH_NAMESPACE_BEGIN
 
 namespace shapes {
@@ -68,6 +71,7 @@ shape union_of(std::vector<shape> parts) {
 }
 
 shape container(const vec3& lo, const vec3& hi, real wall, bool open_top) {
+  validate::non_negative("container.wall", wall);
   const vec3 olo = lo - vec3::Constant(wall);
   vec3 ohi = hi + vec3::Constant(wall);
   if (open_top) ohi.y() = hi.y();
@@ -81,7 +85,21 @@ shape container(const vec3& lo, const vec3& hi, real wall, bool open_top) {
           },
           {},
           [lo, hi, wall, open_top](real spacing) {
-            const int layers = std::max(1, static_cast<int>(std::floor(wall / spacing + real(1e-3))));
+            const double want = std::floor(static_cast<double>(wall) / static_cast<double>(spacing) + 1e-3);
+            if (!(want < static_cast<double>(max_points)))
+              throw config_error("container.wall", fmt::format("{} m ({:.3g} layers of the spacing {} m)", wall, want, spacing),
+                                 fmt::format("at most shapes::max_points = {} layers", max_points));
+            const int layers = std::max(1, static_cast<int>(want));
+            // Count the wall points (all lattice points minus the interior ones) before allocating any.
+            double all = 1, interior = 1;
+            for (int a = 0; a < 3; ++a) {
+              const double n = std::max(0.0, std::floor(static_cast<double>(hi[a] - lo[a]) / static_cast<double>(spacing) + 1e-3));
+              all *= n + static_cast<double>(layers) * (a == 1 && open_top ? 1 : 2);
+              interior *= n;
+            }
+            if (!(all - interior <= static_cast<double>(max_points)))
+              throw config_error("container", fmt::format("{:.3g} wall points at spacing {} m", all - interior, spacing),
+                                 fmt::format("at most shapes::max_points = {} points", max_points));
             // Per axis: wall coordinates below lo, the interior sampled like a box, wall coordinates above hi
             // (none above hi.y for an open top); `is_wall` marks the wall ones.
             std::array<std::vector<real>, 3> c;
@@ -115,6 +133,7 @@ shape container(const vec3& lo, const vec3& hi, real wall, bool open_top) {
 }
 
 shape points(std::vector<vec3> pts, std::string name) {
+  for (std::size_t i = 0; i < pts.size(); ++i) validate::finite(fmt::format("{}.points[{}]", name, i), pts[i]);
   shape s;
   s.name = std::move(name);
   if (!pts.empty()) {
@@ -128,6 +147,10 @@ shape points(std::vector<vec3> pts, std::string name) {
 std::vector<vec3> sample(const shape& s, real spacing, real jitter, std::uint32_t seed) {
   std::vector<vec3> out = s.points;
   if (!(spacing > 0)) return out;
+  if ((s.inside || s.lattice) && s.points.empty()) {
+    validate::finite(s.name + ".bounds.lo", s.bounds.lo);
+    validate::finite(s.name + ".bounds.hi", s.bounds.hi);
+  }
   std::mt19937 rng(seed);
   std::uniform_real_distribution<real> u(-jitter * spacing, jitter * spacing);
   if (s.lattice && s.points.empty()) {
@@ -136,9 +159,14 @@ std::vector<vec3> sample(const shape& s, real spacing, real jitter, std::uint32_
   }
   if (!s.inside) return out;
   const vec3 e = s.bounds.size();
+  double nd[3];
+  for (int a = 0; a < 3; ++a) nd[a] = std::floor(static_cast<double>(e[a]) / static_cast<double>(spacing) + 1e-3);
+  if (nd[0] <= 0 || nd[1] <= 0 || nd[2] <= 0) return out;  // the shape is thinner than one spacing on some axis
+  if (nd[0] * nd[1] * nd[2] > static_cast<double>(max_points))
+    throw config_error(s.name, fmt::format("{:.3g} lattice points in its bounding box at spacing {} m", nd[0] * nd[1] * nd[2], spacing),
+                       fmt::format("at most shapes::max_points = {} points", max_points));
   ivec3 n;
-  for (int a = 0; a < 3; ++a) n[a] = static_cast<int>(std::floor(e[a] / spacing + real(1e-3)));
-  if ((n.array() <= 0).any()) return out;  // the shape is thinner than one spacing on some axis
+  for (int a = 0; a < 3; ++a) n[a] = static_cast<int>(nd[a]);
   // Centre the lattice in the box so that symmetric shapes sample symmetrically.
   const vec3 start = s.bounds.lo + (e - n.cast<real>() * spacing) / 2 + vec3::Constant(spacing / 2);
   for (int k = 0; k < n.z(); ++k)

@@ -114,8 +114,11 @@ void canvas::rasterise(const dab_t& d, std::size_t row_begin, std::size_t row_en
 }
 
 void canvas::dab(real cx, real cy, real scale) {
+  if (!(std::isfinite(scale) && scale >= 0)) throw config_error("canvas.dab.scale", fmt::format("{}", scale), "a finite value >= 0");
+  if (!(std::isfinite(cx) && std::isfinite(cy)))
+    throw config_error("canvas.dab.centre", fmt::format("({}, {})", cx, cy), "finite pixel coordinates");
   dabs_.clear();
-  if (!(scale > 0) || !std::isfinite(cx) || !std::isfinite(cy)) return;
+  if (scale == 0) return;
   dabs_.push_back({static_cast<float>(cx), static_cast<float>(cy), static_cast<float>(s_.ink_per_dab * scale)});
   stamp_dabs();
 }

@@ -146,6 +146,18 @@ ply_file parse(const std::filesystem::path& path) {
     }
   }
   if (!format_ok) throw fail("no format line in the PLY header");
+  // Every row takes at least its fixed-size properties and list counts: a header that claims more rows than
+  // the file can hold is rejected here, before a reader sizes its arrays by the claimed count.
+  const double body = static_cast<double>(d.size() - f.body);
+  double needed = 0;
+  for (const element& e : f.elements) {
+    std::size_t row = 0;
+    for (const prop& p : e.props) row += p.list ? size_of(p.count_type) : size_of(p.type);
+    needed += static_cast<double>(e.count) * static_cast<double>(row);
+    if (needed > body)
+      throw fail(fmt::format("the header claims {} '{}' rows of at least {} bytes each, more than the {} bytes after the header", e.count,
+                             e.name, row, d.size() - f.body));
+  }
   return f;
 }
 

@@ -90,6 +90,13 @@ image read_png(const std::filesystem::path& path) {
   png_set_interlace_handling(png);
   png_read_update_info(png, info);
   const png_uint_32 w = png_get_image_width(png, info), h = png_get_image_height(png, info);
+  if (static_cast<double>(w) * static_cast<double>(h) > static_cast<double>(max_png_pixels)) {
+    png_destroy_read_struct(&png, &info, nullptr);
+    delete result;
+    delete rows;
+    throw io_error(fmt::format("cannot read {}: its header claims {} x {} pixels, more than io::max_png_pixels = {}", path.string(), w, h,
+                               max_png_pixels));
+  }
   *result = image(w, h);
   rows->resize(h);
   for (png_uint_32 y = 0; y < h; ++y) (*rows)[y] = reinterpret_cast<png_bytep>(&result->at(0, y));

@@ -188,7 +188,7 @@ void dispatch(const splat_settings& s, bool plane, Run&& run) {
 void particle_source::validate() const {
   if (positions.size() >= std::size_t{0xffffffffu})
     throw config_error("particle_source.positions.size()", fmt::format("{}", positions.size()), "fewer than 2^32 - 1 particles");
-  if (uniform_volume < real(0) || !std::isfinite(uniform_volume))
+  if (!std::isfinite(uniform_volume) || uniform_volume < real(0))
     throw config_error("particle_source.uniform_volume", fmt::format("{}", uniform_volume),
                        "a finite value >= 0 m^3 (0 = use masses / densities)");
   if (uniform_volume == real(0)) {

@@ -44,7 +44,9 @@ struct paper_map_spec {
 class paper_map {
  public:
   paper_map() = default;
-  /// A zeroed map with `pigments` pigment layers (validates the spec).
+  /// Most pigment layers a map holds (the builder's limit on pigments per particle).
+  static constexpr std::size_t max_pigments = 64;
+  /// A zeroed map with `pigments` pigment layers, in [0, max_pigments] (validates the spec and the count).
   paper_map(const paper_map_spec& spec, std::size_t pigments);
 
   /// Placement and resolution.

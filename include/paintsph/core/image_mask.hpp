@@ -44,8 +44,8 @@ struct image_mask_settings {
 /// Number of pixels of `img` whose ink value is above the threshold.
 [[nodiscard]] std::size_t image_mask_count(const image& img, const image_mask_settings& s);
 
-/// Particles from an image in memory; `name` labels errors. Throws config_error for bad settings or when
-/// no pixel is above the threshold (empty mask).
+/// Particles from an image in memory; `name` labels errors. Throws config_error for bad settings, when
+/// no pixel is above the threshold (empty mask), or when ink pixels times layers exceeds shapes::max_points.
 [[nodiscard]] shape image_mask(const image& img, const image_mask_settings& s, const std::string& name = "image_mask");
 
 /// Particles from a PNG file. Throws io_error naming the path when the file is missing or is not a

@@ -55,7 +55,8 @@ class canvas {
   /// Stamps one dab for every position within stamp_distance of the plane; returns how many dabs.
   std::size_t stamp(std::span<const vec3> positions);
   /// Adds one dab centred at canvas pixel coordinates (cx, cy) (pixel (px, py) has its centre at
-  /// (px + 1/2, py + 1/2)), with its amount scaled by `scale` (>= 0).
+  /// (px + 1/2, py + 1/2)), with its amount scaled by `scale` (finite, >= 0). Throws config_error, leaving the
+  /// canvas unchanged, on a non-finite centre ("canvas.dab.centre") or scale ("canvas.dab.scale").
   void dab(real cx, real cy, real scale = 1);
   /// Canvas pixel coordinates (column, row) of a world position projected onto the plane.
   [[nodiscard]] vec2 to_canvas(const vec3& p) const noexcept;

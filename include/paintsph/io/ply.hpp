@@ -26,7 +26,9 @@ void write_particles_ply(const std::filesystem::path& path, const particle_set& 
                          std::span<const std::uint8_t> skip = {});
 
 /// Reads a particle PLY (as written above, or any binary PLY with x y z). Throws io_error naming the path
-/// when the file is missing, not a binary little-endian PLY, truncated, or has no x y z.
+/// when the file is missing, not a binary little-endian PLY, truncated, or has no x y z. The element counts of the
+/// header are checked against the file size before anything is allocated (a header claiming 4e9 vertices in a
+/// small file is an io_error, not std::bad_alloc).
 [[nodiscard]] particle_table read_particles_ply(const std::filesystem::path& path);
 
 /// Writes a triangle mesh (normals too when mesh.normals is filled). Throws io_error naming the path.
