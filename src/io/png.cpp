@@ -6,6 +6,7 @@
 #include <memory>
 #include <vector>
 
+#include "file_buffer.hpp"
 #include "paintsph/core/error.hpp"
 
 PAINTSPH_NAMESPACE_BEGIN
@@ -28,23 +29,23 @@ void png_warning_fn(png_structp, png_const_charp) {}
 
 void write_png(const std::filesystem::path& path, const image& img) {
   if (img.width() == 0 || img.height() == 0) throw io_error(fmt::format("cannot write {}: the image is empty", path.string()));
-  if (path.has_parent_path()) {
-    std::error_code ec;
-    std::filesystem::create_directories(path.parent_path(), ec);
-  }
-  file_ptr f(std::fopen(path.c_str(), "wb"));
-  if (!f) throw io_error(fmt::format("cannot open {} for writing", path.string()));
+  const detail::staged_output staged(path);  // a failed write leaves an existing file untouched
+  file_ptr f(staged.open());
   std::string message;
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &message, png_error_fn, png_warning_fn);
   png_infop info = png != nullptr ? png_create_info_struct(png) : nullptr;
   if (png == nullptr || info == nullptr) {
     png_destroy_write_struct(&png, nullptr);
+    f.reset();
+    staged.discard();
     throw io_error("libpng could not allocate a writer");
   }
   std::vector<png_bytep> rows(img.height());
   // libpng reports errors by longjmp; nothing with a destructor is created between setjmp and the end.
   if (setjmp(png_jmpbuf(png))) {
     png_destroy_write_struct(&png, &info);
+    f.reset();
+    staged.discard();
     throw io_error(fmt::format("cannot write {}: {}", path.string(), message));
   }
   png_init_io(png, f.get());
@@ -57,6 +58,13 @@ void write_png(const std::filesystem::path& path, const image& img) {
   png_write_image(png, rows.data());
   png_write_end(png, nullptr);
   png_destroy_write_struct(&png, &info);
+  const bool closed = std::fclose(f.release()) == 0;
+  if (!closed) {
+    const int why = errno;
+    staged.discard();
+    throw io_error(fmt::format("cannot write {}: {}", path.string(), std::strerror(why)));
+  }
+  staged.commit();
 }
 
 image read_png(const std::filesystem::path& path) {

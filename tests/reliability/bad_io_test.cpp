@@ -120,6 +120,17 @@ TEST_CASE("bad input: readers name the path and the trouble") {
       file("negative.ply", ply(tri_vertices + "element face 1\nproperty list char uint vertex_indices\n", tri_body + std::string(1, '\xff')));
   const fs::path mesh_4e9_faces =
       file("faces.ply", ply(tri_vertices + "element face 4000000000\nproperty list uchar uint vertex_indices\n", tri_body + face(3, {0, 1, 2})));
+  const std::string xyz_plus = "element vertex 1\nproperty float x\nproperty float y\nproperty float z\n";
+  const fs::path ply_material = file("material.ply", ply(xyz_plus + "property float material\n", floats({0, 0, 0, 1e30f})));
+  const fs::path ply_id = file("id.ply", ply(xyz_plus + "property float id\n", floats({0, 0, 0, std::numeric_limits<float>::quiet_NaN()})));
+  const fs::path mesh_float_count =
+      file("fcount.ply", ply(tri_vertices + "element face 1\nproperty list float uint vertex_indices\n", tri_body + floats({1e30f})));
+  const fs::path mesh_float_index =
+      file("findex.ply", ply(tri_vertices + "element face 1\nproperty list uchar float vertex_indices\n",
+                             tri_body + std::string(1, '\x03') + floats({0, 1, 1e20f})));
+  const fs::path mesh_nan_index =
+      file("nanindex.ply", ply(tri_vertices + "element face 1\nproperty list uchar float vertex_indices\n",
+                               tri_body + std::string(1, '\x03') + floats({0, 1, std::numeric_limits<float>::quiet_NaN()})));
   const fs::path obj_short = file("short.obj", "v 0 0 0\nv 1 0\n");
   const fs::path obj_index = file("index.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 x\n");
   const fs::path obj_range = file("range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n");
@@ -155,7 +166,14 @@ TEST_CASE("bad input: readers name the path and the trouble") {
       {"mesh ply index out of range", [&] { (void)ps::io::read_mesh_ply(mesh_range); }, mesh_range.string(), "uses vertex 7 of 3"},
       {"mesh ply face of two vertices", [&] { (void)ps::io::read_mesh_ply(mesh_two); }, mesh_two.string(), "face 0 has 2 vertices"},
       {"mesh ply face without a list", [&] { (void)ps::io::read_mesh_ply(mesh_no_list); }, mesh_no_list.string(), "no vertex_indices"},
-      {"mesh ply negative list length", [&] { (void)ps::io::read_mesh_ply(mesh_negative); }, mesh_negative.string(), "negative list length"},
+      {"mesh ply negative list length", [&] { (void)ps::io::read_mesh_ply(mesh_negative); }, mesh_negative.string(), "negative or non-finite list length"},
+      {"ply material of 1e30", [&] { (void)ps::io::read_particles_ply(ply_material); }, ply_material.string(), "vertex 0 has material 1.00000001504",
+       "a whole number in [0, 65535]"},
+      {"ply id NaN", [&] { (void)ps::io::read_particles_ply(ply_id); }, ply_id.string(), "vertex 0 has id nan"},
+      {"mesh ply list length 1e30", [&] { (void)ps::io::read_mesh_ply(mesh_float_count); }, mesh_float_count.string(), "list length 1.00000001504"},
+      {"mesh ply vertex index 1e20", [&] { (void)ps::io::read_mesh_ply(mesh_float_index); }, mesh_float_index.string(),
+       "vertex index 1.00000002004"},
+      {"mesh ply vertex index NaN", [&] { (void)ps::io::read_mesh_ply(mesh_nan_index); }, mesh_nan_index.string(), "vertex index nan"},
       {"obj missing", [&] { (void)ps::io::read_obj(missing); }, missing.string(), "cannot open"},
       {"obj vertex of two numbers", [&] { (void)ps::io::read_obj(obj_short); }, obj_short.string(), "needs three numbers"},
       {"obj bad face index", [&] { (void)ps::io::read_obj(obj_index); }, obj_index.string(), "bad face index 'x'"},
@@ -204,14 +222,17 @@ TEST_CASE("bad input: writers reject bad input without clobbering the file") {
       {"mesh ply onto a folder", [&] { ps::io::write_mesh_ply(d, mesh); }, d.string(), "cannot open"},
       {"obj under a file", [&] { ps::io::write_obj(a_file, mesh); }, a_file.string(), "cannot open"},
       {"vtu onto a folder", [&] { ps::io::write_particles_vtu(d, p); }, d.string(), "cannot open"},
+      {"particle ply onto a full disk", [&] { ps::io::write_particles_ply("/dev/full", p); }, "/dev/full", "No space left on device"},
+      {"png onto a full disk", [&] { ps::io::write_png("/dev/full", ps::image(64, 64)); }, "/dev/full", "No space left on device"},
   };
   const std::size_t n = bad_input::run<ps::config_error>(config_cases) + bad_input::run<ps::io_error>(io_cases);
-  CHECK(n == 10);
+  CHECK(n == 12);
   for (std::size_t k = 0; k < outputs.size(); ++k) {
     INFO(outputs[k].string());
     CHECK(bad_input::bytes_of(outputs[k]) == before[k]);
   }
   CHECK(fs::is_directory(d));
+  for (const auto& f : fs::directory_iterator(d)) CHECK(f.path().extension() != ".partial");  // no temporary file is left behind
   CHECK(fs::is_regular_file(pply));
 }
 

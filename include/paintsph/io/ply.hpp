@@ -21,7 +21,7 @@ namespace io {
 
 /// Writes the particles of `set` (position plus the chosen attributes). Particles whose `skip` flag is
 /// non-zero are left out (`skip` empty = none; otherwise its size must equal set.size(), else config_error).
-/// Creates missing parent folders; throws io_error naming the path when it cannot write.
+/// Writes to a temporary sibling file renamed over `path` when complete (a failed write leaves a file already there untouched) and creates missing parent folders; throws io_error naming the path when it cannot write.
 void write_particles_ply(const std::filesystem::path& path, const particle_set& set, const particle_fields& fields = {},
                          std::span<const std::uint8_t> skip = {});
 
@@ -31,7 +31,8 @@ void write_particles_ply(const std::filesystem::path& path, const particle_set& 
 /// small file is an io_error, not std::bad_alloc).
 [[nodiscard]] particle_table read_particles_ply(const std::filesystem::path& path);
 
-/// Writes a triangle mesh (normals too when mesh.normals is filled). Throws io_error naming the path.
+/// Writes a triangle mesh (normals too when mesh.normals is filled), staged like write_particles_ply (a failed
+/// write leaves a file already there untouched). Throws io_error naming the path.
 void write_mesh_ply(const std::filesystem::path& path, const render::triangle_mesh& mesh);
 
 /// Reads a triangle mesh. Throws io_error naming the path on a missing, malformed or truncated file or
