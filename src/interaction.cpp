@@ -29,7 +29,8 @@ std::size_t drag(particle_set& particles, drag_handle& handle, const vec3& targe
   validate::non_negative("drag.stiffness", stiffness);
   if (std::isnan(dt)) throw config_error("drag.dt", "nan", "a frame time in s (> 0; a value <= 0 is ignored)");
   if (handle.ids.size() != handle.offsets.size() || handle.ids.size() != handle.hints.size())
-    throw config_error("drag.handle", fmt::format("{} ids, {} offsets, {} hints", handle.ids.size(), handle.offsets.size(), handle.hints.size()),
+    throw config_error("drag.handle",
+                       fmt::format("{} ids, {} offsets, {} hints", handle.ids.size(), handle.offsets.size(), handle.hints.size()),
                        "a handle from grab() (as many offsets and hints as ids)");
   if (handle.empty()) return 0;
   const auto ids = particles.ids();

@@ -168,8 +168,8 @@ class simulation_builder {
     std::vector<std::vector<vec3>> fluid_pts(fluids_.size());
     aabb all = fluids_.front().region.bounds;
     for (std::size_t i = 0; i < fluids_.size(); ++i) {
-      fluid_pts[i] = sample_checked("fluid[" + std::to_string(i) + "]", fluids_[i].region, s, jitter_, seed_ + static_cast<std::uint32_t>(i),
-                                    total);
+      fluid_pts[i] =
+          sample_checked("fluid[" + std::to_string(i) + "]", fluids_[i].region, s, jitter_, seed_ + static_cast<std::uint32_t>(i), total);
       all = all.merged(fluids_[i].region.bounds);
     }
     std::vector<std::vector<vec3>> wall_pts(walls_.size()), paper_pts(papers_.size());
@@ -261,7 +261,8 @@ class simulation_builder {
     };
     if (sh.points.empty() && sh.inside && !sh.lattice) {  // sample() visits every lattice point of the bounds
       double n = 1;
-      for (int a = 0; a < 3; ++a) n *= std::max(0.0, std::floor(static_cast<double>(sh.bounds.size()[a]) / static_cast<double>(spacing) + 1e-3));
+      for (int a = 0; a < 3; ++a)
+        n *= std::max(0.0, std::floor(static_cast<double>(sh.bounds.size()[a]) / static_cast<double>(spacing) + 1e-3));
       if (n + static_cast<double>(total) > static_cast<double>(limit))
         throw too_many(fmt::format("{:.3g} lattice points in its bounding box at spacing {} m", n, spacing));
     }

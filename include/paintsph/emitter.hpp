@@ -87,8 +87,8 @@ class nozzle {
     const double ratio = spacing > 0 ? std::ceil(static_cast<double>(settings.radius) / static_cast<double>(spacing)) : 0.0;
     if (!(spacing > 0) || !((2 * ratio + 1) * (2 * ratio + 1) <= static_cast<double>(shapes::max_points)))
       throw config_error("nozzle.radius", fmt::format("{} m at spacing {} m", settings.radius, spacing),
-                         fmt::format("a disc of at most shapes::max_points = {} lattice points (radius / spacing <= {})", shapes::max_points,
-                                     static_cast<int>(std::sqrt(static_cast<double>(shapes::max_points)) / 2 - 1)));
+                         fmt::format("a disc of at most shapes::max_points = {} lattice points (radius / spacing <= {})",
+                                     shapes::max_points, static_cast<int>(std::sqrt(static_cast<double>(shapes::max_points)) / 2 - 1)));
     const int m = static_cast<int>(ratio);
     const double r2 = static_cast<double>(settings.radius) * static_cast<double>(settings.radius) * (1 + 1e-6);
     std::vector<vec3> pts{vec3::Zero()};
@@ -114,7 +114,8 @@ class nozzle {
   /// nozzle by velocity dt. Returns the number of particles added (a multiple of the disc size). Throws
   /// config_error on bad settings, dt <= 0, a flow that would take the simulation past
   /// simulation_settings::max_particles ("nozzle.rate", checked before any point is made), or (from
-  /// add_particles, leaving the simulation unchanged) an unknown material or a layer outside the domain.
+  /// add_particles) an unknown material or a layer outside the domain. On any throw the simulation and the
+  /// nozzle's counters (owed(), emitted(), layers(), elapsed()) and position are unchanged.
   template <class Sim>
   std::size_t emit(Sim& sim, real dt) {
     settings.validate();
@@ -133,13 +134,14 @@ class nozzle {
     // The particles due now must fit under settings.max_particles: checked before any point is made, leaving
     // the nozzle and the simulation unchanged.
     const double due = owed_ + rate_p * static_cast<double>(dt);
-    const double room = static_cast<double>(sim.settings().max_particles) -
-                        static_cast<double>(sim.particles().size() + sim.boundary().size());
+    const double room =
+        static_cast<double>(sim.settings().max_particles) - static_cast<double>(sim.particles().size() + sim.boundary().size());
     if (!(std::floor(due / n) * n <= room))
-      throw config_error("nozzle.rate", fmt::format("{} m^3/s over dt = {} s at spacing {} m ({:.3g} particles due)", settings.rate, dt, s, due),
+      throw config_error("nozzle.rate",
+                         fmt::format("{} m^3/s over dt = {} s at spacing {} m ({:.3g} particles due)", settings.rate, dt, s, due),
                          fmt::format("a flow that keeps the simulation within settings.max_particles = {} particles ({} held now)",
                                      sim.settings().max_particles, sim.particles().size() + sim.boundary().size()));
-    owed_ = due;
+    double owed_now = due;  // committed to owed_ only once add_particles succeeded
     const vec3 d = settings.direction.normalized();
     const real speed = std::max(settings.exit_speed, static_cast<real>(static_cast<double>(settings.rate) / (n * ds * ds)));
 
@@ -159,7 +161,7 @@ class nozzle {
     points_.clear();
     std::size_t layers = 0;
     const real min_gap = real(0.999) * s;
-    while (rate_p > 0 && n * static_cast<double>(layers + 1) <= owed_ * (1 + 1e-12)) {
+    while (rate_p > 0 && n * static_cast<double>(layers + 1) <= owed_now * (1 + 1e-12)) {
       const double tau = std::max(0.0, (n * static_cast<double>(layers + 1) - before) / rate_p);
       const vec3 centre = settings.position - speed * static_cast<real>(tau) * d;
       if (have_prev && (centre - prev).norm() < min_gap) break;  // the stream is held back: wait
@@ -173,13 +175,14 @@ class nozzle {
       const vec3 v = speed * d + (settings.inherit_velocity ? settings.velocity : vec3::Zero());
       const std::size_t first = sim.add_particles(settings.material, points_, v);
       added = points_.size();
-      owed_ = std::max(0.0, owed_ - n * static_cast<double>(layers));
+      owed_now = std::max(0.0, owed_now - n * static_cast<double>(layers));
       hint_ = first + (layers - 1) * disc_.size();  // centre of the newest layer
       last_id_ = sim.particles().ids()[hint_];
       tracking_ = true;
       emitted_ += added;
       layers_ += layers;
     }
+    owed_ = owed_now;
     settings.position += dt * settings.velocity;
     elapsed_ += static_cast<double>(dt);
     requested_volume_ += static_cast<double>(settings.rate) * static_cast<double>(dt);

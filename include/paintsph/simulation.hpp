@@ -253,9 +253,10 @@ class basic_simulation {
       throw config_error("add_particles.material", std::to_string(material), fmt::format("an index below {}", materials_.size()));
     validate::finite("add_particles.velocity", v);
     if (positions.size() > settings_.max_particles - std::min(settings_.max_particles, fluid_.size() + boundary_.size()))
-      throw config_error("add_particles.positions", fmt::format("{} new particles beside {} fluid and {} boundary ones", positions.size(),
-                                                                fluid_.size(), boundary_.size()),
-                         fmt::format("a total of at most settings.max_particles = {}", settings_.max_particles));
+      throw config_error(
+          "add_particles.positions",
+          fmt::format("{} new particles beside {} fluid and {} boundary ones", positions.size(), fluid_.size(), boundary_.size()),
+          fmt::format("a total of at most settings.max_particles = {}", settings_.max_particles));
     for (const vec3& p : positions) {
       validate::finite("add_particles.positions", p);
       if (!settings_.domain.contains(p))

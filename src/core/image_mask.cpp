@@ -50,8 +50,9 @@ shape image_mask(const image& img, const image_mask_settings& s, const std::stri
                        fmt::format("{} (no pixel of the {}x{} image is above it)", s.threshold, img.width(), img.height()),
                        "a threshold below the ink value of at least one pixel (an image with some ink)");
   if (static_cast<double>(count) * static_cast<double>(s.layers) > static_cast<double>(max_points))
-    throw config_error(name + ".layers", fmt::format("{} ({} ink pixels of the {}x{} image, {} points)", s.layers, count, img.width(), img.height(),
-                                                     static_cast<double>(count) * static_cast<double>(s.layers)),
+    throw config_error(name + ".layers",
+                       fmt::format("{} ({} ink pixels of the {}x{} image, {} points)", s.layers, count, img.width(), img.height(),
+                                   static_cast<double>(count) * static_cast<double>(s.layers)),
                        fmt::format("at most shapes::max_points = {} points (ink pixels times layers)", max_points));
   const vec3 u = s.u_axis.normalized(), v = s.v_axis.normalized(), nn = s.normal.normalized();
   const real ls = s.layer_spacing > 0 ? s.layer_spacing : s.pixel_size;

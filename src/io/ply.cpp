@@ -155,8 +155,9 @@ ply_file parse(const std::filesystem::path& path) {
     for (const prop& p : e.props) row += p.list ? size_of(p.count_type) : size_of(p.type);
     needed += static_cast<double>(e.count) * static_cast<double>(row);
     if (needed > body)
-      throw fail(fmt::format("truncated or a bad header: it claims {} '{}' rows of at least {} bytes each, more than the {} bytes after the header", e.count,
-                             e.name, row, d.size() - f.body));
+      throw fail(fmt::format(
+          "truncated or a bad header: it claims {} '{}' rows of at least {} bytes each, more than the {} bytes after the header", e.count,
+          e.name, row, d.size() - f.body));
   }
   return f;
 }
@@ -177,10 +178,13 @@ std::size_t walk(const ply_file& f, const element& e, std::size_t pos, const std
           throw io_error(fmt::format("cannot read {}: truncated in element '{}' row {}", path.string(), e.name, r));
         const double c = value_at(f.data.data() + pos, p.count_type);
         // Quiet comparisons (isgreaterequal, isless): a NaN read from the file must not raise FE_INVALID.
-        if (!std::isgreaterequal(c, 0.0)) throw io_error(fmt::format("cannot read {}: negative or non-finite list length in element '{}' row {}", path.string(), e.name, r));
+        if (!std::isgreaterequal(c, 0.0))
+          throw io_error(
+              fmt::format("cannot read {}: negative or non-finite list length in element '{}' row {}", path.string(), e.name, r));
         if (!(c <= static_cast<double>(n)) || c != std::floor(c))
-          throw io_error(fmt::format("cannot read {}: list length {} in element '{}' row {} is not a whole number of items the file can hold",
-                                     path.string(), c, e.name, r));
+          throw io_error(
+              fmt::format("cannot read {}: list length {} in element '{}' row {} is not a whole number of items the file can hold",
+                          path.string(), c, e.name, r));
         items = static_cast<std::size_t>(c);
         pos += size_of(p.count_type);
       }
@@ -276,7 +280,8 @@ particle_table read_particles_ply(const std::filesystem::path& path) {
     // An integer attribute stored in any type must be a whole number in [0, hi] before it is converted.
     auto whole = [&](double v, double hi, const char* what, std::size_t r) {
       if (!(std::isgreaterequal(v, 0.0) && std::islessequal(v, hi)) || v != std::floor(v))
-        throw io_error(fmt::format("cannot read {}: vertex {} has {} {}, expected a whole number in [0, {}]", path.string(), r, what, v, hi));
+        throw io_error(
+            fmt::format("cannot read {}: vertex {} has {} {}, expected a whole number in [0, {}]", path.string(), r, what, v, hi));
       return v;
     };
     pos = walk(f, e, pos, path, [&](std::size_t r, const std::vector<const char*>& at, const std::vector<std::size_t>&) {
@@ -354,7 +359,8 @@ render::triangle_mesh read_mesh_ply(const std::filesystem::path& path) {
           const double v = value_at(p + k * isz, it);
           if (std::isless(v, 0.0)) throw io_error(fmt::format("cannot read {}: face {} has a negative vertex index", path.string(), r));
           if (!std::isless(v, 4294967296.0) || v != std::floor(v))
-            throw io_error(fmt::format("cannot read {}: face {} has vertex index {}, expected a whole number below 2^32", path.string(), r, v));
+            throw io_error(
+                fmt::format("cannot read {}: face {} has vertex index {}, expected a whole number below 2^32", path.string(), r, v));
           return static_cast<std::uint32_t>(v);
         };
         for (std::size_t k = 1; k + 1 < n; ++k) m.triangles.push_back({idx(0), idx(k), idx(k + 1)});

@@ -115,11 +115,17 @@ TEST_CASE("bad input: scene settings and builder calls") {
          b.pigments(1).add_fluid(m, ps::shapes::box(vec3(0, 4 * s, 0), vec3(4 * s, 5 * s, 4 * s)));
        }),
        "fluid[1].concentrations", "2 values", "pigments = 1"},
-      {"fluid velocity NaN", build_with([](builder& b) { b.add_fluid({}, ps::shapes::box(vec3(0, 4 * s, 0), vec3(4 * s, 5 * s, 4 * s)), vec3(qnan, 0, 0)); }),
+      {"fluid velocity NaN",
+       build_with([](builder& b) { b.add_fluid({}, ps::shapes::box(vec3(0, 4 * s, 0), vec3(4 * s, 5 * s, 4 * s)), vec3(qnan, 0, 0)); }),
        "fluid[1].velocity", "nan"},
-      {"domain NaN", build_with([](builder& b) { b.domain({vec3(qnan, 0, 0), vec3(1, 1, 1)}); }), "settings.domain.lo", "nan"},
-      {"domain inverted on x", build_with([](builder& b) { b.domain({vec3(1, -1, -1), vec3(-1, 1, 1)}); }), "settings.domain (x axis)",
-       "an extent of -2 m", "hi - lo >= the spacing 0.01 m"},
+      {"domain NaN", build_with([](builder& b) {
+         b.domain({vec3(qnan, 0, 0), vec3(1, 1, 1)});
+       }),
+       "settings.domain.lo", "nan"},
+      {"domain inverted on x", build_with([](builder& b) {
+         b.domain({vec3(1, -1, -1), vec3(-1, 1, 1)});
+       }),
+       "settings.domain (x axis)", "an extent of -2 m", "hi - lo >= the spacing 0.01 m"},
       {"domain thinner than the spacing",
        [] {
          (void)builder{}
@@ -129,12 +135,18 @@ TEST_CASE("bad input: scene settings and builder calls") {
              .build();
        },
        "settings.domain (y axis)", "an extent of 0.004 m", "the spacing 0.01 m"},
-      {"domain half inverted through settings()", with_settings([](auto& st) { st.domain = {vec3(-1, -1, -1), vec3(1, -2, 1)}; }),
+      {"domain half inverted through settings()", with_settings([](auto& st) {
+         st.domain = {vec3(-1, -1, -1), vec3(1, -2, 1)};
+       }),
        "settings.domain (y axis)", "an extent of -1 m"},
-      {"domain of too many grid cells", build_with([](builder& b) { b.domain({vec3(-1e4, -1e4, -1e4), vec3(1e4, 1e4, 1e4)}); }),
+      {"domain of too many grid cells", build_with([](builder& b) {
+         b.domain({vec3(-1e4, -1e4, -1e4), vec3(1e4, 1e4, 1e4)});
+       }),
        "settings.domain", "extent (20000, 20000, 20000) m", "grid cells"},
-      {"fluid outside the domain", build_with([](builder& b) { b.domain({vec3(-1, -1, -1), vec3(real(0.02), 1, 1)}); }), "fluid[0].shape",
-       "a particle at", "inside settings.domain"},
+      {"fluid outside the domain", build_with([](builder& b) {
+         b.domain({vec3(-1, -1, -1), vec3(real(0.02), 1, 1)});
+       }),
+       "fluid[0].shape", "a particle at", "inside settings.domain"},
       {"1e9 particles", [] { (void)builder{}.spacing(real(1e-3)).add_fluid({}, ps::shapes::box(vec3::Zero(), vec3(1, 1, 1))).build(); },
        "fluid[0] (box)", "1e+09 lattice points", "settings.max_particles = 100000000"},
       {"more wall particles than max_particles", with_settings([](auto& st) { st.max_particles = 100; }), "wall[0] (container)",
@@ -153,10 +165,12 @@ TEST_CASE("bad input: shapes") {
        "-0.01", ">= 0"},
       {"container with a NaN wall", [] { (void)ps::shapes::container(vec3::Zero(), vec3(1, 1, 1), qnan); }, "container.wall", "nan"},
       {"container with an infinite wall", [] { (void)ps::shapes::container(vec3::Zero(), vec3(1, 1, 1), pinf); }, "container.wall", "inf"},
-      {"container wall of 1e9 layers", build_with([](builder& b) { b.add_wall(ps::shapes::container(vec3::Zero(), vec3(s, s, s), real(1e7))); }),
-       "container.wall", "1e+09 layers", "shapes::max_points"},
-      {"container of 2e9 wall points", [] { (void)ps::shapes::sample(ps::shapes::container(vec3::Zero(), vec3(20, 20, 20), real(1e-3)), real(1e-3)); },
-       "container", "wall points", "shapes::max_points = 100000000"},
+      {"container wall of 1e9 layers",
+       build_with([](builder& b) { b.add_wall(ps::shapes::container(vec3::Zero(), vec3(s, s, s), real(1e7))); }), "container.wall",
+       "1e+09 layers", "shapes::max_points"},
+      {"container of 2e9 wall points",
+       [] { (void)ps::shapes::sample(ps::shapes::container(vec3::Zero(), vec3(20, 20, 20), real(1e-3)), real(1e-3)); }, "container",
+       "wall points", "shapes::max_points = 100000000"},
       {"sampling 1e12 lattice points", [] { (void)ps::shapes::sample(ps::shapes::sphere(vec3::Zero(), 5), real(1e-3)); }, "sphere",
        "1e+12 lattice points", "shapes::max_points"},
       {"sampling a NaN box", [] { (void)ps::shapes::sample(ps::shapes::box(vec3(qnan, 0, 0), vec3(1, 1, 1)), s); }, "box.bounds.lo", "nan"},
@@ -164,9 +178,10 @@ TEST_CASE("bad input: shapes") {
        "wall[1] (box)", "smallest extent 0.001 m", "at least the spacing 0.01 m"},
       {"box with hi below lo", build_with([](builder& b) { b.add_wall(ps::shapes::box(vec3(1, 1, 1), vec3::Zero())); }), "wall[1] (box)",
        "smallest extent -1 m"},
-      {"sphere of negative radius", build_with([](builder& b) { b.add_fluid({}, ps::shapes::sphere(vec3::Zero(), -1)); }), "fluid[1] (sphere)",
-       "smallest extent -2 m"},
-      {"sphere at NaN", build_with([](builder& b) { b.add_fluid({}, ps::shapes::sphere(vec3(qnan, 0, 0), s)); }), "fluid[1].bounds.lo", "nan"},
+      {"sphere of negative radius", build_with([](builder& b) { b.add_fluid({}, ps::shapes::sphere(vec3::Zero(), -1)); }),
+       "fluid[1] (sphere)", "smallest extent -2 m"},
+      {"sphere at NaN", build_with([](builder& b) { b.add_fluid({}, ps::shapes::sphere(vec3(qnan, 0, 0), s)); }), "fluid[1].bounds.lo",
+       "nan"},
       {"cylinder of NaN height", build_with([](builder& b) { b.add_fluid({}, ps::shapes::cylinder(vec3::Zero(), s, qnan)); }),
        "fluid[1].bounds.hi", "nan"},
       {"shape holding no lattice point", build_with([](builder& b) {
@@ -196,8 +211,10 @@ TEST_CASE("bad input: fluid and paper materials and Table 1") {
       {"surface tension infinite", with_fluid([](auto& m) { m.surface_tension = pinf; }), "fluid[1].surface_tension", "inf"},
       {"dynamic viscosity zero", with_fluid([](auto& m) { m.dynamic_viscosity = 0; }), "fluid[1].dynamic_viscosity", "= 0 "},
       {"absorbable fraction 1.5", with_fluid([](auto& m) { m.absorbable_fraction = real(1.5); }), "fluid[1].absorbable_fraction", "1.5"},
-      {"concentration negative", with_fluid([](auto& m) { m.concentrations = {real(0.5), real(-0.1)}; }), "fluid[1].concentrations[1]",
-       "-0.1"},
+      {"concentration negative", with_fluid([](auto& m) {
+         m.concentrations = {real(0.5), real(-0.1)};
+       }),
+       "fluid[1].concentrations[1]", "-0.1"},
       {"first fluid bad", build_with([](builder& b) {
          ps::simulation_builder<> c;
          ps::fluid_material m;
@@ -223,7 +240,10 @@ TEST_CASE("bad input: fluid and paper materials and Table 1") {
       {"thickness zero", with_paper([](auto& m) { m.thickness = 0; }), "paper[0].thickness", "= 0 "},
       {"porosity zero", with_paper([](auto& m) { m.porosity = 0; }), "paper[0].porosity", "= 0 "},
       {"absorbency cell zero", with_paper([](auto& m) { m.absorbency_cell = 0; }), "paper[0].absorbency_cell", "= 0 "},
-      {"absorbency without columns", with_paper([](auto& m) { m.absorbency = {1, 1}; }), "paper[0].absorbency_columns", "= 0 "},
+      {"absorbency without columns", with_paper([](auto& m) {
+         m.absorbency = {1, 1};
+       }),
+       "paper[0].absorbency_columns", "= 0 "},
       {"absorbency not a multiple of columns", with_paper([](auto& m) {
          m.absorbency = {1, 1, 1};
          m.absorbency_columns = 2;
@@ -276,9 +296,9 @@ TEST_CASE("bad input: fluid and paper materials and Table 1") {
 
 TEST_CASE("bad input: policy settings") {
   // Through the builder with every optional policy slot filled (build() validates each slot's settings) ...
-  using full = ps::policies<ps::neighbor::uniform_grid, ps::pressure::pcisph, ps::viscosity::explicit_laplacian, ps::elasticity::von_mises,
-                            ps::diffusion::curvature_fick, ps::absorption::lucas_washburn, ps::kernels::cubic_spline,
-                            ps::surface_tension::akinci>;
+  using full =
+      ps::policies<ps::neighbor::uniform_grid, ps::pressure::pcisph, ps::viscosity::explicit_laplacian, ps::elasticity::von_mises,
+                   ps::diffusion::curvature_fick, ps::absorption::lucas_washburn, ps::kernels::cubic_spline, ps::surface_tension::akinci>;
   using full_builder = ps::simulation_builder<full>;
   auto pressure = [](auto edit) {
     return build_with<full>([edit](full_builder& b) {

@@ -4,13 +4,13 @@
 
 #include <catch2/catch.hpp>
 
+#include <cstdio>
 #include <exception>
 #include <filesystem>
 #include <fstream>
 #include <functional>
-#include <cstdio>
-#include <type_traits>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "paintsph/core/error.hpp"
@@ -20,7 +20,7 @@ namespace bad_input {
 /// One bad input: `call` must throw E whose message contains `field` and `value` (and, for a
 /// config_error, the word "expected" that introduces the valid range; `range` when non-empty).
 struct bad_case {
-  std::string name;           ///< what is wrong, for the report
+  std::string name;            ///< what is wrong, for the report
   std::function<void()> call;  ///< the rejected call
   std::string field;           ///< text the message must contain: the field's name
   std::string value;           ///< text the message must contain: the value (or, for I/O, the reason)

@@ -102,9 +102,10 @@ TEST_CASE("bad input: readers name the path and the trouble") {
   const fs::path ply_type = file("type.ply", ply("element vertex 1\nproperty quaternion x\n"));
   const fs::path ply_no_vertex = file("novertex.ply", ply("element edge 1\nproperty float a\n", floats({1})));
   const fs::path ply_no_xyz = file("noxyz.ply", ply("element vertex 1\nproperty float x\nproperty float y\n", floats({0, 0})));
-  const fs::path ply_short = file("short.ply", ply("element vertex 2\nproperty float x\nproperty float y\nproperty float z\n", floats({0, 0, 0, 1})));
-  const fs::path ply_4e9 = file("4e9.ply", ply("element vertex 4000000000\nproperty float x\nproperty float y\nproperty float z\n",
-                                               floats({0, 0, 0})));
+  const fs::path ply_short =
+      file("short.ply", ply("element vertex 2\nproperty float x\nproperty float y\nproperty float z\n", floats({0, 0, 0, 1})));
+  const fs::path ply_4e9 =
+      file("4e9.ply", ply("element vertex 4000000000\nproperty float x\nproperty float y\nproperty float z\n", floats({0, 0, 0})));
   const std::string tri_vertices = "element vertex 3\nproperty float x\nproperty float y\nproperty float z\n";
   const std::string tri_body = floats({0, 0, 0, 1, 0, 0, 0, 1, 0});
   auto face = [](std::uint8_t n, std::initializer_list<std::uint32_t> idx) {
@@ -115,19 +116,19 @@ TEST_CASE("bad input: readers name the path and the trouble") {
   const std::string face_header = "element face 1\nproperty list uchar uint vertex_indices\n";
   const fs::path mesh_range = file("range.ply", ply(tri_vertices + face_header, tri_body + face(3, {0, 1, 7})));
   const fs::path mesh_two = file("two.ply", ply(tri_vertices + face_header, tri_body + face(2, {0, 1})));
-  const fs::path mesh_no_list = file("nolist.ply", ply(tri_vertices + "element face 1\nproperty uint a\n", tri_body + face(3, {}).substr(1) + "abcd"));
-  const fs::path mesh_negative =
-      file("negative.ply", ply(tri_vertices + "element face 1\nproperty list char uint vertex_indices\n", tri_body + std::string(1, '\xff')));
-  const fs::path mesh_4e9_faces =
-      file("faces.ply", ply(tri_vertices + "element face 4000000000\nproperty list uchar uint vertex_indices\n", tri_body + face(3, {0, 1, 2})));
+  const fs::path mesh_no_list =
+      file("nolist.ply", ply(tri_vertices + "element face 1\nproperty uint a\n", tri_body + face(3, {}).substr(1) + "abcd"));
+  const fs::path mesh_negative = file(
+      "negative.ply", ply(tri_vertices + "element face 1\nproperty list char uint vertex_indices\n", tri_body + std::string(1, '\xff')));
+  const fs::path mesh_4e9_faces = file(
+      "faces.ply", ply(tri_vertices + "element face 4000000000\nproperty list uchar uint vertex_indices\n", tri_body + face(3, {0, 1, 2})));
   const std::string xyz_plus = "element vertex 1\nproperty float x\nproperty float y\nproperty float z\n";
   const fs::path ply_material = file("material.ply", ply(xyz_plus + "property float material\n", floats({0, 0, 0, 1e30f})));
   const fs::path ply_id = file("id.ply", ply(xyz_plus + "property float id\n", floats({0, 0, 0, std::numeric_limits<float>::quiet_NaN()})));
   const fs::path mesh_float_count =
       file("fcount.ply", ply(tri_vertices + "element face 1\nproperty list float uint vertex_indices\n", tri_body + floats({1e30f})));
-  const fs::path mesh_float_index =
-      file("findex.ply", ply(tri_vertices + "element face 1\nproperty list uchar float vertex_indices\n",
-                             tri_body + std::string(1, '\x03') + floats({0, 1, 1e20f})));
+  const fs::path mesh_float_index = file("findex.ply", ply(tri_vertices + "element face 1\nproperty list uchar float vertex_indices\n",
+                                                           tri_body + std::string(1, '\x03') + floats({0, 1, 1e20f})));
   const fs::path mesh_nan_index =
       file("nanindex.ply", ply(tri_vertices + "element face 1\nproperty list uchar float vertex_indices\n",
                                tri_body + std::string(1, '\x03') + floats({0, 1, std::numeric_limits<float>::quiet_NaN()})));
@@ -160,17 +161,20 @@ TEST_CASE("bad input: readers name the path and the trouble") {
       {"ply truncated", [&] { (void)ps::io::read_particles_ply(ply_short); }, ply_short.string(), "more than the 16 bytes"},
       {"ply claiming 4e9 vertices", [&] { (void)ps::io::read_particles_ply(ply_4e9); }, ply_4e9.string(), "claims 4000000000 'vertex' rows",
        "12 bytes each"},
-      {"mesh ply claiming 4e9 vertices", [&] { (void)ps::io::read_mesh_ply(ply_4e9); }, ply_4e9.string(), "claims 4000000000 'vertex' rows"},
+      {"mesh ply claiming 4e9 vertices", [&] { (void)ps::io::read_mesh_ply(ply_4e9); }, ply_4e9.string(),
+       "claims 4000000000 'vertex' rows"},
       {"mesh ply claiming 4e9 faces", [&] { (void)ps::io::read_mesh_ply(mesh_4e9_faces); }, mesh_4e9_faces.string(),
        "claims 4000000000 'face' rows"},
       {"mesh ply index out of range", [&] { (void)ps::io::read_mesh_ply(mesh_range); }, mesh_range.string(), "uses vertex 7 of 3"},
       {"mesh ply face of two vertices", [&] { (void)ps::io::read_mesh_ply(mesh_two); }, mesh_two.string(), "face 0 has 2 vertices"},
       {"mesh ply face without a list", [&] { (void)ps::io::read_mesh_ply(mesh_no_list); }, mesh_no_list.string(), "no vertex_indices"},
-      {"mesh ply negative list length", [&] { (void)ps::io::read_mesh_ply(mesh_negative); }, mesh_negative.string(), "negative or non-finite list length"},
-      {"ply material of 1e30", [&] { (void)ps::io::read_particles_ply(ply_material); }, ply_material.string(), "vertex 0 has material 1.00000001504",
-       "a whole number in [0, 65535]"},
+      {"mesh ply negative list length", [&] { (void)ps::io::read_mesh_ply(mesh_negative); }, mesh_negative.string(),
+       "negative or non-finite list length"},
+      {"ply material of 1e30", [&] { (void)ps::io::read_particles_ply(ply_material); }, ply_material.string(),
+       "vertex 0 has material 1.00000001504", "a whole number in [0, 65535]"},
       {"ply id NaN", [&] { (void)ps::io::read_particles_ply(ply_id); }, ply_id.string(), "vertex 0 has id nan"},
-      {"mesh ply list length 1e30", [&] { (void)ps::io::read_mesh_ply(mesh_float_count); }, mesh_float_count.string(), "list length 1.00000001504"},
+      {"mesh ply list length 1e30", [&] { (void)ps::io::read_mesh_ply(mesh_float_count); }, mesh_float_count.string(),
+       "list length 1.00000001504"},
       {"mesh ply vertex index 1e20", [&] { (void)ps::io::read_mesh_ply(mesh_float_index); }, mesh_float_index.string(),
        "vertex index 1.00000002004"},
       {"mesh ply vertex index NaN", [&] { (void)ps::io::read_mesh_ply(mesh_nan_index); }, mesh_nan_index.string(), "vertex index nan"},
@@ -258,7 +262,8 @@ TEST_CASE("bad input: image masks") {
       {"zero u axis", mask([](auto& st) { st.u_axis = vec3::Zero(); }), "image_mask.u_axis", "a zero vector"},
       {"infinite normal", mask([](auto& st) { st.normal = vec3(0, pinf, 0); }), "image_mask.normal", "inf"},
       {"blank image", [&] { (void)ps::shapes::image_mask(blank, {}); }, "image_mask.threshold", "no pixel of the 8x8 image"},
-      {"1e9 points", [&] {
+      {"1e9 points",
+       [&] {
          ps::shapes::image_mask_settings st;
          st.layers = 1000;
          (void)ps::shapes::image_mask(big, st);
@@ -304,32 +309,56 @@ TEST_CASE("bad input: splatter settings and sources") {
       {"grid origin NaN", grid([](auto& gs) { gs.origin = vec3(qnan, 0, 0); }, none, none), "grid_spec.origin", "nan"},
       {"grid of 8.6e9 nodes", grid([](auto& gs) { gs.dims = ps::ivec3(2048, 2048, 2048); }, none, none), "grid_spec", "8589934592 nodes",
        "at most 2147483648 values"},
-      {"support zero", grid(none, [](auto& st) { st.support = 0; }, none), "splat_settings.support", "= 0 "},
-      {"support NaN", grid(none, [](auto& st) { st.support = qnan; }, none), "splat_settings.support", "nan"},
-      {"min weight negative", grid(none, [](auto& st) { st.min_weight = -1; }, none), "splat_settings.min_weight", "-1"},
-      {"plane distance zero", grid(none, [](auto& st) { st.plane_distance = 0; }, none), "splat_settings.plane_distance", "= 0 "},
-      {"unknown kernel", grid(none, [](auto& st) { st.kernel = static_cast<ps::splat::kernel_kind>(7); }, none), "splat_settings.kernel",
-       "= 7 "},
+      {"support zero",
+       grid(
+           none, [](auto& st) { st.support = 0; }, none),
+       "splat_settings.support", "= 0 "},
+      {"support NaN",
+       grid(
+           none, [](auto& st) { st.support = qnan; }, none),
+       "splat_settings.support", "nan"},
+      {"min weight negative",
+       grid(
+           none, [](auto& st) { st.min_weight = -1; }, none),
+       "splat_settings.min_weight", "-1"},
+      {"plane distance zero",
+       grid(
+           none, [](auto& st) { st.plane_distance = 0; }, none),
+       "splat_settings.plane_distance", "= 0 "},
+      {"unknown kernel",
+       grid(
+           none, [](auto& st) { st.kernel = static_cast<ps::splat::kernel_kind>(7); }, none),
+       "splat_settings.kernel", "= 7 "},
       {"masses of the wrong size", grid(none, none, [&](auto& p) { p.masses = two_masses; }), "particle_source.masses.size()", "= 2 "},
       {"densities of zero", grid(none, none, [&](auto& p) { p.densities = zero_density; }), "mass / density", "0 kg/m^3"},
       {"skip of the wrong size", grid(none, none, [&](auto& p) { p.skip = skip2; }), "particle_source.skip.size()", "= 2 "},
       {"uniform volume NaN", grid(none, none, [](auto& p) { p.uniform_volume = qnan; }), "particle_source.uniform_volume", "nan"},
-      {"field of the wrong size", [&] { (void)ps::splat::splat_to_grid(src, {std::span<const real>(field).first(2), 1}, g, ok); },
+      {"field of the wrong size",
+       [&] {
+         (void)ps::splat::splat_to_grid(src, {std::span<const real>(field).first(2), 1}, g, ok);
+       },
        "field_view.values.size()", "= 2 "},
-      {"field of zero components", [&] { (void)ps::splat::splat_to_grid(src, {field, 0}, g, ok); }, "components", "0"},
-      {"plane u axis not unit", [&] {
+      {"field of zero components",
+       [&] {
+         (void)ps::splat::splat_to_grid(src, {field, 0}, g, ok);
+       },
+       "components", "0"},
+      {"plane u axis not unit",
+       [&] {
          ps::splat::plane_spec q = pl;
          q.u_axis = vec3(2, 0, 0);
          (void)ps::splat::splat_to_plane(src, {field, 1}, q, ok);
        },
        "plane_spec.u_axis", "length 2", "a unit vector"},
-      {"plane axes not orthogonal", [&] {
+      {"plane axes not orthogonal",
+       [&] {
          ps::splat::plane_spec q = pl;
          q.v_axis = vec3(1, 0, 0);
          (void)ps::splat::splat_to_plane(src, {field, 1}, q, ok);
        },
        "plane_spec.v_axis", "u_axis . v_axis = 1"},
-      {"plane dims zero", [&] {
+      {"plane dims zero",
+       [&] {
          ps::splat::plane_spec q = pl;
          q.dims = {0, 4};
          (void)ps::splat::splat_to_plane(src, {field, 1}, q, ok);
@@ -386,19 +415,24 @@ TEST_CASE("bad input: surface and Kubelka-Munk renderers and the ink canvas") {
        "surface_settings.kernel_radius", "0.004", "particle_radius = 0.005 m"},
       {"surface max nodes 1", surface([](auto& st) { st.max_nodes = 1; }), "surface_settings.max_nodes", "= 1 ", "at least 8"},
       {"surface grid over max nodes", surface([](auto& st) { st.max_nodes = 8; }), "surface_settings.cell_size", "max_nodes"},
-      {"surface radius NaN", [&] { (void)ps::render::extract_surface({pts, {}, radii_bad}, ok); }, "surface_source.radii[1]", "nan"},
+      {"surface radius NaN",
+       [&] {
+         (void)ps::render::extract_surface({pts, {}, radii_bad}, ok);
+       },
+       "surface_source.radii[1]", "nan"},
       {"surface of no particle", [&] { (void)ps::render::extract_surface({}, ok); }, "surface_source.positions", "no usable particle"},
       {"km without pigments", render([](auto& st, auto&) { st.pigments.clear(); }), "km_settings.pigments.size()", "= 0 "},
       {"km paper reflectance 2", render([](auto& st, auto&) { st.paper[1] = 2; }), "km_settings.paper[1]", "= 2 ", "[0, 1]"},
       {"km thickness negative", render([](auto& st, auto&) { st.thickness_scale = -1; }), "km_settings.thickness_scale", "-1"},
       {"km pigment K NaN", render([](auto& st, auto&) { st.pigments[0].K[2] = qnan; }), "km_settings.pigments[0].K[2]", "nan"},
       {"km image of zero width", render([](auto&, auto& in) { in.width = 0; }), "km_input.width x height", "0 x 2"},
-      {"km layer of the wrong size", render([](auto&, auto& in) { in.height = 3; }), "km_input.layers[0].size()", "= 4 ",
-       "2 * 3 * 1 = 6"},
+      {"km layer of the wrong size", render([](auto&, auto& in) { in.height = 3; }), "km_input.layers[0].size()", "= 4 ", "2 * 3 * 1 = 6"},
       {"km paper map of the wrong size", render([&](auto&, auto& in) { in.paper_map = std::span<const real>(amounts).first(3); }),
        "km_input.paper_map.size()", "= 3 "},
       {"km from an impossible appearance",
-       [] { (void)ps::render::km_from_appearance("odd", {real(0.2), real(0.5), real(0.5)}, {real(0.4), real(0.1), real(0.1)}); },
+       [] {
+         (void)ps::render::km_from_appearance("odd", {real(0.2), real(0.5), real(0.5)}, {real(0.4), real(0.1), real(0.1)});
+       },
        "km_from_appearance(odd) channel 0", "over_white = 0.2"},
       {"km unknown pigment", [] { (void)ps::render::pigments::by_name("unobtainium"); }, "pigments::by_name", "unobtainium", "one of:"},
       {"canvas width zero", canvas([](auto& st) { st.width = 0; }), "canvas.width", "= 0 ", "[1, 16384]"},

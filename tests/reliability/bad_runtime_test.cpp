@@ -29,7 +29,10 @@ sim_type small_sim(std::size_t max_particles = 100'000'000) {
   st.spacing = s;
   st.max_particles = max_particles;
   st.domain = {vec3(-4 * s, -4 * s, -4 * s), vec3(12 * s, 12 * s, 12 * s)};
-  return ps::simulation_builder<>{}.settings(st).add_fluid({}, ps::shapes::box(vec3::Zero(), vec3(4 * s, 4 * s, 4 * s)), vec3(0, real(0.1), 0)).build();
+  return ps::simulation_builder<>{}
+      .settings(st)
+      .add_fluid({}, ps::shapes::box(vec3::Zero(), vec3(4 * s, 4 * s, 4 * s)), vec3(0, real(0.1), 0))
+      .build();
 }
 
 // Everything a user reads from a simulation between calls.
@@ -63,10 +66,16 @@ TEST_CASE("bad input: add_particles leaves the simulation unchanged") {
   const std::vector<vec3> good{vec3(s, 6 * s, s)};
   const std::vector<bad_case> cases = {
       {"unknown material", [&] { sim.add_particles(3, good); }, "add_particles.material", "= 3 ", "an index below 1"},
-      {"NaN position", [&] { sim.add_particles(0, std::vector<vec3>{vec3(s, 6 * s, s), vec3(qnan, 0, 0)}); }, "add_particles.positions",
-       "nan", "finite"},
+      {"NaN position",
+       [&] {
+         sim.add_particles(0, std::vector<vec3>{vec3(s, 6 * s, s), vec3(qnan, 0, 0)});
+       },
+       "add_particles.positions", "nan", "finite"},
       {"infinite position", [&] { sim.add_particles(0, std::vector<vec3>{vec3(0, pinf, 0)}); }, "add_particles.positions", "inf"},
-      {"position outside the domain", [&] { sim.add_particles(0, std::vector<vec3>{vec3(s, 6 * s, s), vec3(1, 0, 0)}); },
+      {"position outside the domain",
+       [&] {
+         sim.add_particles(0, std::vector<vec3>{vec3(s, 6 * s, s), vec3(1, 0, 0)});
+       },
        "add_particles.positions", "(1, 0, 0) m", "inside settings.domain"},
       {"NaN velocity", [&] { sim.add_particles(0, good, vec3(0, qnan, 0)); }, "add_particles.velocity", "nan"},
       {"past max_particles", [&] { sim.add_particles(0, std::vector<vec3>(137, vec3(s, 6 * s, s))); }, "add_particles.positions",
@@ -113,8 +122,8 @@ TEST_CASE("bad input: grab and drag") {
       {"drag stiffness NaN", [&] { ps::drag(sim.particles(), h, centre, qnan, real(0.01)); }, "drag.stiffness", "nan"},
       {"drag stiffness infinite", [&] { ps::drag(sim.particles(), h, centre, pinf, real(0.01)); }, "drag.stiffness", "inf"},
       {"drag dt NaN", [&] { ps::drag(sim.particles(), h, centre, 10, qnan); }, "drag.dt", "nan"},
-      {"drag with a broken handle", [&] { ps::drag(sim.particles(), broken, centre, 10, real(0.01)); }, "drag.handle",
-       "offsets", "a handle from grab()"},
+      {"drag with a broken handle", [&] { ps::drag(sim.particles(), broken, centre, 10, real(0.01)); }, "drag.handle", "offsets",
+       "a handle from grab()"},
   };
   CHECK(run_unchanged(sim, cases) == 12);
   CHECK(h.ids == h0.ids);
@@ -157,27 +166,39 @@ TEST_CASE("bad input: nozzle settings and emit") {
       {"settings spoiled after construction", emit([](ps::nozzle& n) { n.settings.radius = -1; }, real(0.01)), "nozzle.radius", "-1"},
       {"aim at NaN", emit([](ps::nozzle& n) { n.aim(vec3(qnan, 0, 0), real(0.01)); }, real(0.01)), "nozzle.aim.next", "nan"},
       {"aim with dt zero", emit([](ps::nozzle& n) { n.aim(vec3::Zero(), 0); }, real(0.01)), "nozzle.aim.dt", "= 0 "},
-      {"unknown material", emit(
-                                 [](ps::nozzle& n) {
-                                   n.settings.material = 9;
-                                   n.settings.rate = real(1e-4);
-                                 },
-                                 real(1)), "add_particles.material", "= 9 "},
-      {"nozzle outside the domain", emit(
-                                          [](ps::nozzle& n) {
-                                            n.settings.position = vec3(5, 5, 5);
-                                            n.settings.rate = real(1e-4);
-                                          },
-                                          real(1)), "add_particles.positions",
-       "inside settings.domain"},
+      {"unknown material",
+       emit(
+           [](ps::nozzle& n) {
+             n.settings.material = 9;
+             n.settings.rate = real(1e-4);
+           },
+           real(1)),
+       "add_particles.material", "= 9 "},
+      {"nozzle outside the domain",
+       emit(
+           [](ps::nozzle& n) {
+             n.settings.position = vec3(5, 5, 5);
+             n.settings.rate = real(1e-4);
+           },
+           real(1)),
+       "add_particles.positions", "inside settings.domain"},
       {"a flow of 1e10 particles", emit([](ps::nozzle& n) { n.settings.rate = 10; }, real(1)), "nozzle.rate", "particles due",
        "settings.max_particles = 10000"},
-      {"a flow of infinitely many particles", emit([](ps::nozzle& n) { n.settings.rate = 1; }, real(1e30)), "nozzle.rate", "1e+36 particles due"},
+      {"a flow of infinitely many particles", emit([](ps::nozzle& n) { n.settings.rate = 1; }, real(1e30)), "nozzle.rate",
+       "1e+36 particles due"},
       {"a disc of 1e14 lattice points", [&] { (void)ps::nozzle(ok).disc(real(1e-6)); }, "nozzle.radius", "0.01 m at spacing 1e-06 m",
        "shapes::max_points"},
       {"a disc at spacing zero", [&] { (void)ps::nozzle(ok).disc(0); }, "nozzle.radius", "at spacing 0 m"},
   };
   CHECK(run_unchanged(sim, cases) == 21);
+  // A failed emit leaves the nozzle as it was too.
+  ps::nozzle held(ok);
+  held.settings.material = 9;
+  CHECK_THROWS_AS(held.emit(sim, real(1)), ps::config_error);
+  CHECK(held.owed() == 0);
+  CHECK(held.emitted() == 0);
+  CHECK(held.elapsed() == 0);
+  CHECK(held.settings.position == ok.position);
   ps::nozzle good(ok);
   CHECK(good.emit(sim, real(0.05)) > 0);  // the same simulation still takes a good call
 }

@@ -41,13 +41,12 @@ shape sphere(const vec3& centre, real radius);
 shape cylinder(const vec3& base_centre, real radius, real height);
 /// Union of shapes (a point is inside if it is inside any).
 shape union_of(std::vector<shape> parts);
-/// A container: the walls of thickness `wall` (m, finite, >= 0; at least one layer is sampled) around the inner box [lo, hi], m; open at the top (+y)
-/// when open_top is true. Fluid goes inside [lo, hi]; use it with add_wall. Sampled on its own lattice:
-/// per axis the interior [lo, hi] is sampled like a box (centred), and the wall layers sit at
-/// lo - (k + 1/2) s and hi + (k + 1/2) s, k < max(1, floor(wall / s)), so a fluid box filling the
-/// interior is between s and 1.5 s from every wall whatever the spacing (a lattice centred in the outer
-/// bounds put the wall anywhere within 0.5 s of the inner face when the size is not a whole number of spacings).
-/// Throws config_error ("container.wall") on a negative or non-finite wall.
+/// A container: the walls of thickness `wall` (m, finite, >= 0; at least one layer is sampled) around the inner box [lo, hi], m; open at
+/// the top (+y) when open_top is true. Fluid goes inside [lo, hi]; use it with add_wall. Sampled on its own lattice: per axis the interior
+/// [lo, hi] is sampled like a box (centred), and the wall layers sit at lo - (k + 1/2) s and hi + (k + 1/2) s, k < max(1, floor(wall / s)),
+/// so a fluid box filling the interior is between s and 1.5 s from every wall whatever the spacing (a lattice centred in the outer bounds
+/// put the wall anywhere within 0.5 s of the inner face when the size is not a whole number of spacings). Throws config_error
+/// ("container.wall") on a negative or non-finite wall.
 shape container(const vec3& lo, const vec3& hi, real wall, bool open_top = true);
 /// Explicit points, m. Throws config_error ("<name>.points[i]") on a non-finite point.
 shape points(std::vector<vec3> pts, std::string name = "points");

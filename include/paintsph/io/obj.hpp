@@ -11,7 +11,8 @@ PAINTSPH_NAMESPACE_BEGIN
 namespace io {
 
 /// Writes positions, normals (when mesh.normals is filled) and faces, with enough digits to read back
-/// the exact same values. Writes to a temporary sibling file renamed over `path` when complete (a failed write leaves a file already there untouched) and creates missing parent folders; throws io_error naming the path on failure.
+/// the exact same values. Writes to a temporary sibling file renamed over `path` when complete (a failed write leaves a file already there
+/// untouched) and creates missing parent folders; throws io_error naming the path on failure.
 void write_obj(const std::filesystem::path& path, const render::triangle_mesh& mesh);
 
 /// Reads `v`, `vn` and `f` lines (forms a, a/t, a//n, a/t/n; negative indices count from the end;

@@ -21,7 +21,8 @@ namespace io {
 
 /// Writes the particles of `set` (position plus the chosen attributes). Particles whose `skip` flag is
 /// non-zero are left out (`skip` empty = none; otherwise its size must equal set.size(), else config_error).
-/// Writes to a temporary sibling file renamed over `path` when complete (a failed write leaves a file already there untouched) and creates missing parent folders; throws io_error naming the path when it cannot write.
+/// Writes to a temporary sibling file renamed over `path` when complete (a failed write leaves a file already there untouched) and creates
+/// missing parent folders; throws io_error naming the path when it cannot write.
 void write_particles_ply(const std::filesystem::path& path, const particle_set& set, const particle_fields& fields = {},
                          std::span<const std::uint8_t> skip = {});
 

@@ -11,7 +11,8 @@ PAINTSPH_NAMESPACE_BEGIN
 
 namespace io {
 
-/// Writes an 8-bit RGBA PNG. Writes to a temporary sibling file renamed over `path` when complete (a failed write leaves a file already there untouched) and creates missing parent folders. Throws io_error naming the path on failure.
+/// Writes an 8-bit RGBA PNG. Writes to a temporary sibling file renamed over `path` when complete (a failed write leaves a file already
+/// there untouched) and creates missing parent folders. Throws io_error naming the path on failure.
 void write_png(const std::filesystem::path& path, const image& img);
 
 /// Largest image read_png() accepts, pixels (width times height; 2^28 pixels are 1 GiB of RGBA8). The header's
