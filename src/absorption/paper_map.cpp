@@ -23,13 +23,19 @@ paper_map_spec paper_map_spec::covering(const vec3& lo, const vec3& hi, real cel
   s.origin = vec2(lo.x(), lo.z());
   s.cell = cell;
   s.surface_y = surface_y;
-  const auto count = [&](real extent) {
+  validate::in_range("paper_map_spec.cell", cell, real(1e-7), real(1));
+  validate::finite("paper_map_spec covering lo", lo);
+  validate::finite("paper_map_spec covering hi", hi);
+  const auto count = [&](real extent, const char* field) {
     // The tolerance keeps an extent that is a whole number of cells (up to rounding) from gaining one.
     const double n = std::ceil(static_cast<double>(std::max(extent, real(0))) / static_cast<double>(cell) - 1e-4);
-    return static_cast<int>(std::clamp(n, 1.0, 16384.0));
+    if (n > 16384.0)  // a clamped map would not cover the sheet: its far part would pile into the edge cells
+      throw config_error(field, fmt::format("{} cells of {} m over an extent of {} m", n, cell, extent),
+                         "at most 16384 cells per axis (a larger cell, e.g. absorption.map_cell)");
+    return static_cast<int>(std::max(n, 1.0));
   };
-  s.columns = count(hi.x() - lo.x());
-  s.rows = count(hi.z() - lo.z());
+  s.columns = count(hi.x() - lo.x(), "paper_map_spec.columns");
+  s.rows = count(hi.z() - lo.z(), "paper_map_spec.rows");
   return s;
 }
 

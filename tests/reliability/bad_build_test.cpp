@@ -283,6 +283,11 @@ TEST_CASE("bad input: fluid and paper materials and Table 1") {
          (void)ps::absorption::paper_map(sp, 1);
        },
        "paper_map_spec.origin", "nan"},
+      {"paper map covering with cell zero",
+       [] { (void)ps::absorption::paper_map_spec::covering(vec3::Zero(), vec3(1, 0, 1), 0, 0); }, "paper_map_spec.cell", "= 0 "},
+      {"paper map covering 20000 cells",
+       [] { (void)ps::absorption::paper_map_spec::covering(vec3::Zero(), vec3(20, 0, 1), real(1e-3), 0); }, "paper_map_spec.columns",
+       "20000 cells of 0.001 m", "at most 16384 cells per axis"},
       {"paper map of 1e12 pigments",
        [] {
          ps::absorption::paper_map_spec sp;
@@ -368,6 +373,8 @@ TEST_CASE("bad input: policy settings") {
       {"absorption contact distance 10", absorption([](auto& st) { st.contact_distance = 10; }), "absorption.contact_distance", "10"},
       {"absorption wicking cycles zero", absorption([](auto& st) { st.max_wicking_cycles = 0; }), "absorption.max_wicking_cycles", "= 0 "},
       {"absorption map cell negative", absorption([](auto& st) { st.map_cell = -1; }), "absorption.map_cell", "-1"},
+      {"absorption map cell below the paper map's smallest", absorption([](auto& st) { st.map_cell = real(1e-9); }),
+       "absorption.map_cell", "1e-09", "[1e-07, 1]"},
       {"surface tension calibration zero", tension([](auto& st) { st.calibration = 0; }), "surface_tension.calibration", "= 0 "},
       {"surface tension cohesion negative", tension([](auto& st) { st.cohesion_weight = -1; }), "surface_tension.cohesion_weight", "-1"},
       {"wcsph speed of sound zero", direct(ps::pressure::wcsph::settings_type{}, [](auto& st) { st.speed_of_sound = 0; }),

@@ -126,7 +126,7 @@ class lucas_washburn {
     real wicking = real(1);           ///< scale of the sideways wicking diffusivity (1 = the Washburn-matched law, 0 = none), in [0, 100]
     real wet_threshold = real(1e-3);  ///< saturation a cell needs to wet a dry neighbour by wicking, in [0, 1]
     int max_wicking_cycles = 4096;    ///< cap of explicit wicking sub-cycles per sub-step (beyond it wicking lags), in [1, 1e6]
-    real map_cell = 0;                ///< paper map cell edge, m, in [0, 1]; 0 = the particle spacing
+    real map_cell = 0;                ///< paper map cell edge, m, 0 (= the particle spacing) or in [1e-7, 1]
 
     /// Throws config_error naming the field when out of range.
     void validate() const {
@@ -140,6 +140,8 @@ class lucas_washburn {
       validate::in_range("absorption.wet_threshold", wet_threshold, real(0), real(1));
       validate::in_range("absorption.max_wicking_cycles", max_wicking_cycles, 1, 1000000);
       validate::in_range("absorption.map_cell", map_cell, real(0), real(1));
+      if (map_cell > 0 && map_cell < real(1e-7))  // the paper map's smallest cell (paper_map_spec::cell)
+        throw config_error("absorption.map_cell", fmt::format("{}", map_cell), "0 (the particle spacing) or a value in [1e-07, 1] m");
     }
   };
   settings_type settings;  ///< settings

@@ -36,7 +36,8 @@ struct paper_map_spec {
 
   /// Throws config_error naming the field for any value out of range.
   void validate() const;
-  /// The spec whose cells cover [lo, hi] in x and z (lo.y() ignored), m; surface at surface_y.
+  /// The spec whose cells cover [lo, hi] in x and z (lo.y() ignored), m; surface at surface_y. Throws config_error
+  /// for a cell outside [1e-7, 1] m, a non-finite corner, or more than 16384 cells on an axis.
   [[nodiscard]] static paper_map_spec covering(const vec3& lo, const vec3& hi, real cell, real surface_y);
 };
 
