@@ -191,6 +191,15 @@ std::vector<real> kubelka_munk_reflectance(const km_input& in, const km_settings
   if (pm != 0 && pm != n && pm != 3 * n)
     throw config_error("km_input.paper_map.size()", fmt::format("{}", pm),
                        fmt::format("0, width * height = {} or 3 * width * height = {}", n, 3 * n));
+  // A NaN or infinite amount would render as a black pixel without a word: reject it.
+  for (std::size_t l = 0; l < in.layers.size(); ++l)
+    for (std::size_t i = 0; i < in.layers[l].size(); ++i)
+      if (!std::isfinite(in.layers[l][i]))
+        throw config_error(fmt::format("km_input.layers[{}][{}] (pixel {}, pigment {})", l, i, i / K, i % K),
+                           fmt::format("{}", in.layers[l][i]), "a finite amount");
+  for (std::size_t i = 0; i < pm; ++i)
+    if (!std::isfinite(in.paper_map[i]))
+      throw config_error(fmt::format("km_input.paper_map[{}]", i), fmt::format("{}", in.paper_map[i]), "a finite value in [0, 1]");
   std::vector<real> out(3 * n);
   tbb::parallel_for(
       tbb::blocked_range<std::size_t>(0, n, 1024),
@@ -237,6 +246,9 @@ image to_image(std::span<const real> px, std::size_t width, std::size_t height, 
       double v[3];
       for (std::size_t c = 0; c < 3; ++c) {
         const double lin = static_cast<double>(px[3 * p + c]);
+        if (!std::isfinite(lin))
+          throw config_error(fmt::format("to_image rgb_pixels[{}] (pixel ({}, {}))", 3 * p + c, x, y), fmt::format("{}", lin),
+                             "a finite reflectance (values are clamped to [0, 1])");
         v[c] = srgb ? srgb_encode(lin) : lin;
       }
       img.at(x, y) = {to_byte(v[0]), to_byte(v[1]), to_byte(v[2]), 255};

@@ -385,6 +385,7 @@ TEST_CASE("bad input: surface and Kubelka-Munk renderers and the ink canvas") {
   ps::render::km_settings km;
   km.pigments = {ps::render::pigments::ultramarine()};
   const std::vector<real> amounts(4, real(1));
+  const std::vector<real> paper_inf{real(1), pinf, real(1), real(1)};
   auto render = [&](auto edit) {
     return [km, &amounts, edit] {
       ps::render::km_settings st = km;
@@ -429,6 +430,26 @@ TEST_CASE("bad input: surface and Kubelka-Munk renderers and the ink canvas") {
       {"km layer of the wrong size", render([](auto&, auto& in) { in.height = 3; }), "km_input.layers[0].size()", "= 4 ", "2 * 3 * 1 = 6"},
       {"km paper map of the wrong size", render([&](auto&, auto& in) { in.paper_map = std::span<const real>(amounts).first(3); }),
        "km_input.paper_map.size()", "= 3 "},
+      {"km layer amount NaN",
+       [&] {
+         std::vector<real> a = amounts;
+         a[3] = qnan;
+         ps::render::km_input in;
+         in.width = in.height = 2;
+         in.layers = {a};
+         (void)ps::render::kubelka_munk(in, km);
+       },
+       "km_input.layers[0][3] (pixel 3, pigment 0)", "nan", "a finite amount"},
+      {"km paper map infinite", render([&](auto&, auto& in) { in.paper_map = paper_inf; }), "km_input.paper_map[1]", "inf"},
+      {"to_image of a NaN reflectance",
+       [&] {
+         std::vector<real> rgb(12, real(0.5));
+         rgb[4] = qnan;
+         (void)ps::render::to_image(rgb, 2, 2, true);
+       },
+       "to_image rgb_pixels[4] (pixel (1, 0))", "nan", "a finite reflectance"},
+      {"to_image of the wrong size", [] { (void)ps::render::to_image(std::vector<real>(5, real(0.5)), 2, 2, true); },
+       "to_image rgb_pixels.size()", "= 5 ", "3 * width * height = 12"},
       {"km from an impossible appearance",
        [] {
          (void)ps::render::km_from_appearance("odd", {real(0.2), real(0.5), real(0.5)}, {real(0.4), real(0.1), real(0.1)});
@@ -448,6 +469,6 @@ TEST_CASE("bad input: surface and Kubelka-Munk renderers and the ink canvas") {
       {"dab of negative scale", [&] { paper.dab(real(8), real(8), -1); }, "canvas.dab.scale", "-1"},
       {"dab at NaN", [&] { paper.dab(qnan, real(8)); }, "canvas.dab.centre", "nan"},
   };
-  CHECK(bad_input::run<ps::config_error>(cases) == 28);
+  CHECK(bad_input::run<ps::config_error>(cases) == 32);
   CHECK(std::vector<float>(paper.ink().begin(), paper.ink().end()) == ink_before);  // rejected dabs left the canvas alone
 }

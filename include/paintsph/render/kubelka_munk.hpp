@@ -107,13 +107,14 @@ struct km_input {
 };
 
 /// Linear RGB reflectance of every pixel (width * height * 3 values, pixel-major). Throws config_error on
-/// mismatched sizes or bad settings.
+/// mismatched sizes, bad settings, or a non-finite layer amount or paper map value (naming the pixel).
 [[nodiscard]] std::vector<real> kubelka_munk_reflectance(const km_input& in, const km_settings& settings);
 
 /// The composite as an 8-bit RGBA image (alpha 255), sRGB-encoded unless settings.srgb is false.
 [[nodiscard]] image kubelka_munk(const km_input& in, const km_settings& settings);
 
-/// Encodes linear RGB reflectances (3 per pixel) as an 8-bit image.
+/// Encodes linear RGB reflectances (3 per pixel; clamped to [0, 1]) as an 8-bit image. Throws config_error on a
+/// size other than 3 * width * height or a non-finite value (naming the pixel).
 [[nodiscard]] image to_image(std::span<const real> rgb_pixels, std::size_t width, std::size_t height, bool srgb);
 
 }  // namespace render
