@@ -275,9 +275,12 @@ class basic_simulation {
     return first;
   }
 
-  /// Mass of one particle of a material: rho0 calibrated so a resting lattice reads rho0, kg.
+  /// Mass of one particle of a material: rho0 calibrated so a resting lattice reads rho0, kg. Throws config_error
+  /// ("particle_mass.material") for an unknown material index.
   [[nodiscard]] real particle_mass(std::uint16_t material) const {
-    return calibrated_mass(kernel_, settings_.spacing, materials_.at(material).rest_density);
+    if (material >= materials_.size())
+      throw config_error("particle_mass.material", std::to_string(material), fmt::format("an index below {}", materials_.size()));
+    return calibrated_mass(kernel_, settings_.spacing, materials_[material].rest_density);
   }
 
   /// Recomputes neighbour lists and densities for the current positions (done by every sub-step; call it

@@ -92,7 +92,9 @@ inline void write_file(const std::filesystem::path& path, std::string_view data)
   if (n != data.size() || !closed) {
     const int why = err != 0 ? err : errno;
     out.discard();
-    throw io_error(fmt::format("cannot write {}: {} (wrote {} of {} bytes)", path.string(), std::strerror(why), n, data.size()));
+    throw io_error(n == data.size()
+                       ? fmt::format("cannot write {}: {} (when flushing and closing it)", path.string(), std::strerror(why))
+                       : fmt::format("cannot write {}: {} (wrote {} of {} bytes)", path.string(), std::strerror(why), n, data.size()));
   }
   out.commit();
 }

@@ -77,11 +77,12 @@ TEST_CASE("bad input: add_particles leaves the simulation unchanged") {
          sim.add_particles(0, std::vector<vec3>{vec3(s, 6 * s, s), vec3(1, 0, 0)});
        },
        "add_particles.positions", "(1, 0, 0) m", "inside settings.domain"},
+      {"particle_mass of an unknown material", [&] { (void)sim.particle_mass(7); }, "particle_mass.material", "= 7 ", "an index below 1"},
       {"NaN velocity", [&] { sim.add_particles(0, good, vec3(0, qnan, 0)); }, "add_particles.velocity", "nan"},
       {"past max_particles", [&] { sim.add_particles(0, std::vector<vec3>(137, vec3(s, 6 * s, s))); }, "add_particles.positions",
        "137 new particles beside 64 fluid", "settings.max_particles = 200"},
   };
-  CHECK(run_unchanged(sim, cases) == 6);
+  CHECK(run_unchanged(sim, cases) == 7);
   CHECK(sim.add_particles(0, good) == 64);  // the same simulation still takes a good call
 }
 
@@ -182,7 +183,7 @@ TEST_CASE("bad input: nozzle settings and emit") {
            },
            real(1)),
        "add_particles.positions", "inside settings.domain"},
-      {"a flow of 1e10 particles", emit([](ps::nozzle& n) { n.settings.rate = 10; }, real(1)), "nozzle.rate", "particles due",
+      {"a flow of 1e7 particles", emit([](ps::nozzle& n) { n.settings.rate = 10; }, real(1)), "nozzle.rate", "particles due",
        "settings.max_particles = 10000"},
       {"a flow of infinitely many particles", emit([](ps::nozzle& n) { n.settings.rate = 1; }, real(1e30)), "nozzle.rate",
        "1e+36 particles due"},
