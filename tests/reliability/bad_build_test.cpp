@@ -21,6 +21,11 @@
 #include "paintsph/pressure/clavet_relaxation.hpp"
 #include "paintsph/pressure/dfsph.hpp"
 #include "paintsph/pressure/wcsph.hpp"
+#include "paintsph/scenes/flower.hpp"
+#include "paintsph/scenes/logo.hpp"
+#include "paintsph/scenes/painting.hpp"
+#include "paintsph/scenes/pollock.hpp"
+#include "paintsph/scenes/viscoelastic_blobs.hpp"
 
 namespace ps = paintsph;
 using bad_input::bad_case;
@@ -399,4 +404,32 @@ TEST_CASE("bad input: policy settings") {
   };
   CHECK(bad_input::run<ps::config_error>(cases) >= 25);
   CHECK(good_scene<full>().build().particles().size() > 0);
+}
+
+TEST_CASE("bad input: scene descriptions") {
+  auto check = [](auto scene, auto edit) {
+    return [scene, edit]() mutable {
+      edit(scene);
+      scene.validate();
+    };
+  };
+  ps::scenes::painting_view view;
+  view.grid.columns = view.grid.rows = 4;
+  view.support = real(0.02);
+  const std::vector<bad_case> cases = {
+      {"flower spacing zero", check(ps::scenes::flower{}, [](auto& f) { f.spacing = 0; }), "flower.spacing", "= 0 ", "[1e-05, 0.01]"},
+      {"flower size NaN", check(ps::scenes::flower{}, [](auto& f) { f.size = qnan; }), "flower.size", "nan"},
+      {"logo spacing 1 m", check(ps::scenes::logo_into_solvent{}, [](auto& l) { l.spacing = 1; }), "logo.spacing", "= 1 "},
+      {"logo mask threshold 1", check(ps::scenes::logo_into_solvent{}, [](auto& l) { l.mask_threshold = 1; }), "logo.mask_threshold",
+       "= 1 "},
+      {"pollock spacing NaN", check(ps::scenes::pollock{}, [](auto& p) { p.spacing = qnan; }), "pollock.spacing", "nan"},
+      {"pollock canvas too narrow", check(ps::scenes::pollock{}, [](auto& p) { p.canvas_width = 0; }), "pollock.canvas_width", "= 0 "},
+      {"blobs radius zero", check(ps::scenes::viscoelastic_blobs{}, [](auto& b) { b.radius = 0; }), "viscoelastic_blobs.radius", "= 0 "},
+      {"blobs spacing infinite", check(ps::scenes::viscoelastic_blobs{}, [](auto& b) { b.spacing = pinf; }), "viscoelastic_blobs.spacing",
+       "inf"},
+      {"painting view support zero", check(view, [](auto& v) { v.support = 0; }), "painting_view.support", "= 0 "},
+      {"painting view max height NaN", check(view, [](auto& v) { v.max_height = qnan; }), "painting_view.max_height", "nan"},
+      {"painting view without a grid", check(view, [](auto& v) { v.grid.columns = 0; }), "paper_map_spec.columns", "= 0 "},
+  };
+  CHECK(bad_input::run<ps::config_error>(cases) == 11);
 }

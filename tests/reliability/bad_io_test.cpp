@@ -422,6 +422,22 @@ TEST_CASE("bad input: surface and Kubelka-Munk renderers and the ink canvas") {
        },
        "surface_source.radii[1]", "nan"},
       {"surface of no particle", [&] { (void)ps::render::extract_surface({}, ok); }, "surface_source.positions", "no usable particle"},
+      {"marching tetrahedra at a NaN level",
+       [] {
+         ps::splat::grid_spec gs;
+         gs.spacing = 1;
+         gs.dims = ps::ivec3(2, 2, 2);
+         (void)ps::render::marching_tetrahedra(ps::splat::grid3(gs, 1), qnan);
+       },
+       "marching_tetrahedra iso", "nan", "a finite value"},
+      {"marching tetrahedra of a vector field",
+       [] {
+         ps::splat::grid_spec gs;
+         gs.spacing = 1;
+         gs.dims = ps::ivec3(2, 2, 2);
+         (void)ps::render::marching_tetrahedra(ps::splat::grid3(gs, 3), 0);
+       },
+       "marching_tetrahedra phi.components()", "= 3 ", "1 value per node"},
       {"km without pigments", render([](auto& st, auto&) { st.pigments.clear(); }), "km_settings.pigments.size()", "= 0 "},
       {"km paper reflectance 2", render([](auto& st, auto&) { st.paper[1] = 2; }), "km_settings.paper[1]", "= 2 ", "[0, 1]"},
       {"km thickness negative", render([](auto& st, auto&) { st.thickness_scale = -1; }), "km_settings.thickness_scale", "-1"},
@@ -469,6 +485,9 @@ TEST_CASE("bad input: surface and Kubelka-Munk renderers and the ink canvas") {
       {"dab of negative scale", [&] { paper.dab(real(8), real(8), -1); }, "canvas.dab.scale", "-1"},
       {"dab at NaN", [&] { paper.dab(qnan, real(8)); }, "canvas.dab.centre", "nan"},
   };
-  CHECK(bad_input::run<ps::config_error>(cases) == 32);
+  const std::vector<bad_case> io_cases = {
+      {"canvas png onto a folder", [&] { ps::ink::write_png(fs::temp_directory_path(), paper); }, "cannot open", "Is a directory"},
+  };
+  CHECK(bad_input::run<ps::config_error>(cases) + bad_input::run<ps::io_error>(io_cases) == 35);
   CHECK(std::vector<float>(paper.ink().begin(), paper.ink().end()) == ink_before);  // rejected dabs left the canvas alone
 }

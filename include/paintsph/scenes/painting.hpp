@@ -68,7 +68,8 @@ struct painting_view {
   void validate() const {
     grid.validate();
     validate::positive("painting_view.support", support);
-    if (!(max_height > 0)) throw config_error("painting_view.max_height", fmt::format("{}", max_height), "a value > 0 m (inf = all)");
+    if (!std::isgreater(max_height, real(0)))
+      throw config_error("painting_view.max_height", fmt::format("{}", max_height), "a value > 0 m (inf = all)");
   }
   /// The map2 plane of the cell centres (u = +x, v = +z, spacing = cell).
   [[nodiscard]] splat::plane_spec plane() const {
