@@ -42,7 +42,7 @@ T get(const char* p) {
 
 /// Where a writer puts its output before it is complete: a sibling temporary file that replace_with() renames
 /// over `path`, so that a failed write never clobbers a file already at `path`. Paths that exist and are not
-/// regular files (/dev/stdout, a FIFO) are written directly. Creates missing parent folders.
+/// regular files (/dev/stdout, a FIFO, a symlink) are written directly. Creates missing parent folders.
 struct staged_output {
   std::filesystem::path target, temp;
   explicit staged_output(const std::filesystem::path& path) : target(path), temp(path) {
@@ -51,7 +51,7 @@ struct staged_output {
       std::filesystem::create_directories(path.parent_path(), ec);
     }
     std::error_code ec;
-    const auto st = std::filesystem::status(path, ec);
+    const auto st = std::filesystem::symlink_status(path, ec);  // a symlink is written through, not replaced
     if (!std::filesystem::exists(st) || std::filesystem::is_regular_file(st)) temp += ".partial";
   }
   /// Opens the file to write to (the temporary one); throws io_error naming the target on failure.

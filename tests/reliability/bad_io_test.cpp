@@ -238,6 +238,11 @@ TEST_CASE("bad input: writers reject bad input without clobbering the file") {
   CHECK(fs::is_directory(d));
   for (const auto& f : fs::directory_iterator(d)) CHECK(f.path().extension() != ".partial");  // no temporary file is left behind
   CHECK(fs::is_regular_file(pply));
+  // Outputs are staged in a temporary file and renamed, except through a symlink, which stays a symlink.
+  fs::create_symlink(pply, d / "link.ply");
+  ps::io::write_particles_ply(d / "link.ply", p, ps::io::particle_fields::all());
+  CHECK(fs::is_symlink(d / "link.ply"));
+  CHECK(bad_input::bytes_of(pply) != before[1]);
 }
 
 TEST_CASE("bad input: image masks") {
