@@ -145,8 +145,9 @@ shape points(std::vector<vec3> pts, std::string name) {
 }
 
 std::vector<vec3> sample(const shape& s, real spacing, real jitter, std::uint32_t seed) {
+  validate::positive("shapes::sample.spacing", spacing);
+  validate::in_range("shapes::sample.jitter", jitter, real(0), real(0.49));
   std::vector<vec3> out = s.points;
-  if (!(spacing > 0)) return out;
   if ((s.inside || s.lattice) && s.points.empty()) {
     validate::finite(s.name + ".bounds.lo", s.bounds.lo);
     validate::finite(s.name + ".bounds.hi", s.bounds.hi);

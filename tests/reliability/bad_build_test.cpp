@@ -178,6 +178,12 @@ TEST_CASE("bad input: shapes") {
        "wall points", "shapes::max_points = 100000000"},
       {"sampling 1e12 lattice points", [] { (void)ps::shapes::sample(ps::shapes::sphere(vec3::Zero(), 5), real(1e-3)); }, "sphere",
        "1e+12 lattice points", "shapes::max_points"},
+      {"sampling at spacing zero", [] { (void)ps::shapes::sample(ps::shapes::box(vec3::Zero(), vec3(1, 1, 1)), 0); },
+       "shapes::sample.spacing", "= 0 ", "> 0"},
+      {"sampling at a NaN spacing", [] { (void)ps::shapes::sample(ps::shapes::box(vec3::Zero(), vec3(1, 1, 1)), qnan); },
+       "shapes::sample.spacing", "nan"},
+      {"sampling with jitter 0.5", [] { (void)ps::shapes::sample(ps::shapes::box(vec3::Zero(), vec3(1, 1, 1)), s, real(0.5)); },
+       "shapes::sample.jitter", "0.5", "[0, 0.49]"},
       {"sampling a NaN box", [] { (void)ps::shapes::sample(ps::shapes::box(vec3(qnan, 0, 0), vec3(1, 1, 1)), s); }, "box.bounds.lo", "nan"},
       {"box thinner than the spacing", build_with([](builder& b) { b.add_wall(ps::shapes::box(vec3::Zero(), vec3(1, real(0.001), 1))); }),
        "wall[1] (box)", "smallest extent 0.001 m", "at least the spacing 0.01 m"},
@@ -200,7 +206,7 @@ TEST_CASE("bad input: shapes") {
        "points.points[0]", "nan"},
       {"empty union", build_with([](builder& b) { b.add_wall(ps::shapes::union_of({})); }), "wall[1] (union)", "smallest extent 0 m"},
   };
-  CHECK(bad_input::run<ps::config_error>(cases) >= 15);
+  CHECK(bad_input::run<ps::config_error>(cases) == 18);
 }
 
 TEST_CASE("bad input: fluid and paper materials and Table 1") {

@@ -52,8 +52,9 @@ shape container(const vec3& lo, const vec3& hi, real wall, bool open_top = true)
 shape points(std::vector<vec3> pts, std::string name = "points");
 
 /// Lattice sampling: points lo + (i + 1/2) * spacing inside the shape, each moved by a uniform random
-/// offset of up to jitter * spacing per axis (jitter in [0, 0.5)), reproducible from `seed`. Throws config_error
-/// naming the shape when its bounds are not finite or its lattice would hold more than max_points points.
+/// offset of up to jitter * spacing per axis (jitter in [0, 0.49]), reproducible from `seed`. Throws config_error
+/// for a spacing that is not finite and > 0 or a jitter outside [0, 0.49], and naming the shape when its bounds
+/// are not finite or its lattice would hold more than max_points points.
 std::vector<vec3> sample(const shape& s, real spacing, real jitter = 0, std::uint32_t seed = 1);
 
 }  // namespace shapes
