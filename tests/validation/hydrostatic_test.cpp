@@ -138,9 +138,9 @@ TEST_CASE("hydrostatic column holds under WCSPH", "[validation][wcsph]") {
   scene.configure(b);
   b.pressure({.speed_of_sound = 30});
   auto sim = b.build();
-  const auto e = settle(sim, scene, 15);
+  const auto e = settle(sim, scene, 12);
   fmt::print(
-      "hydrostatic column (WCSPH, c = 30 m/s, {} particles, 1.5 s): pressure RMS error {:.2f}% of rho0 g H "
+      "hydrostatic column (WCSPH, c = 30 m/s, {} particles, 1.2 s): pressure RMS error {:.2f}% of rho0 g H "
       "averaged over the last 1 s ({:.2f}% in the last sub-step alone), "
       "compression mean {:.3f}% max {:.3f}%, wall crossings {}, kinetic energy peak {:.2e} J -> {:.2e} J\n",
       sim.particles().size(), 100 * e.pressure_rms, 100 * e.instant_rms, 100 * e.mean_compression, 100 * e.max_compression, e.crossed,

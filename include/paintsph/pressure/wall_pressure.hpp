@@ -26,6 +26,7 @@
 
 #include "paintsph/core/error.hpp"
 #include "paintsph/core/parallel.hpp"
+#include "paintsph/core/storage.hpp"
 #include "paintsph/core/vec.hpp"
 
 PAINTSPH_NAMESPACE_BEGIN
@@ -61,9 +62,13 @@ class extrapolated_wall_pressure {
     for (std::size_t i = 0; i < n; ++i)
       for (const std::uint32_t k : ctx.boundary_neighbors.of(i)) ++count_[k + 1];
     active_.clear();
+    reserve_growing(active_, nb);
     for (std::size_t k = 0; k < nb; ++k)
       if (count_[k + 1] > 0) active_.push_back(static_cast<std::uint32_t>(k));
     for (std::size_t k = 0; k < nb; ++k) count_[k + 1] += count_[k];
+    reserve_growing(fluid_, count_[nb]);
+    reserve_growing(weight_, count_[nb]);
+    reserve_growing(hydrostatic_, active_.size());
     fluid_.resize(count_[nb]);
     weight_.resize(count_[nb]);
     fill_.assign(count_.begin(), count_.end() - 1);
