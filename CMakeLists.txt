@@ -48,8 +48,15 @@ target_link_libraries(paintsph PUBLIC Eigen3::Eigen TBB::tbb fmt::fmt PRIVATE PN
 # The precision is part of the public interface: it selects the scalar type and the inline namespace,
 # so a program built with the other precision fails to link against this library.
 target_compile_definitions(paintsph PUBLIC PAINTSPH_DOUBLE=$<BOOL:${PAINTSPH_DOUBLE}>)
+# While the major version is 0 a minor release may break the ABI, so the soname carries major.minor (0.x);
+# from 1.0 on it is the major version alone.
+if(PROJECT_VERSION_MAJOR EQUAL 0)
+  set(_paintsph_soversion ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+else()
+  set(_paintsph_soversion ${PROJECT_VERSION_MAJOR})
+endif()
 set_target_properties(paintsph PROPERTIES
-  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
+  VERSION ${PROJECT_VERSION} SOVERSION ${_paintsph_soversion}
   POSITION_INDEPENDENT_CODE ON EXPORT_NAME paintsph)
 paintsph_set_library_warnings(paintsph)
 paintsph_set_fast_math_flags(paintsph)

@@ -24,6 +24,7 @@
 #include "paintsph/diffusion/curvature_fick.hpp"
 #include "paintsph/diffusion/fick.hpp"
 #include "paintsph/diffusion/pairwise.hpp"
+#include "paintsph/emitter.hpp"
 #include "paintsph/forces/clavet_springs.hpp"
 #include "paintsph/forces/clavet_viscosity.hpp"
 #include "paintsph/forces/elasticity.hpp"
