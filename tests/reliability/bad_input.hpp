@@ -9,10 +9,12 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <string>
 #include <type_traits>
 #include <vector>
 
+#include "io/io_test_util.hpp"
 #include "paintsph/core/error.hpp"
 
 namespace bad_input {
@@ -64,16 +66,11 @@ inline std::filesystem::path scratch_dir(const std::string& name) {
 }
 
 /// The bytes of a file ("" when missing).
-inline std::string bytes_of(const std::filesystem::path& p) {
-  std::string out;
-  std::FILE* f = std::fopen(p.c_str(), "rb");
-  if (f == nullptr) return out;
-  char buf[4096];
-  std::size_t n = 0;
-  while ((n = std::fread(buf, 1, sizeof(buf), f)) > 0) out.append(buf, n);
-  std::fclose(f);
-  return out;
-}
+using io_test::read_bytes;
+
+/// NaN and infinity in the library's scalar type.
+inline constexpr paintsph::real qnan = std::numeric_limits<paintsph::real>::quiet_NaN();
+inline constexpr paintsph::real pinf = std::numeric_limits<paintsph::real>::infinity();
 
 /// Writes bytes to a file.
 inline void put_bytes(const std::filesystem::path& p, const std::string& data) {

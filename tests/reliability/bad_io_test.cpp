@@ -24,14 +24,13 @@
 namespace ps = paintsph;
 namespace fs = std::filesystem;
 using bad_input::bad_case;
+using bad_input::pinf;
 using bad_input::put_bytes;
+using bad_input::qnan;
 using ps::real;
 using ps::vec3;
 
 namespace {
-
-constexpr real qnan = std::numeric_limits<real>::quiet_NaN();
-constexpr real pinf = std::numeric_limits<real>::infinity();
 
 // ---- a PNG written by hand, to claim any size in its header ----
 std::uint32_t crc32(const std::string& bytes) {
@@ -189,7 +188,7 @@ TEST_CASE("bad input: readers name the path and the trouble") {
       {"image mask from a huge png", [&] { (void)ps::shapes::image_mask(huge_png, {}); }, huge_png.string(), "max_png_pixels"},
   };
   CHECK(bad_input::run<ps::io_error>(cases) >= 30);
-  CHECK(bad_input::bytes_of(huge_png) == png_claiming(60000, 60000));  // readers leave their input alone
+  CHECK(bad_input::read_bytes(huge_png) == png_claiming(60000, 60000));  // readers leave their input alone
 }
 
 TEST_CASE("bad input: writers reject bad input without clobbering the file") {
@@ -208,7 +207,7 @@ TEST_CASE("bad input: writers reject bad input without clobbering the file") {
   ps::io::write_particles_vtu(vtu, p);
   const std::array<fs::path, 5> outputs{png, pply, mply, obj, vtu};
   std::vector<std::string> before;
-  for (const auto& f : outputs) before.push_back(bad_input::bytes_of(f));
+  for (const auto& f : outputs) before.push_back(bad_input::read_bytes(f));
   const fs::path a_file = pply / "under_a_file.ply";  // a path whose parent is a regular file
 
   const std::vector<bad_case> config_cases = {
@@ -233,7 +232,7 @@ TEST_CASE("bad input: writers reject bad input without clobbering the file") {
   CHECK(n == 12);
   for (std::size_t k = 0; k < outputs.size(); ++k) {
     INFO(outputs[k].string());
-    CHECK(bad_input::bytes_of(outputs[k]) == before[k]);
+    CHECK(bad_input::read_bytes(outputs[k]) == before[k]);
   }
   CHECK(fs::is_directory(d));
   for (const auto& f : fs::directory_iterator(d)) CHECK(f.path().extension() != ".partial");  // no temporary file is left behind
@@ -242,7 +241,7 @@ TEST_CASE("bad input: writers reject bad input without clobbering the file") {
   fs::create_symlink(pply, d / "link.ply");
   ps::io::write_particles_ply(d / "link.ply", p, ps::io::particle_fields::all());
   CHECK(fs::is_symlink(d / "link.ply"));
-  CHECK(bad_input::bytes_of(pply) != before[1]);
+  CHECK(bad_input::read_bytes(pply) != before[1]);
 }
 
 TEST_CASE("bad input: image masks") {

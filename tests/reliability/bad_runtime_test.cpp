@@ -13,13 +13,13 @@
 
 namespace ps = paintsph;
 using bad_input::bad_case;
+using bad_input::pinf;
+using bad_input::qnan;
 using ps::real;
 using ps::vec3;
 
 namespace {
 
-constexpr real qnan = std::numeric_limits<real>::quiet_NaN();
-constexpr real pinf = std::numeric_limits<real>::infinity();
 constexpr real s = real(0.01);
 
 using sim_type = ps::basic_simulation<>;
