@@ -2,8 +2,9 @@
 // hydrostatic tank at 20, 40, 80 and 160 layers, for each pressure solver. Each column rests for `seconds`
 // simulated seconds in frames of 0.1 s (the last second in 0.01 s frames, which are also the samples of the
 // time-averaged pressure); the CSV row reports flags, particles out of the tank, compression, pressure error,
-// iterations per sub-step and the cost. This is the long run behind the issue-15 bounds (the default ctest run
-// holds the 20- and 80-layer columns); `--wide` makes the 160-layer column 25 x 25 wide (100k particles).
+// iterations per sub-step and the cost, and the time at which a column blew up (a frame that ran at min_dt up to
+// max_substeps; the run stops there). This is the long run behind the issue-15 bounds (the default ctest run holds
+// the 20-layer column); `--wide` makes the 160-layer column 25 x 25 wide (100k particles).
 //
 //   column_depth_sweep [--quick | --full] [--out FILE.csv] [--layers 20,40,80,160] [--solver pcisph|dfsph|wcsph|all]
 //                      [--seconds 3] [--wide] [--verbose] [--pcisph-* | --dfsph-* settings, see parse()]
@@ -41,6 +42,7 @@ struct result {
   std::size_t particles = 0, substeps = 0, iterations = 0, max_iterations = 0, flagged_frames = 0, out = 0;
   double max_compression = 0;  // largest over the sampled frames, recomputed at the frame's positions
   double pressure_rms = 0, instant_rms = 0, wall_s = 0, dt_mean = 0;
+  double blew_up_at = -1;  // simulated time (s) of the frame that blew up (ran at min_dt to max_substeps); -1 if it held
 };
 
 template <class Policies>
@@ -50,6 +52,11 @@ result run(std::size_t layers, const options& o, const typename Policies::pressu
   scene.height = static_cast<real>(layers) * scene.spacing;
   if (o.wide && layers >= 160) scene.width = real(0.25);
   ps::simulation_builder<Policies> b;
+  // A held 0.1 s frame takes 50-130 sub-steps; a column that blows up runs 1e-6 s sub-steps, so 2,000 ends its frame
+  // (frame_incomplete) within minutes instead of the default 20,000.
+  ps::simulation_settings settings;
+  settings.max_substeps = 2000;
+  b.settings(settings);
   scene.configure(b);
   b.pressure(pressure);
   auto sim = b.build();
@@ -58,10 +65,12 @@ result run(std::size_t layers, const options& o, const typename Policies::pressu
   ps::scenes::hydrostatic_column::pressure_deviation average;
   const auto t0 = std::chrono::steady_clock::now();
   const int frames = static_cast<int>(std::lround(o.seconds * 10));
-  for (int f = 0; f < frames; ++f) {
+  for (int f = 0; f < frames && r.blew_up_at < 0; ++f) {
     const bool sample = f >= frames - 10;
-    for (int k = 0; k < (sample ? 10 : 1); ++k) {
+    for (int k = 0; k < (sample ? 10 : 1) && r.blew_up_at < 0; ++k) {
       const auto rep = sim.advance(sample ? 0.01 : 0.1);
+      // A blown-up column runs 1e-6 s sub-steps until max_substeps: stop there rather than crawl to the end.
+      if (rep.non_finite_state || (rep.dt_at_minimum && rep.frame_incomplete)) r.blew_up_at = sim.time();
       r.substeps += rep.substeps;
       r.iterations += rep.pressure_iterations;
       r.max_iterations = std::max(r.max_iterations, rep.max_pressure_iterations);
@@ -176,14 +185,16 @@ options parse(int argc, char** argv) {
 
 int main(int argc, char** argv) try {
   const options o = parse(argc, argv);
-  paintsph_bench::csv_sink csv(o.out,
-                               "solver,layers,particles,seconds,substeps,dt_mean_s,mean_iterations,max_iterations,flagged_frames,"
-                               "particles_out,max_compression,pressure_rms_avg,pressure_rms_instant,wall_s,wall_ms_per_simulated_s");
+  paintsph_bench::csv_sink csv(
+      o.out,
+      "solver,layers,particles,seconds,substeps,dt_mean_s,mean_iterations,max_iterations,flagged_frames,"
+      "particles_out,max_compression,pressure_rms_avg,pressure_rms_instant,wall_s,wall_ms_per_simulated_s,blew_up_at_s");
   auto row = [&](std::string_view solver, std::size_t layers, const result& r) {
-    csv.row(fmt::format("{},{},{},{},{},{:.3e},{:.2f},{},{},{},{:.5f},{:.5f},{:.5f},{:.2f},{:.1f}", solver, layers, r.particles, o.seconds,
-                        r.substeps, r.dt_mean,
+    csv.row(fmt::format("{},{},{},{},{},{:.3e},{:.2f},{},{},{},{:.5f},{:.5f},{:.5f},{:.2f},{:.1f},{:.3f}", solver, layers, r.particles,
+                        o.seconds, r.substeps, r.dt_mean,
                         static_cast<double>(r.iterations) / static_cast<double>(std::max<std::size_t>(r.substeps, 1)), r.max_iterations,
-                        r.flagged_frames, r.out, r.max_compression, r.pressure_rms, r.instant_rms, r.wall_s, 1000 * r.wall_s / o.seconds));
+                        r.flagged_frames, r.out, r.max_compression, r.pressure_rms, r.instant_rms, r.wall_s, 1000 * r.wall_s / o.seconds,
+                        r.blew_up_at));
   };
   for (const std::size_t layers : o.layers) {
     if (o.solver == "pcisph" || o.solver == "all") row("pcisph", layers, run<ps::policies<>>(layers, o, o.pcisph));
