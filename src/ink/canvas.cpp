@@ -114,7 +114,7 @@ void canvas::rasterise(const dab_t& d, std::size_t row_begin, std::size_t row_en
 }
 
 void canvas::dab(real cx, real cy, real scale) {
-  if (!(std::isfinite(scale) && scale >= 0)) throw config_error("canvas.dab.scale", fmt::format("{}", scale), "a finite value >= 0");
+  validate::non_negative("canvas.dab.scale", scale);
   if (!(std::isfinite(cx) && std::isfinite(cy)))
     throw config_error("canvas.dab.centre", fmt::format("({}, {})", cx, cy), "finite pixel coordinates");
   dabs_.clear();
