@@ -7,7 +7,8 @@
 // the 20-layer column); `--wide` makes the 160-layer column 25 x 25 wide (100k particles).
 //
 //   column_depth_sweep [--quick | --full] [--out FILE.csv] [--layers 20,40,80,160] [--solver pcisph|dfsph|wcsph|all]
-//                      [--seconds 3] [--wide] [--verbose] [--pcisph-* | --dfsph-* settings, see parse()]
+//                      [--seconds 3] [--wide] [--verbose: per frame kinetic energy, densest particle, flag names] [--pcisph-* | --dfsph-*
+//                      settings, see parse()]
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
@@ -87,14 +88,23 @@ result run(std::size_t layers, const options& o, const typename Policies::pressu
           vmax = std::max(vmax, std::sqrt(v2));
           if (!tank.contains(x)) ++(x.y() > tank.hi.y() ? above : side);
         }
-        fmt::print(stderr, "  KE {:.3e} J, vmax {:.3f} m/s, out above {} elsewhere {}\n", ke, vmax, above, side);
+        std::size_t densest = 0;
+        const auto d = sim.particles().densities();
+        for (std::size_t i = 1; i < d.size(); ++i)
+          if (d[i] > d[densest]) densest = i;
+        const auto& xd = sim.particles().positions()[densest];
+        fmt::print(stderr, "  KE {:.3e} J, vmax {:.3f} m/s, out above {} elsewhere {}, densest {:.4f} at ({:.3f}, {:.3f}, {:.3f})\n", ke,
+                   vmax, above, side, static_cast<double>(d[densest]), static_cast<double>(xd.x()), static_cast<double>(xd.y()),
+                   static_cast<double>(xd.z()));
       }
       if (o.verbose)
         fmt::print(stderr,
                    "  t {:.2f} s: {} sub-steps, dt {:.2e}..{:.2e} s, iterations {} (max {}), compression mean {:.4f} max {:.4f}{}\n",
                    sim.time(), rep.substeps, static_cast<double>(rep.dt_min), static_cast<double>(rep.dt_max), rep.pressure_iterations,
                    rep.max_pressure_iterations, static_cast<double>(rep.mean_density_error), static_cast<double>(rep.max_density_error),
-                   rep.any_flag() ? " FLAGGED" : "");
+                   rep.any_flag() ? fmt::format(" FLAGGED{}{}{}{}", rep.non_finite_state ? " nan" : "", rep.dt_at_minimum ? " min_dt" : "",
+                                                rep.frame_incomplete ? " incomplete" : "", rep.pressure_not_converged ? " cap" : "")
+                                  : std::string());
     }
   }
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -161,6 +171,8 @@ options parse(int argc, char** argv) {
       o.dfsph.min_correction_time = static_cast<real>(std::stod(value()));
     } else if (a == "--dfsph-min-iterations") {
       o.dfsph.min_iterations = static_cast<std::size_t>(std::stoul(value()));
+    } else if (a == "--dfsph-min-divergence-iterations") {
+      o.dfsph.min_divergence_iterations = static_cast<std::size_t>(std::stoul(value()));
     } else if (a == "--dfsph-cold") {
       o.dfsph.warm_start = false;
     } else if (a == "--dfsph-wall" || a == "--dfsph-divergence-wall") {
