@@ -4,6 +4,7 @@
 /// policies it is composed of. Build it with simulation_builder (builder.hpp).
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <span>
 #include <vector>
@@ -157,12 +158,22 @@ class basic_simulation {
   /// the particles: one 1e-8 s frame turned water at rest into particles at 2,880 m/s). A frame, or the end of
   /// one, shorter than that is carried into the next advance() call (frame_carried is set): time() includes the
   /// carried time, and the particles show the state carried_time() seconds before it.
-  step_report advance(double frame_dt) {
+  ///
+  /// `limits` caps this call beside the settings (a game's frame budget): at most limits.max_substeps sub-steps,
+  /// and no new sub-step once limits.max_seconds of wall time have passed (the first always runs). A frame cut
+  /// short sets frame_incomplete and drops the rest of the frame (time() advances by step_report::simulated).
+  /// Throws config_error, before changing anything, when limits.max_seconds is NaN, negative or above 1e6.
+  step_report advance(double frame_dt, const advance_limits& limits = {}) {
+    const auto start = std::chrono::steady_clock::now();
+    validate::in_range("advance_limits.max_seconds", limits.max_seconds, 0.0, 1e6);
     step_report r;
     if (!(std::isfinite(frame_dt) && frame_dt > 0)) {
       r.invalid_frame_dt = true;
       return r;
     }
+    const std::size_t max_substeps =
+        limits.max_substeps > 0 ? std::min(limits.max_substeps, settings_.max_substeps) : settings_.max_substeps;
+    const auto finish = [&] { r.times.total = seconds_since(start); };
     // The roll-back state. Copy assignment reuses the snapshot's arrays, so after the first frame this allocates
     // nothing while the particle count does not grow. It is the whole state because a sub-step can change any
     // field and the particle count (absorption, remove_outside); it costs little next to the frame it guards: 19-41
@@ -177,7 +188,7 @@ class basic_simulation {
     double t = time_;
     carried_ = 0;
     while (t_end - t > 1e-12 * std::max(1.0, t_end)) {
-      if (r.substeps >= settings_.max_substeps) {
+      if (r.substeps >= max_substeps || (limits.max_seconds > 0 && r.substeps > 0 && seconds_since(start) >= limits.max_seconds)) {
         r.frame_incomplete = true;
         break;
       }
@@ -201,6 +212,7 @@ class basic_simulation {
         carried_ = carried;
         r.non_finite_state = true;
         r.simulated = 0;
+        finish();
         return r;
       }
       t += dt;
@@ -208,6 +220,7 @@ class basic_simulation {
     }
     time_ = t;
     r.particles_left_domain = r.particles_outside > 0;
+    finish();
     return r;
   }
 
@@ -368,7 +381,19 @@ class basic_simulation {
         accel_.size(), real(0), [&](std::size_t i) { return accel_[i].squaredNorm(); }, [](real a, real b) { return std::max(a, b); });
   }
 
+  // Wall-clock seconds since `start`.
+  static double seconds_since(std::chrono::steady_clock::time_point start) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
+
   void substep(real dt, real t, step_report& r) {
+    // Each stage's wall time goes to its slot of r.times (the stages of a disabled policy take no reading).
+    auto mark = std::chrono::steady_clock::now();
+    const auto lap = [&](double& slot) {
+      const auto now = std::chrono::steady_clock::now();
+      slot += std::chrono::duration<double>(now - mark).count();
+      mark = now;
+    };
     if (settings_.move_boundaries) {
       parallel_for_each(boundary_.size(), [&](std::size_t k) {
         boundary_.positions[k] += dt * boundary_.velocities[k];
@@ -376,14 +401,25 @@ class basic_simulation {
       });
     }
     update_neighbors();
+    lap(r.times.neighbors);
     compute_density();
     const std::size_t n = fluid_.size();
     accel_.assign(n, settings_.gravity);
     remove_.assign(n, 0);
     context_type ctx = make_context(dt, t, r);
-    if constexpr (viscosity_type::enabled) viscosity_.apply(ctx);
-    if constexpr (elasticity_type::enabled) elasticity_.apply(ctx);
-    if constexpr (surface_tension_type::enabled) surface_tension_.apply(ctx);
+    lap(r.times.density);
+    if constexpr (viscosity_type::enabled) {
+      viscosity_.apply(ctx);
+      lap(r.times.viscosity);
+    }
+    if constexpr (elasticity_type::enabled) {
+      elasticity_.apply(ctx);
+      lap(r.times.elasticity);
+    }
+    if constexpr (surface_tension_type::enabled) {
+      surface_tension_.apply(ctx);
+      lap(r.times.surface_tension);
+    }
     // The force limit dt <= force_factor sqrt(h / |a|) is for the explicit forces. A constraint solver's
     // pressure acceleration is whatever holds the density at this dt (it scales with 1 / dt), so it is left
     // out: counting it made the limit shrink with the step it chose (the 100k dam break ran at 0.16 ms).
@@ -395,6 +431,7 @@ class basic_simulation {
       r.max_density_error = std::max(r.max_density_error, pr.max_error);
       r.mean_density_error = std::max(r.mean_density_error, pr.mean_error);
       if (!pr.converged) r.pressure_not_converged = true;
+      lap(r.times.pressure);
     }
     if constexpr (!constraint_pressure) force_a2_ = max_acceleration2();
     const auto x = fluid_.positions();
@@ -404,12 +441,20 @@ class basic_simulation {
       x[i] += dt * v[i];
     });
     if (periodic_.any) parallel_for_each(n, [&](std::size_t i) { x[i] = periodic_.wrap(x[i]); });
-    if constexpr (diffusion_type::enabled) diffusion_.apply(ctx);
-    if constexpr (absorption_type::enabled) absorption_.apply(ctx);
+    lap(r.times.integrate);
+    if constexpr (diffusion_type::enabled) {
+      diffusion_.apply(ctx);
+      lap(r.times.diffusion);
+    }
+    if constexpr (absorption_type::enabled) {
+      absorption_.apply(ctx);
+      lap(r.times.absorption);
+    }
     if (std::find(remove_.begin(), remove_.end(), std::uint8_t{1}) != remove_.end()) {
       r.absorbed += fluid_.remove_if(remove_);
     }
     if (settings_.remove_outside) remove_outside(r);
+    lap(r.times.removal);
     r.particles_outside = outside_;
     ++r.substeps;
     ++steps_;

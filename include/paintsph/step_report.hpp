@@ -9,6 +9,31 @@
 
 PAINTSPH_NAMESPACE_BEGIN
 
+/// Wall-clock time of each stage of one advance() call, s (std::chrono::steady_clock), summed over its sub-steps;
+/// the stages of a slot whose policy is off stay 0. For a game's profiler, as Box2D's b2Profile: timings are not
+/// part of the simulated state and differ from run to run.
+struct stage_times {
+  double neighbors = 0;        ///< moving the boundary, the neighbour search and the periodic reordering
+  double density = 0;          ///< the density pass
+  double viscosity = 0;        ///< the viscosity policy
+  double elasticity = 0;       ///< the elasticity policy
+  double surface_tension = 0;  ///< the surface tension policy
+  double pressure = 0;         ///< the pressure solver
+  double integrate = 0;        ///< the velocity and position update (and the periodic wrap)
+  double diffusion = 0;        ///< the diffusion policy
+  double absorption = 0;       ///< the absorption policy
+  double removal = 0;          ///< removing absorbed particles and, with settings.remove_outside, those outside
+  double total = 0;            ///< the whole call: the stages, choosing the sub-steps, the roll-back copy and checks
+};
+
+/// Limits of one advance() call beside the settings' (a game's frame budget); 0 leaves a limit off.
+struct advance_limits {
+  std::size_t max_substeps = 0;  ///< at most this many sub-steps in this call (and never more than settings.max_substeps)
+  /// Stop before a sub-step once the call has run this long, s (wall clock), in [0, 1e6]; the first sub-step
+  /// always runs, so every call makes progress.
+  double max_seconds = 0;
+};
+
 /// Flags and statistics of one advance() call (one frame of several sub-steps).
 struct step_report {
   // ---- flags ----
@@ -16,8 +41,10 @@ struct step_report {
   bool non_finite_state = false;        ///< a NaN/inf appeared; the state was rolled back to the start of advance()
   bool particles_left_domain = false;   ///< some fluid particle is outside the simulation domain
   bool dt_at_minimum = false;           ///< some sub-step wanted a dt below settings.min_dt (stability not guaranteed)
-  bool frame_incomplete = false;        ///< stopped at settings.max_substeps before reaching the frame end
-  bool invalid_frame_dt = false;        ///< advance() was given a NaN, infinite, zero or negative frame_dt; nothing was stepped
+  /// stopped before reaching the frame end, at settings.max_substeps or at a limit of the call (advance_limits);
+  /// the rest of the frame is dropped, not carried: time() advanced by `simulated` only
+  bool frame_incomplete = false;
+  bool invalid_frame_dt = false;  ///< advance() was given a NaN, infinite, zero or negative frame_dt; nothing was stepped
   /// Not a fault: the frame (or its end) was shorter than the shortest sub-step allowed and was carried into the
   /// next advance() call (settings.min_substep_fraction; basic_simulation::carried_time()).
   bool frame_carried = false;
@@ -36,6 +63,7 @@ struct step_report {
   std::size_t particles_outside = 0;               ///< fluid particles outside the domain at the end
   std::size_t absorbed = 0;                        ///< particles absorbed into paper (removed) during this call
   std::size_t removed_outside = 0;                 ///< particles removed for leaving the domain (settings.remove_outside)
+  stage_times times;                               ///< wall-clock time per stage, s
 
   /// True when any flag is set.
   [[nodiscard]] bool any_flag() const noexcept {
