@@ -37,22 +37,13 @@ std::size_t drag(particle_set& particles, drag_handle& handle, const vec3& targe
   const auto x = particles.positions();
   const auto v = particles.velocities();
   const real rate = dt > 0 ? std::min(stiffness, real(1) / dt) : stiffness;
-  // Index of each id: the hint when it still holds, else one map built over the current ids.
-  std::vector<std::size_t> index_of;
-  bool map_built = false;
+  // Index of each id: the hint when it still holds, else the particle set's id table (O(1)).
   std::size_t driven = 0;
   for (std::size_t k = 0; k < handle.ids.size(); ++k) {
     const particle_id id = handle.ids[k];
     std::size_t i = handle.hints[k];
     if (i >= ids.size() || ids[i] != id) {
-      if (!map_built) {
-        particle_id max_id = 0;
-        for (const particle_id q : ids) max_id = std::max(max_id, q);
-        index_of.assign(ids.empty() ? 0 : static_cast<std::size_t>(max_id) + 1, ids.size());
-        for (std::size_t j = 0; j < ids.size(); ++j) index_of[ids[j]] = j;
-        map_built = true;
-      }
-      i = id < index_of.size() ? index_of[id] : ids.size();
+      i = particles.find(id);
       if (i >= ids.size()) continue;  // removed (e.g. absorbed)
       handle.hints[k] = i;
     }

@@ -12,11 +12,13 @@ std::size_t particle_set::add(const vec3& position, real mass, std::uint16_t mat
   mass_[i] = mass;
   material_[i] = material;
   id_[i] = next_id_++;
+  index_.push_back(static_cast<std::uint32_t>(i));
   return i;
 }
 
 void particle_set::reserve(std::size_t n) {
   for_each_field([n](std::string_view, auto& v, std::size_t stride) { v.reserve(n * stride); });
+  if (n > size()) index_.reserve(index_.size() + (n - size()));
 }
 
 void particle_set::reorder(std::span<const std::uint32_t> order) {
@@ -38,12 +40,14 @@ void particle_set::reorder(std::span<const std::uint32_t> order, particle_set& s
         v.swap(out);
       },
       *this, scratch);
+  for (std::size_t k = 0; k < id_.size(); ++k) index_[id_[k]] = static_cast<std::uint32_t>(k);
 }
 
 std::size_t particle_set::remove_if(std::span<const std::uint8_t> remove) {
   PAINTSPH_ASSERT(remove.size() == size());
   const std::size_t n = size();
   std::size_t removed = 0;
+  for (std::size_t i = 0, w = 0; i < n; ++i) index_[id_[i]] = remove[i] != 0 ? absent : static_cast<std::uint32_t>(w++);
   for_each_field([&](std::string_view, auto& v, std::size_t stride) {
     std::size_t w = 0;
     for (std::size_t i = 0; i < n; ++i) {
@@ -56,11 +60,6 @@ std::size_t particle_set::remove_if(std::span<const std::uint8_t> remove) {
     removed = n - w;
   });
   return removed;
-}
-
-std::size_t particle_set::find(particle_id id) const noexcept {
-  const auto it = std::find(id_.begin(), id_.end(), id);
-  return static_cast<std::size_t>(it - id_.begin());
 }
 
 PAINTSPH_NAMESPACE_END

@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <numeric>
 #include <set>
 
@@ -91,4 +92,37 @@ TEST_CASE("particle_set registry lists every field with its stride", "[particle_
     CHECK(v.size() == s.size() * stride);
   });
   CHECK(fields == 11);
+}
+
+TEST_CASE("particle_set finds every id in O(1) through reorder, removal, appending and copies", "[particle_set][ids]") {
+  auto s = make_set(300, 1);
+  // Each check looks every id ever handed out up in the table and compares with a linear search.
+  auto check_table = [](const ps::particle_set& p) {
+    for (ps::particle_id id = 0; id < p.id_count() + 3; ++id) {
+      const auto it = std::find(p.ids().begin(), p.ids().end(), id);
+      CHECK(p.find(id) == static_cast<std::size_t>(it - p.ids().begin()));
+    }
+  };
+  std::vector<std::uint32_t> order(s.size());
+  std::iota(order.begin(), order.end(), 0u);
+  std::reverse(order.begin(), order.end());
+  std::rotate(order.begin(), order.begin() + 71, order.end());
+  ps::particle_set scratch(1);
+  s.reorder(order, scratch);
+  check_table(s);
+  std::vector<std::uint8_t> remove(s.size(), 0);
+  for (std::size_t i = 0; i < s.size(); i += 4) remove[i] = 1;
+  s.remove_if(remove);
+  check_table(s);
+  CHECK(s.find(s.ids()[10]) == 10);
+  for (int k = 0; k < 5; ++k) s.add(ps::vec3::Zero(), 1, 0);
+  CHECK(s.id_count() == 305);
+  CHECK(s.find(304) == s.size() - 1);
+  check_table(s);
+  std::vector<std::uint32_t> back(s.size());
+  std::iota(back.rbegin(), back.rend(), 0u);
+  s.reorder(back);
+  check_table(s);
+  const ps::particle_set copy = s;
+  check_table(copy);
 }

@@ -36,6 +36,11 @@ using particle_id = std::uint32_t;
 
 /// Structure-of-arrays particle storage.
 ///
+/// Following particles. The simulation permutes the arrays (every settings.reorder_interval sub-steps, into cell
+/// order) and removes particles (absorption, remove_outside), so an index is valid only until the next advance().
+/// A renderer or a game that follows particles keeps their ids (ids(), never reused) and looks each one up with
+/// find(id), O(1) through a table by id that add(), reorder() and remove_if() keep current.
+///
 /// Sizes: every field holds size() entries, except concentration(), which holds size() * pigment_count()
 /// (particle-major: the K pigments of particle i are at [i*K, i*K+K)).
 /// Spans returned by the accessors are valid until the next call that changes size() or reorders.
@@ -65,8 +70,11 @@ class particle_set {
   void reorder(std::span<const std::uint32_t> order, particle_set& scratch);
   /// Removes the particles whose flag is non-zero (keeps the survivors' relative order); returns how many.
   std::size_t remove_if(std::span<const std::uint8_t> remove);
-  /// Index of the particle with the given id, or size() when it is not present. O(N).
-  [[nodiscard]] std::size_t find(particle_id id) const noexcept;
+  /// Index of the particle with the given id, or size() when it is not present (removed, or never added). O(1).
+  [[nodiscard]] std::size_t find(particle_id id) const noexcept { return id < index_.size() && index_[id] != absent ? index_[id] : size(); }
+  /// Ids handed out so far (the next add() gets this id), so every id is < id_count(); the id table holds
+  /// 4 bytes per id ever handed out.
+  [[nodiscard]] particle_id id_count() const noexcept { return next_id_; }
 
   /// Positions, m.
   [[nodiscard]] std::span<vec3> positions() noexcept { return position_; }
@@ -135,8 +143,10 @@ class particle_set {
     f(std::string_view("absorbed_volume"), std::size_t{1}, s.absorbed_...);
   }
 
+  static constexpr std::uint32_t absent = UINT32_MAX;  // index_ of an id that is not present
   std::size_t pigments_ = 0;
   particle_id next_id_ = 0;
+  std::vector<std::uint32_t> index_;  // index of each id handed out, or absent; not a per-particle field
   std::vector<vec3> position_, velocity_;
   std::vector<real> mass_, density_, pressure_;
   std::vector<std::uint16_t> material_;

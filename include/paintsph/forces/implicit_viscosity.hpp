@@ -33,6 +33,7 @@
 #include <Eigen/LU>
 
 #include "paintsph/core/parallel.hpp"
+#include "paintsph/core/storage.hpp"
 #include "paintsph/forces/viscosity.hpp"
 #include "paintsph/policies.hpp"
 
@@ -195,12 +196,15 @@ class implicit {
     ctx.report.viscosity_iterations += it;
 
     // Replace the acceleration and remember the viscous part for the next warm start.
-    prev_accel_.resize(n);
-    prev_ids_.assign(f.ids().begin(), f.ids().end());
+    const auto ids = f.ids();
+    if (prev_accel_.size() < f.id_count()) {
+      reserve_growing(prev_accel_, f.id_count());
+      prev_accel_.resize(f.id_count(), vec3::Zero());
+    }
     const real inv_dt = real(1) / dt;
     parallel_for_each(n, [&](std::size_t i) {
       const vec3 a_new = (sol_[i] - v[i]) * inv_dt;
-      prev_accel_[i] = a_new - ctx.acceleration[i];
+      prev_accel_[ids[i]] = a_new - ctx.acceleration[i];
       ctx.acceleration[i] = a_new;
     });
   }
@@ -215,32 +219,19 @@ class implicit {
   [[nodiscard]] const implicit_solve_info& last_solve() const noexcept { return info_; }
 
  private:
-  // sol_ += dt * previous viscous acceleration of the same particle (matched by id).
+  // sol_ += dt * previous viscous acceleration of the same particle, stored by id: ids are never reused and every
+  // id below prev_accel_.size() that is present now was present at the last solve (later ids are larger).
   void add_previous_guess(const particle_set& f, real dt) {
     const auto ids = f.ids();
-    const std::size_t n = ids.size();
-    if (prev_ids_.empty()) return;
-    if (prev_ids_.size() == n && std::equal(prev_ids_.begin(), prev_ids_.end(), ids.begin())) {
-      parallel_for_each(n, [&](std::size_t i) { sol_[i] += dt * prev_accel_[i]; });
-      return;
-    }
-    // Reordered or removed since the last solve: look the previous slot up by id.
-    std::uint32_t max_id = 0;
-    for (const auto id : prev_ids_) max_id = std::max(max_id, id);
-    for (const auto id : ids) max_id = std::max(max_id, id);
-    slot_.assign(static_cast<std::size_t>(max_id) + 1, UINT32_MAX);
-    for (std::size_t k = 0; k < prev_ids_.size(); ++k) slot_[prev_ids_[k]] = static_cast<std::uint32_t>(k);
-    parallel_for_each(n, [&](std::size_t i) {
-      const std::uint32_t k = slot_[ids[i]];
-      if (k != UINT32_MAX) sol_[i] += dt * prev_accel_[k];
+    parallel_for_each(ids.size(), [&](std::size_t i) {
+      if (ids[i] < prev_accel_.size()) sol_[i] += dt * prev_accel_[ids[i]];
     });
   }
 
   std::vector<real> coef_;
   std::vector<mat3> diag_, inv_diag_;
-  std::vector<vec3> rhs_, sol_, r_, z_, p_, q_, prev_accel_;
-  std::vector<particle_id> prev_ids_;
-  std::vector<std::uint32_t> slot_;
+  std::vector<vec3> rhs_, sol_, r_, z_, p_, q_;
+  std::vector<vec3> prev_accel_;  // the viscous acceleration of the last solve, by particle id
   implicit_solve_info info_;
 };
 
