@@ -6,7 +6,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstddef>
+#include <cstdint>
 #include <span>
+#include <string_view>
 #include <vector>
 
 #include "paintsph/core/boundary_set.hpp"
@@ -15,6 +18,7 @@
 #include "paintsph/core/materials.hpp"
 #include "paintsph/core/parallel.hpp"
 #include "paintsph/core/particle_set.hpp"
+#include "paintsph/core/state_archive.hpp"
 #include "paintsph/core/validate.hpp"
 #include "paintsph/forces/viscosity.hpp"
 #include "paintsph/neighbor/uniform_grid.hpp"
@@ -181,6 +185,9 @@ class basic_simulation {
     // 2-core Xeon (tests/allocation "[rollback_cost]"), of which copying positions and velocities alone is 0.6 us.
     snapshot_ = fluid_;
     snapshot_boundary_ = boundary_;
+    snapshot_policies_.clear();
+    state_writer policy_writer(snapshot_policies_);
+    policy_state(policy_writer);
     const double carried = carried_;
     // Time is accumulated in double so that a frame of many sub-steps ends exactly, without a sliver
     // of a last step (a float clock at t = 2 s has 2e-7 s of rounding).
@@ -209,6 +216,8 @@ class basic_simulation {
       if (!state_finite()) {
         fluid_ = snapshot_;
         boundary_ = snapshot_boundary_;
+        state_reader policy_reader(snapshot_policies_);
+        policy_state(policy_reader);
         carried_ = carried;
         r.non_finite_state = true;
         r.simulated = 0;
@@ -308,6 +317,71 @@ class basic_simulation {
     compute_density();
   }
 
+  /// Format of save_state(); restore_state() refuses data of another format.
+  static constexpr std::uint32_t state_format = 1;
+
+  /// Appends the state to `out` (a kept buffer's capacity is reused): the fluid and boundary particles (every
+  /// field), the clock, the carried time, the sub-step counter, and the state every policy carries from one
+  /// sub-step to the next (warm starts, springs, the paper's Washburn fronts and deposits), after a header with the
+  /// format, the precision and the policy bundle. Settings and materials are not saved: they come from the builder.
+  /// Emitters (nozzle) and drag handles are the caller's objects and are not part of it.
+  void save_state(std::vector<std::byte>& out) const {
+    state_writer w(out);
+    w(state_magic, state_format, std::uint32_t{sizeof(real)}, bundle_hash(), static_cast<std::uint64_t>(materials_.size()),
+      static_cast<std::uint64_t>(papers_.size()));
+    const_cast<basic_simulation&>(*this).state(w);  // state() lists the members; the writer only reads them
+  }
+  /// The state as a new buffer (see save_state(out)).
+  [[nodiscard]] std::vector<std::byte> save_state() const {
+    std::vector<std::byte> out;
+    save_state(out);
+    return out;
+  }
+  /// Restores a state saved by save_state() of a simulation built the same way (same policies, precision and
+  /// numbers of materials and papers): after it, advance() continues bitwise as the saved simulation did. Throws
+  /// config_error naming "checkpoint..." for data of another format, precision or policy bundle, truncated or
+  /// inconsistent data, and then leaves this simulation exactly as it was.
+  void restore_state(std::span<const std::byte> data) {
+    state_reader rd(data);
+    std::uint64_t magic = 0, bundle = 0, materials = 0, papers = 0;
+    std::uint32_t format = 0, precision = 0;
+    rd(magic, format, precision, bundle, materials, papers);
+    if (magic != state_magic) throw config_error("checkpoint", "data without the paintsph state header", "the output of save_state()");
+    if (format != state_format)
+      throw config_error("checkpoint.format", std::to_string(format), fmt::format("format {} (this build's)", state_format));
+    if (precision != sizeof(real))
+      throw config_error("checkpoint.precision", fmt::format("{}-byte reals", precision),
+                         fmt::format("{}-byte reals (PAINTSPH_DOUBLE of this build)", sizeof(real)));
+    if (bundle != bundle_hash())
+      throw config_error("checkpoint.policies", fmt::format("policy bundle {:#018x}", bundle),
+                         fmt::format("this simulation's bundle {:#018x} (the same policies in every slot)", bundle_hash()));
+    if (materials != materials_.size() || papers != papers_.size())
+      throw config_error("checkpoint.materials", fmt::format("{} fluid materials and {} papers", materials, papers),
+                         fmt::format("this simulation's {} and {}", materials_.size(), papers_.size()));
+    std::vector<std::byte> backup;
+    save_state(backup);
+    try {
+      state(rd);
+      if (rd.remaining() != 0)
+        throw config_error("checkpoint", fmt::format("{} bytes after the state", rd.remaining()), "data that ends with the state");
+      if (!fluid_.consistent() || !boundary_.consistent() || fluid_.pigment_count() != boundary_.pigment_count)
+        throw config_error("checkpoint", "particle arrays of different lengths", "a state from save_state()");
+      const auto mat = fluid_.materials();
+      if (std::any_of(mat.begin(), mat.end(), [&](std::uint16_t m) { return m >= materials_.size(); }) ||
+          std::any_of(boundary_.papers.begin(), boundary_.papers.end(),
+                      [&](std::uint16_t q) { return q >= std::max<std::size_t>(papers_.size(), 1); }))
+        throw config_error("checkpoint", "a material or paper index out of range", "indices below this simulation's counts");
+    } catch (...) {
+      state_reader back(backup);
+      std::uint64_t m0 = 0, b0 = 0, c0 = 0, p0 = 0;
+      std::uint32_t f0 = 0, r0 = 0;
+      back(m0, f0, r0, b0, c0, p0);
+      state(back);
+      throw;
+    }
+    index_boundary();
+  }
+
  private:
   // A context for the current state (dt set by the caller).
   context_type make_context(real dt, real t, step_report& r) {
@@ -379,6 +453,40 @@ class basic_simulation {
   [[nodiscard]] real max_acceleration2() const {
     return parallel_reduce_each(
         accel_.size(), real(0), [&](std::size_t i) { return accel_[i].squaredNorm(); }, [](real a, real b) { return std::max(a, b); });
+  }
+
+  static constexpr std::uint64_t state_magic = 0x5441545348505350ull;  // "PSPHSTAT" in little-endian bytes
+
+  // FNV-1a of the policy bundle's type name (from the compiler's signature of this function, so without RTTI).
+  static std::uint64_t bundle_hash() noexcept {
+#if defined(_MSC_VER)
+    const std::string_view name = __FUNCSIG__;
+#else
+    const std::string_view name = __PRETTY_FUNCTION__;
+#endif
+    std::uint64_t h = 0xcbf29ce484222325ull;
+    for (const char c : name) h = (h ^ static_cast<unsigned char>(c)) * 0x100000001b3ull;
+    return h;
+  }
+
+  // The state save_state() writes and restore_state() reads (core/state_archive.hpp), header excluded.
+  template <class Archive>
+  void state(Archive& a) {
+    a(time_, carried_, steps_, outside_, force_a2_, fluid_, boundary_);
+    policy_state(a);
+  }
+  // The policies' part of it (also the NaN roll-back's).
+  template <class Archive>
+  void policy_state(Archive& a) {
+    const auto one = [&](auto& policy) {
+      if constexpr (requires { policy.state(a); }) policy.state(a);
+    };
+    one(pressure_);
+    one(viscosity_);
+    one(elasticity_);
+    one(diffusion_);
+    one(absorption_);
+    one(surface_tension_);
   }
 
   // Wall-clock seconds since `start`.
@@ -511,6 +619,7 @@ class basic_simulation {
   particle_set fluid_, snapshot_;
   particle_set reorder_scratch_;  // the arrays fluid_.reorder() permutes into (swapped in; kept between calls)
   boundary_set boundary_, snapshot_boundary_;
+  std::vector<std::byte> snapshot_policies_;  // the policies' state at the start of advance() (the NaN roll-back)
   kernel_type kernel_;
   typename P::neighbor_type grid_, boundary_grid_;
   std::vector<vec3> indexed_boundary_;  // boundary positions when boundary_grid_ was built

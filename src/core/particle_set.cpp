@@ -62,4 +62,17 @@ std::size_t particle_set::remove_if(std::span<const std::uint8_t> remove) {
   return removed;
 }
 
+bool particle_set::consistent() const noexcept {
+  const std::size_t n = size();
+  bool sizes = true;
+  fields_of(
+      pigments_, [&](std::string_view, std::size_t stride, const auto& v) { sizes = sizes && v.size() == n * stride; }, *this);
+  if (!sizes || index_.size() != next_id_) return false;
+  for (std::size_t i = 0; i < n; ++i)
+    if (id_[i] >= next_id_ || index_[id_[i]] != i) return false;
+  std::size_t present = 0;
+  for (const std::uint32_t k : index_) present += k != absent ? 1 : 0;
+  return present == n;
+}
+
 PAINTSPH_NAMESPACE_END

@@ -22,12 +22,14 @@
 #include <catch2/catch.hpp>
 #include <chrono>
 #include <cstddef>
+#include <filesystem>
 #include <new>
 #include <string>
 
 #include <fmt/format.h>
 #include <tbb/global_control.h>
 #include <paintsph/paintsph.hpp>
+#include <paintsph/scenes/flower.hpp>
 #include <paintsph/scenes/scenes.hpp>
 
 #include "counting_new.hpp"
@@ -241,4 +243,30 @@ TEST_CASE("allocation: roll-back copy cost of the dam break", "[.][rollback_cost
       sim.particles().size(), sim.boundary().size(), frame_s * 1e3, static_cast<double>(substeps) / frames,
       static_cast<double>(frame_allocations) / frames, copy_s * 1e6, 100 * copy_s / frame_s, copy_allocations, xv_s * 1e6);
   CHECK(copy_allocations == 0);
+}
+
+TEST_CASE("allocation: checkpoint and policy roll-back cost of the flower", "[.][rollback_cost]") {
+  using clock = std::chrono::steady_clock;
+  ps::scenes::flower scene;
+  scene.mask = std::filesystem::path(__FILE__).parent_path() / "../../examples/flower/flower_mask.png";
+  ps::simulation_builder<ps::scenes::flower::policies_type> b;
+  scene.configure(b);
+  auto sim = b.build();
+  for (int f = 0; f < 3; ++f) (void)sim.advance(frame);
+  const auto a0 = clock::now();
+  constexpr int frames = 5;
+  for (int f = 0; f < frames; ++f) (void)sim.advance(frame);
+  const double frame_s = std::chrono::duration<double>(clock::now() - a0).count() / frames;
+  std::vector<std::byte> buffer;
+  sim.save_state(buffer);
+  constexpr int saves = 50;
+  const auto t0 = clock::now();
+  for (int k = 0; k < saves; ++k) {
+    buffer.clear();
+    sim.save_state(buffer);
+  }
+  const double save_s = std::chrono::duration<double>(clock::now() - t0).count() / saves;
+  fmt::print("flower: {} fluid, {} boundary particles; advance(1/60): {:.3f} ms; save_state: {} bytes in {:.1f} us ({:.2f}% of a frame)\n",
+             sim.particles().size(), sim.boundary().size(), frame_s * 1e3, buffer.size(), save_s * 1e6, 100 * save_s / frame_s);
+  CHECK(buffer.size() > 0);
 }

@@ -369,6 +369,13 @@ class lucas_washburn {
     return no_dt_limit;
   }
 
+  /// Lists what this policy carries from one sub-step to the next, for save_state() and restore_state()
+  /// (core/state_archive.hpp).
+  template <class Archive>
+  void state(Archive& a) {
+    a(sheet_, stats_, target_, state_, residue_, low_, demand_, offer_);
+  }
+
  private:
   static constexpr std::uint32_t none = std::numeric_limits<std::uint32_t>::max();
 

@@ -105,6 +105,13 @@ class paper_map {
   /// Total absorbed liquid volume, m^3.
   [[nodiscard]] double total_wetness_volume() const noexcept;
 
+  /// Lists the map's contents (its spec is configuration), for save_state() and restore_state()
+  /// (core/state_archive.hpp).
+  template <class Archive>
+  void state(Archive& a) {
+    a(pigments_, pigment_, residue_, wetness_, wetness_exact_);
+  }
+
  private:
   template <class Add>
   void cloud_in_cell(real x, real z, Add&& add) const noexcept;

@@ -130,6 +130,14 @@ class paper_sheet {
     return {cell_papers_.data() + cell_offsets_[c], cell_offsets_[c + 1] - cell_offsets_[c]};
   }
 
+  /// Lists what this policy carries from one sub-step to the next, for save_state() and restore_state()
+  /// (core/state_archive.hpp).
+  template <class Archive>
+  void state(Archive& a) {
+    a(map_, props_, paper_, factor_, texture_, capacity_, taken_, pending_, mix_, delta_, mix_delta_, wet_, dirty_, wet_list_, dirty_list_,
+      fresh_, cell_offsets_, cell_papers_, factor_max_);
+  }
+
  private:
   struct paper_props {
     double radius = 0, slip = 0, angle = 0, porosity = 1, thickness = 1;

@@ -28,6 +28,17 @@ struct boundary_set {
   std::vector<real> wetness;          ///< liquid volume held by each paper particle, m^3
   std::size_t pigment_count = 0;      ///< K
 
+  /// Lists the set's state for state_writer and state_reader (core/state_archive.hpp).
+  template <class Archive>
+  void state(Archive& a) {
+    a(pigment_count, positions, velocities, volumes, kinds, papers, deposited, wetness);
+  }
+  /// True when every array holds size() entries (deposited size() * pigment_count).
+  [[nodiscard]] bool consistent() const noexcept {
+    const std::size_t n = size();
+    return velocities.size() == n && volumes.size() == n && kinds.size() == n && papers.size() == n && wetness.size() == n &&
+           deposited.size() == n * pigment_count;
+  }
   /// Number of boundary particles.
   [[nodiscard]] std::size_t size() const noexcept { return positions.size(); }
   /// Appends one particle; its volume is computed later by compute_boundary_volumes.

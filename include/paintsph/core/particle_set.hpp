@@ -118,6 +118,18 @@ class particle_set {
   [[nodiscard]] std::span<real> absorbed_volumes() noexcept { return absorbed_; }
   [[nodiscard]] std::span<const real> absorbed_volumes() const noexcept { return absorbed_; }  ///< read-only view
 
+  /// Lists the set's state for state_writer and state_reader (core/state_archive.hpp): the pigment count, the id
+  /// counter and table, and every registered field.
+  template <class Archive>
+  void state(Archive& a) {
+    a(pigments_, next_id_, index_);
+    fields_of(
+        pigments_, [&](std::string_view, std::size_t, auto& v) { a(v); }, *this);
+  }
+  /// True when every field holds size() entries (concentrations size() * pigment_count()), every id is below
+  /// id_count() and the id table matches the ids: what restore_state() checks after reading a set.
+  [[nodiscard]] bool consistent() const noexcept;
+
   /// Calls f(name, vector, components_per_particle) for every per-particle field: the one registry.
   template <class F>
   void for_each_field(F&& f) {

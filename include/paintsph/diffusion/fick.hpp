@@ -84,6 +84,13 @@ class fick {
   /// Sub-cycles taken since construction.
   [[nodiscard]] std::size_t total_subcycles() const noexcept { return total_subcycles_; }
 
+  /// Lists what this policy carries from one sub-step to the next, for save_state() and restore_state()
+  /// (core/state_archive.hpp).
+  template <class Archive>
+  void state(Archive& a) {
+    a(last_subcycles_, total_subcycles_, last_limit_);
+  }
+
  private:
   template <class Ctx>
   static real largest_diffusivity(const Ctx& ctx) {

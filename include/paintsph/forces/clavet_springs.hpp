@@ -173,6 +173,13 @@ class clavet_springs {
     rest_.clear();
   }
 
+  /// Lists what this policy carries from one sub-step to the next, for save_state() and restore_state()
+  /// (core/state_archive.hpp).
+  template <class Archive>
+  void state(Archive& a) {
+    a(row_, partner_, rest_);
+  }
+
  private:
   // Rest length of spring (owner, partner) with owner < partner, or -1.
   [[nodiscard]] real lookup(particle_id owner, particle_id partner) const noexcept {

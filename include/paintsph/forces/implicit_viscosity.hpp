@@ -218,6 +218,13 @@ class implicit {
   /// What the last apply() did.
   [[nodiscard]] const implicit_solve_info& last_solve() const noexcept { return info_; }
 
+  /// Lists what this policy carries from one sub-step to the next, for save_state() and restore_state()
+  /// (core/state_archive.hpp).
+  template <class Archive>
+  void state(Archive& a) {
+    a(prev_accel_, info_);
+  }
+
  private:
   // sol_ += dt * previous viscous acceleration of the same particle, stored by id: ids are never reused and every
   // id below prev_accel_.size() that is present now was present at the last solve (later ids are larger).

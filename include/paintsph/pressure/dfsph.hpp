@@ -414,6 +414,13 @@ class dfsph {
     return no_dt_limit;
   }
 
+  /// Lists what this policy carries from one sub-step to the next, for save_state() and restore_state()
+  /// (core/state_archive.hpp).
+  template <class Archive>
+  void state(Archive& a) {
+    a(kappa_by_id_, kappav_by_id_, stats_);
+  }
+
  private:
   // The correction time tau of an existing density error, s: step_context::stable_dt when the simulation provides
   // it, and at least settings.min_correction_time.
