@@ -20,6 +20,9 @@ option(PAINTSPH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanit
 option(PAINTSPH_DOUBLE "Use double instead of float as the scalar type" OFF)
 option(PAINTSPH_NATIVE "Compile for the build machine's CPU (-march=native)" OFF)
 option(PAINTSPH_INSTALL "Generate the install target" ${PROJECT_IS_TOP_LEVEL})
+# libFuzzer targets of tests/fuzz (clang only; scripts/fuzz.sh configures and runs them): they are compiled with
+# -fsanitize=fuzzer,address,undefined against an instrumented copy of the library sources they need.
+option(PAINTSPH_FUZZ "Build the libFuzzer targets in tests/fuzz (needs clang)" OFF)
 
 # Only a top-level build picks a default build type; a parent project keeps its own choice.
 if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -65,6 +68,9 @@ paintsph_enable_sanitizers(paintsph)
 if(PAINTSPH_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(PAINTSPH_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 if(PAINTSPH_BUILD_EXAMPLES)
   add_subdirectory(examples)

@@ -11,3 +11,17 @@ function(paintsph_enable_sanitizers target)
     target_link_options(${target} PUBLIC ${_flags})
   endif()
 endfunction()
+
+# PAINTSPH_FUZZ=ON: coverage instrumentation for libFuzzer plus ASan + UBSan on the library (fuzzer-no-link: the
+# fuzz targets of tests/fuzz link libFuzzer's main themselves with -fsanitize=fuzzer). Clang only.
+function(paintsph_enable_fuzzing target)
+  if(PAINTSPH_FUZZ)
+    if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+      message(FATAL_ERROR "PAINTSPH_FUZZ needs clang (libFuzzer), not ${CMAKE_CXX_COMPILER_ID}; configure with "
+                          "-DCMAKE_CXX_COMPILER=clang++-16 or run scripts/fuzz.sh")
+    endif()
+    set(_flags -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+    target_compile_options(${target} PRIVATE ${_flags})
+    target_link_options(${target} PUBLIC -fsanitize=address,undefined)
+  endif()
+endfunction()

@@ -1,5 +1,6 @@
 # One test program per module folder (tests/<folder>/*.cpp), sharing one precompiled Catch2 main. (tests/allocation
 # is one on purpose: it replaces the global operator new, which must not reach the other programs.)
+# tests/fuzz holds the libFuzzer targets (PAINTSPH_FUZZ, scripts/fuzz.sh), not a Catch2 program.
 # Test cases are registered with ctest one by one, so `ctest -j` runs them in parallel.
 find_package(Catch2 2 REQUIRED)
 include(Catch)
@@ -10,7 +11,7 @@ paintsph_configure_program(paintsph_test_main)
 
 file(GLOB _test_dirs LIST_DIRECTORIES true RELATIVE "${CMAKE_CURRENT_SOURCE_DIR}" CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*")
 foreach(_dir IN LISTS _test_dirs)
-  if(NOT IS_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}/${_dir}" OR _dir STREQUAL "consumer")
+  if(NOT IS_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}/${_dir}" OR _dir STREQUAL "consumer" OR _dir STREQUAL "fuzz")
     continue()
   endif()
   file(GLOB_RECURSE _srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${_dir}/*.cpp")

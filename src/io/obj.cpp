@@ -1,6 +1,7 @@
 #include "paintsph/io/obj.hpp"
 
 #include <charconv>
+#include <cmath>
 #include <limits>
 #include <string>
 #include <vector>
@@ -80,6 +81,11 @@ render::triangle_mesh read_obj(const std::filesystem::path& path) {
       double c[3];
       for (double& x : c)
         if (!next_real(line, q, x)) throw fail(fmt::format("'{}' needs three numbers", key));
+      // strtod reads "nan", "inf" and 1e400 (as inf); a NaN or inf vertex would poison whatever uses the mesh.
+      constexpr double hi = static_cast<double>(std::numeric_limits<real>::max());
+      for (int a = 0; a < 3; ++a)
+        if (!(std::isfinite(c[a]) && std::fabs(c[a]) <= hi))
+          throw fail(fmt::format("'{}' has {} = {}, expected a finite number of magnitude at most {:.7g}", key, "xyz"[a], c[a], hi));
       const vec3 v(static_cast<real>(c[0]), static_cast<real>(c[1]), static_cast<real>(c[2]));
       if (key == "v") {
         m.positions.push_back(v);

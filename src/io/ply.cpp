@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -167,6 +168,9 @@ ply_file parse(const std::filesystem::path& path) {
 template <class F>
 std::size_t walk(const ply_file& f, const element& e, std::size_t pos, const std::filesystem::path& path, F&& on_prop) {
   const std::size_t n = f.data.size();
+  // Rows without properties take no bytes, so the file-size check in parse() cannot bound their count: walking
+  // "element edge 1000000000000000000" one empty row at a time would hang. Nothing is read from them anyway.
+  if (e.props.empty()) return pos;
   std::vector<const char*> at(e.props.size());
   std::vector<std::size_t> counts(e.props.size());
   for (std::size_t r = 0; r < e.count; ++r) {
@@ -205,7 +209,15 @@ int find_prop(const element& e, std::string_view name) {
   return -1;
 }
 
-real as_real(double v) { return static_cast<real>(v); }
+// A real attribute read from the file must be finite and within the range of the library's scalar type (a double
+// of 1e300 read into a float build would become inf): NaN or inf positions would poison a simulation silently.
+real finite_real(double v, const std::filesystem::path& path, const element& e, std::size_t row, const prop& p) {
+  constexpr double hi = static_cast<double>(std::numeric_limits<real>::max());
+  if (!(std::isfinite(v) && std::fabs(v) <= hi))
+    throw io_error(fmt::format("cannot read {}: {} {} has {} = {}, expected a finite number of magnitude at most {:.7g}", path.string(),
+                               e.name, row, p.name, v, hi));
+  return static_cast<real>(v);
+}
 
 }  // namespace
 
@@ -277,6 +289,9 @@ particle_table read_particles_ply(const std::filesystem::path& path) {
     auto val = [&](const std::vector<const char*>& at, int k) {
       return value_at(at[static_cast<std::size_t>(k)], e.props[static_cast<std::size_t>(k)].type);
     };
+    auto num = [&](const std::vector<const char*>& at, int k, std::size_t r) {
+      return finite_real(val(at, k), path, e, r, e.props[static_cast<std::size_t>(k)]);
+    };
     // An integer attribute stored in any type must be a whole number in [0, hi] before it is converted.
     auto whole = [&](double v, double hi, const char* what, std::size_t r) {
       if (!(std::isgreaterequal(v, 0.0) && std::islessequal(v, hi)) || v != std::floor(v))
@@ -285,13 +300,13 @@ particle_table read_particles_ply(const std::filesystem::path& path) {
       return v;
     };
     pos = walk(f, e, pos, path, [&](std::size_t r, const std::vector<const char*>& at, const std::vector<std::size_t>&) {
-      t.positions[r] = vec3(as_real(val(at, x)), as_real(val(at, y)), as_real(val(at, z)));
-      if (has_v) t.velocities[r] = vec3(as_real(val(at, vx)), as_real(val(at, vy)), as_real(val(at, vz)));
-      if (rho >= 0) t.densities[r] = as_real(val(at, rho));
-      if (p >= 0) t.pressures[r] = as_real(val(at, p));
+      t.positions[r] = vec3(num(at, x, r), num(at, y, r), num(at, z, r));
+      if (has_v) t.velocities[r] = vec3(num(at, vx, r), num(at, vy, r), num(at, vz, r));
+      if (rho >= 0) t.densities[r] = num(at, rho, r);
+      if (p >= 0) t.pressures[r] = num(at, p, r);
       if (mat >= 0) t.materials[r] = static_cast<std::uint16_t>(whole(val(at, mat), 65535, "material", r));
       if (id >= 0) t.ids[r] = static_cast<std::uint32_t>(whole(val(at, id), 4294967295.0, "id", r));
-      for (std::size_t k = 0; k < conc.size(); ++k) t.concentrations[r * conc.size() + k] = as_real(val(at, conc[k]));
+      for (std::size_t k = 0; k < conc.size(); ++k) t.concentrations[r * conc.size() + k] = num(at, conc[k], r);
     });
     return t;
   }
@@ -335,12 +350,13 @@ render::triangle_mesh read_mesh_ply(const std::filesystem::path& path) {
       const bool has_n = nx >= 0 && ny >= 0 && nz >= 0;
       m.positions.resize(e.count);
       if (has_n) m.normals.resize(e.count);
-      auto val = [&](const std::vector<const char*>& at, int k) {
-        return value_at(at[static_cast<std::size_t>(k)], e.props[static_cast<std::size_t>(k)].type);
+      auto num = [&](const std::vector<const char*>& at, int k, std::size_t r) {
+        const prop& pk = e.props[static_cast<std::size_t>(k)];
+        return finite_real(value_at(at[static_cast<std::size_t>(k)], pk.type), path, e, r, pk);
       };
       pos = walk(f, e, pos, path, [&](std::size_t r, const std::vector<const char*>& at, const std::vector<std::size_t>&) {
-        m.positions[r] = vec3(as_real(val(at, x)), as_real(val(at, y)), as_real(val(at, z)));
-        if (has_n) m.normals[r] = vec3(as_real(val(at, nx)), as_real(val(at, ny)), as_real(val(at, nz)));
+        m.positions[r] = vec3(num(at, x, r), num(at, y, r), num(at, z, r));
+        if (has_n) m.normals[r] = vec3(num(at, nx, r), num(at, ny, r), num(at, nz, r));
       });
       have_vertices = true;
     } else if (e.name == "face") {

@@ -70,6 +70,9 @@ void write_png(const std::filesystem::path& path, const image& img) {
 image read_png(const std::filesystem::path& path) {
   file_ptr f(std::fopen(path.c_str(), "rb"));
   if (!f) throw io_error(fmt::format("cannot open {}: no such file or not readable", path.string()));
+  std::error_code size_ec;
+  const std::uintmax_t size = std::filesystem::file_size(path, size_ec);
+  const std::uintmax_t file_bytes = size_ec ? 0 : size;  // 0: unknown (a pipe), then only max_png_pixels bounds the size
   png_byte header[8] = {};
   if (std::fread(header, 1, 8, f.get()) != 8 || png_sig_cmp(header, 0, 8) != 0)
     throw io_error(fmt::format("{} is not a PNG file (bad signature)", path.string()));
@@ -91,20 +94,28 @@ image read_png(const std::filesystem::path& path) {
   png_init_io(png, f.get());
   png_set_sig_bytes(png, 8);
   png_read_info(png, info);
+  const png_uint_32 w = png_get_image_width(png, info), h = png_get_image_height(png, info);  // the transforms keep the size
+  auto refuse = [&](const std::string& why) {                                                 // before anything is allocated for the pixels
+    png_destroy_read_struct(&png, &info, nullptr);
+    delete result;
+    delete rows;
+    throw io_error(fmt::format("cannot read {}: its header claims {} x {} pixels, {}", path.string(), w, h, why));
+  };
+  if (static_cast<double>(w) * static_cast<double>(h) > static_cast<double>(max_png_pixels))
+    refuse(fmt::format("more than io::max_png_pixels = {}", max_png_pixels));
+  // Deflate expands at most 1032:1, so a file of n bytes holds at most 1032 n bytes of pixel data: a header that
+  // claims more (16000 x 16000 pixels in a 100-byte file) is refused before its 1 GiB of pixels is allocated.
+  const double claimed_bytes = static_cast<double>(w) * static_cast<double>(h) * static_cast<double>(png_get_channels(png, info)) *
+                               static_cast<double>(png_get_bit_depth(png, info)) / 8;
+  if (file_bytes > 0 && claimed_bytes > 1032.0 * static_cast<double>(file_bytes))
+    refuse(fmt::format("{} bytes of pixel data, more than its {} bytes can hold compressed (deflate expands at most 1032:1)", claimed_bytes,
+                       file_bytes));
   png_set_expand(png);
   png_set_strip_16(png);
   png_set_gray_to_rgb(png);
   png_set_add_alpha(png, 0xff, PNG_FILLER_AFTER);
   png_set_interlace_handling(png);
   png_read_update_info(png, info);
-  const png_uint_32 w = png_get_image_width(png, info), h = png_get_image_height(png, info);
-  if (static_cast<double>(w) * static_cast<double>(h) > static_cast<double>(max_png_pixels)) {
-    png_destroy_read_struct(&png, &info, nullptr);
-    delete result;
-    delete rows;
-    throw io_error(fmt::format("cannot read {}: its header claims {} x {} pixels, more than io::max_png_pixels = {}", path.string(), w, h,
-                               max_png_pixels));
-  }
   *result = image(w, h);
   rows->resize(h);
   for (png_uint_32 y = 0; y < h; ++y) (*rows)[y] = reinterpret_cast<png_bytep>(&result->at(0, y));

@@ -46,8 +46,7 @@ struct uniform_grid::sorted_queries {
 namespace {
 
 constexpr std::size_t chunk = 1024;  // sorted queries per task (fixed partition)
-constexpr std::size_t pad = 16;
-constexpr bool prune = false;  // candidate buffers and outputs have this much slack (SIMD width)
+constexpr std::size_t pad = 16;      // candidate buffers and outputs have this much slack (SIMD width)
 
 using chunk_scratch = detail::list_chunk_scratch;
 

@@ -18,7 +18,8 @@ void write_obj(const std::filesystem::path& path, const render::triangle_mesh& m
 /// Reads `v`, `vn` and `f` lines (forms a, a/t, a//n, a/t/n; negative indices count from the end;
 /// polygons are fan-triangulated; other lines are ignored). Normals are kept when every vertex has
 /// exactly one normal given by index (as write_obj writes them); otherwise they are left empty.
-/// Throws io_error naming the path and line on a missing file or malformed line.
+/// Throws io_error naming the path and line on a missing file or malformed line, and on a `v` or `vn` component
+/// that is NaN, infinite or beyond the range of paintsph::real (naming the component, the value and the range).
 [[nodiscard]] render::triangle_mesh read_obj(const std::filesystem::path& path);
 
 }  // namespace io

@@ -27,7 +27,9 @@ void write_particles_ply(const std::filesystem::path& path, const particle_set& 
                          std::span<const std::uint8_t> skip = {});
 
 /// Reads a particle PLY (as written above, or any binary PLY with x y z). Throws io_error naming the path
-/// when the file is missing, not a binary little-endian PLY, truncated, or has no x y z. The element counts of the
+/// when the file is missing, not a binary little-endian PLY, truncated, or has no x y z, and when a real attribute
+/// (x y z, velocity, density, pressure, c<k>) is NaN, infinite or beyond the range of paintsph::real (naming the
+/// vertex, the property, the value and the range). The element counts of the
 /// header are checked against the file size before anything is allocated (a header claiming 4e9 vertices in a
 /// small file is an io_error, not std::bad_alloc).
 [[nodiscard]] particle_table read_particles_ply(const std::filesystem::path& path);
@@ -36,8 +38,9 @@ void write_particles_ply(const std::filesystem::path& path, const particle_set& 
 /// write leaves a file already there untouched). Throws io_error naming the path.
 void write_mesh_ply(const std::filesystem::path& path, const render::triangle_mesh& mesh);
 
-/// Reads a triangle mesh. Throws io_error naming the path on a missing, malformed or truncated file or
-/// an out-of-range vertex index.
+/// Reads a triangle mesh. Throws io_error naming the path on a missing, malformed or truncated file, an
+/// out-of-range vertex index, or a position or normal component that is NaN, infinite or beyond the range of
+/// paintsph::real.
 [[nodiscard]] render::triangle_mesh read_mesh_ply(const std::filesystem::path& path);
 
 }  // namespace io
