@@ -1,13 +1,20 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages paintsph needs to build, test and run its demo, when they are missing.
-# Run as root (or as a user who can sudo). Usage: scripts/install_deps.sh [--plots]
+# Run as root (or as a user who can sudo). Usage: scripts/install_deps.sh [--plots] [--fuzz]
 #   --plots  also install python3-matplotlib, used by the sweep charts
+#   --fuzz   also install clang 16 and its libFuzzer runtime, used by scripts/fuzz.sh (and so by scripts/test.sh)
 set -euo pipefail
 
 # git: scripts/test.sh checks the formatting of the files git tracks.
 packages=(g++ make cmake ninja-build pkg-config git libeigen3-dev libtbb-dev catch2 libbenchmark-dev libfmt-dev libpng-dev nlohmann-json3-dev
   clang-format)
-if [[ "${1:-}" == "--plots" ]]; then packages+=(python3 python3-matplotlib); fi
+for arg in "$@"; do
+  case "$arg" in
+    --plots) packages+=(python3 python3-matplotlib) ;;
+    --fuzz) packages+=(clang-16 libclang-rt-16-dev) ;;
+    *) echo "paintsph: unknown option $arg (use --plots or --fuzz)" >&2; exit 2 ;;
+  esac
+done
 
 if ! command -v dpkg-query >/dev/null 2>&1 || ! command -v apt-get >/dev/null 2>&1; then
   echo "paintsph: this is not a Debian-like system; install by hand: ${packages[*]}" >&2
