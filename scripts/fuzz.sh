@@ -49,7 +49,7 @@ for t in "${targets[@]}"; do
     cov=$(grep -o 'cov: [0-9]*' "$log" | tail -n 1 || true)
     echo "fuzz_$t: ${runs:-?} inputs in ${seconds} s (${rate:-?}/s), ${cov:-cov: ?}, corpus $(find "$work/$t" -type f | wc -l) files: no crash, leak or sanitizer report"
   else
-    grep -E -A 30 'ERROR|WARNING: |runtime error|paintsph fuzz:|deadly signal|Test unit written' "$log" | head -n 60 >&2 || tail -n 40 "$log" >&2
+    grep -E -A 30 '^==[0-9]+== ?ERROR|runtime error|paintsph fuzz:|Test unit written' "$log" | head -n 60 >&2 || tail -n 40 "$log" >&2
     failed+=("fuzz_$t")
   fi
   if [[ -n "$keep" ]]; then mkdir -p "$keep/$t" && cp -r "$work/$t/." "$keep/$t/"; fi

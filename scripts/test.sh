@@ -2,7 +2,8 @@
 # The README's test command: installs what is missing, then
 #   1. checks the formatting of every tracked C++ file with clang-format,
 #   2. builds everything in Release with warnings as errors and runs the whole test suite,
-#   3. builds again under ASan + UBSan and runs the whole test suite again.
+#   3. builds the libFuzzer targets with clang and runs each for a few seconds from its seed corpus (scripts/fuzz.sh),
+#   4. builds again under ASan + UBSan and runs the whole test suite again.
 # Usage: scripts/test.sh [--no-sanitize]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -60,6 +61,10 @@ cmake -S . -B build/ci-release -G Ninja -DCMAKE_BUILD_TYPE=Release -DPAINTSPH_WE
 cmake --build build/ci-release -j "$jobs"
 stage "Release tests"
 ctest --test-dir build/ci-release --output-on-failure -j "$jobs" --timeout 900
+
+stage "fuzz targets (clang, 4 s each)"
+# Seeded and time-bounded; the committed corpus is copied, not grown. A longer run: scripts/fuzz.sh --seconds 600
+scripts/fuzz.sh --seconds 4
 
 if [[ "${1:-}" != "--no-sanitize" ]]; then
   stage "ASan + UBSan build"

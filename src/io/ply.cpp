@@ -343,6 +343,8 @@ render::triangle_mesh read_mesh_ply(const std::filesystem::path& path) {
   bool have_vertices = false;
   for (const element& e : f.elements) {
     if (e.name == "vertex") {
+      // A second vertex element would resize the positions and leave normals (and face indices) of the first.
+      if (have_vertices) throw io_error(fmt::format("cannot read {}: more than one vertex element", path.string()));
       const int x = find_prop(e, "x"), y = find_prop(e, "y"), z = find_prop(e, "z");
       if (x < 0 || y < 0 || z < 0)
         throw io_error(fmt::format("cannot read {}: the vertex element has no x, y, z properties", path.string()));

@@ -101,6 +101,8 @@ put("ply", "inf_normal.ply", mesh[:mesh.index(b"end_header\n") + 11 + 12] + stru
     mesh[mesh.index(b"end_header\n") + 11 + 16:])
 put("ply", "double_beyond_float.ply", ply(b"element vertex 1\nproperty double x\nproperty double y\nproperty double z\n",
                                           struct.pack("<3d", 1e300, 0, 0)))
+# regression found by fuzz_ply: mesh_two_vertex_elements.ply (kept as found; not written here): a second vertex
+# element resized the positions and left the first one's normals
 put("ply", "empty_rows_1e18.ply", ply(b"element edge 1000000000000000000\nelement vertex 1\n" + xyz, struct.pack("<3f", 0, 0, 0)))
 
 # ---- OBJ ----

@@ -116,6 +116,13 @@ TEST_CASE("bad input: header claims that the file size cannot bound are neither 
   CHECK(t.positions[0] == ps::vec3(1, 2, 3));
   CHECK(m.positions.size() == 1);
 
+  // Two vertex elements in a mesh: the second resized the positions and kept the first's normals (found by fuzz_ply).
+  const fs::path two = d / "two_vertex_elements.ply";
+  put_bytes(two, ply("element vertex 1\n" + xyz + "property float nx\nproperty float ny\nproperty float nz\nelement vertex 0\n" + xyz,
+                     bytes<float>({0, 0, 0, 0, 0, 1})));
+  CHECK(bad_input::run<ps::io_error>({{"mesh ply with two vertex elements", [&] { (void)ps::io::read_mesh_ply(two); }, two.string(),
+                                       "more than one vertex element"}}) == 1);
+
   // 16000 x 16000 RGBA pixels (1 GiB, under io::max_png_pixels) claimed by a 61-byte file: deflate expands at most
   // 1032:1, so read_png refuses it before allocating the pixels.
   auto chunk = [](const std::string& type, const std::string& data) {

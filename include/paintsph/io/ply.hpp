@@ -38,7 +38,8 @@ void write_particles_ply(const std::filesystem::path& path, const particle_set& 
 /// write leaves a file already there untouched). Throws io_error naming the path.
 void write_mesh_ply(const std::filesystem::path& path, const render::triangle_mesh& mesh);
 
-/// Reads a triangle mesh. Throws io_error naming the path on a missing, malformed or truncated file, an
+/// Reads a triangle mesh. Throws io_error naming the path on a missing, malformed or truncated file, more than one
+/// vertex element, an
 /// out-of-range vertex index, or a position or normal component that is NaN, infinite or beyond the range of
 /// paintsph::real.
 [[nodiscard]] render::triangle_mesh read_mesh_ply(const std::filesystem::path& path);
