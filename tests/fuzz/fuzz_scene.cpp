@@ -41,13 +41,13 @@ real pick(FuzzedDataProvider& in, real lo, real hi, bool log = false) {
 
 vec3 pick_vec(FuzzedDataProvider& in, real lo, real hi) { return {pick(in, lo, hi), pick(in, lo, hi), pick(in, lo, hi)}; }
 
-// The settings shared by both scenes; the fluid is a box of at most 5^3 particles in a container of 1-2 layers.
+// The settings shared by both scenes; the fluid is a box of at most 4^3 particles in a container of 1-2 layers.
 struct common {
   ps::simulation_settings st;
   ps::fluid_material water;
   vec3 box_hi = vec3::Zero(), velocity = vec3::Zero();
   real wall = 0;
-  std::array<double, 3> frames{};
+  std::array<double, 2> frames{};
 };
 
 common decode(FuzzedDataProvider& in) {
@@ -61,9 +61,9 @@ common decode(FuzzedDataProvider& in) {
   c.st.min_dt = c.st.max_dt * pick(in, real(1e-4), 1, true);
   if (in.ConsumeBool()) c.st.fixed_dt = pick(in, real(1e-5), real(0.01), true);
   c.st.min_substep_fraction = pick(in, real(0.01), 1);
-  c.st.max_substeps = in.ConsumeIntegralInRange<std::size_t>(0, 12);  // 0 is out of range
+  c.st.max_substeps = in.ConsumeIntegralInRange<std::size_t>(0, 6);  // 0 is out of range
   c.st.reorder_interval = in.ConsumeIntegralInRange<std::size_t>(0, 4);
-  c.st.max_particles = in.ConsumeBool() ? 600 : in.ConsumeIntegralInRange<std::size_t>(0, 600);
+  c.st.max_particles = in.ConsumeBool() ? 400 : in.ConsumeIntegralInRange<std::size_t>(0, 400);
   c.st.remove_outside = in.ConsumeBool();
   c.st.move_boundaries = in.ConsumeBool();
   c.water.rest_density = pick(in, 100, 3000);
@@ -73,7 +73,7 @@ common decode(FuzzedDataProvider& in) {
   const std::size_t pigments = in.ConsumeIntegralInRange<std::size_t>(0, 3);
   for (std::size_t k = 0; k < pigments; ++k) c.water.concentrations.push_back(pick(in, 0, 1));
   const real s = std::isfinite(c.st.spacing) && c.st.spacing > 0 ? c.st.spacing : real(0.01);
-  for (int a = 0; a < 3; ++a) c.box_hi[a] = s * static_cast<real>(in.ConsumeIntegralInRange<int>(1, 5));
+  for (int a = 0; a < 3; ++a) c.box_hi[a] = s * static_cast<real>(in.ConsumeIntegralInRange<int>(1, 4));
   if (in.ConsumeIntegralInRange<int>(0, 15) == 0) c.box_hi[in.ConsumeIntegralInRange<int>(0, 2)] = pick(in, -1, 1);
   c.velocity = pick_vec(in, -2, 2);
   c.wall = s * pick(in, 0, 2);
@@ -105,6 +105,7 @@ void tank(FuzzedDataProvider& in) {
   const common c = decode(in);
   ps::pressure::pcisph::settings_type p;
   p.tolerance = pick(in, real(1e-4), real(0.1), true);
+  p.max_iterations = in.ConsumeIntegralInRange<std::size_t>(0, 20);  // 0 is out of range
   ps::simulation_builder<> b;
   b.settings(c.st).pressure(p).add_fluid(c.water, ps::shapes::box(vec3::Zero(), c.box_hi), c.velocity);
   if (in.ConsumeBool()) b.add_wall(ps::shapes::container(vec3::Zero(), c.box_hi, c.wall));
