@@ -42,10 +42,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   const auto& path = fuzz::write_input("image_mask", data + 5, size - 5);
   (void)fuzz::clear_error([&] {
+    // A 4 kB 1-bit PNG can hold 3e7 pixels: masked with 3 layers that is a legitimate 1 GB of points (under
+    // shapes::max_points), which would trip libFuzzer's memory limit. Images over 2^20 pixels are only read.
+    const ps::image img = ps::io::read_png(path);
+    if (img.width() * img.height() > (std::size_t{1} << 20)) return;
     const ps::shape sh = ps::shapes::image_mask(path, s);
     fuzz::require(!sh.points.empty(), "image_mask returned no points");
     for (const vec3& p : sh.points) fuzz::require(fuzz::finite(p), "image_mask returned a non-finite point");
-    const ps::image img = ps::io::read_png(path);
     fuzz::require(sh.points.size() == ps::shapes::image_mask_count(img, s) * s.layers, "image_mask returned the wrong number of points");
   });
   return 0;
