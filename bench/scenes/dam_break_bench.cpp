@@ -5,17 +5,18 @@
 // each solver with its own adaptive sub-steps (PCISPH: CFL and force limits; WCSPH: also the acoustic
 // limit dt <= cfl * h / c).
 //
-//   dam_break_bench [--sizes 25k,100k,400k] [--threads 1,2] [--solvers pcisph,wcsph20,wcsph40]
+//   dam_break_bench [--sizes 25k,100k,400k] [--threads 1,2] [--solvers pcisph,dfsph,wcsph20,wcsph40]
 //                   [--eta 0.01] [--warmup s] [--seconds s] [--force-factor f]
 // --force-factor: simulation_settings::force_factor (the force limit dt <= f sqrt(h / |a|_max); default the library's).
 // Columns: solver,param,N,threads,ms_per_substep,substeps,ms_per_simulated_second,iterations_per_substep,
-//          max_density_error,mean_density_error,cpu_ms_per_substep,cpu_ms_per_simulated_second
-// param: eta for PCISPH, the speed of sound c (m/s) for WCSPH. Density errors are over the timed
-// sub-steps: the largest compression of any particle, and the largest per-sub-step mean compression.
-// cpu_*: process CPU time over all threads (std::clock); on a loaded machine wall time includes other
-// people's work, and CPU time is the program's own cost.
+//          max_density_error,mean_density_error,cpu_ms_per_substep,cpu_ms_per_simulated_second, and the wall ms per
+//          sub-step of the stages (step_report::times): neighbors,density,viscosity,pressure,integrate,other
+// param: eta for PCISPH, the density tolerance for DFSPH (its defaults), the speed of sound c (m/s) for WCSPH. Density errors are over the
+// timed sub-steps: the largest compression of any particle, and the largest per-sub-step mean compression. cpu_*: process CPU time over all
+// threads (std::clock); on a loaded machine wall time includes other people's work, and CPU time is the program's own cost.
 
 #include <paintsph/paintsph.hpp>
+#include <paintsph/pressure/dfsph.hpp>
 #include <paintsph/pressure/wcsph.hpp>
 #include <paintsph/scenes/scenes.hpp>
 
@@ -40,6 +41,7 @@ namespace {
 
 using pcisph_policies = ps::policies<ps::neighbor::uniform_grid, ps::pressure::pcisph>;
 using wcsph_policies = ps::policies<ps::neighbor::uniform_grid, ps::pressure::wcsph>;
+using dfsph_policies = ps::policies<ps::neighbor::uniform_grid, ps::pressure::dfsph>;
 
 struct options {
   std::vector<std::size_t> sizes{25000, 100000, 400000};
@@ -107,10 +109,15 @@ void run(const std::string& solver, double param, std::size_t target, std::size_
   const double cpu_ms = 1e3 * static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
   const double n = static_cast<double>(std::max<std::size_t>(r.substeps, 1));
   const double sim_s = static_cast<double>(r.simulated);
-  fmt::print("{},{},{},{},{:.3f},{},{:.1f},{:.2f},{:.4f},{:.5f},{:.3f},{:.1f}{}\n", solver, param, sim.particles().size(), threads,
-             wall_ms / n, r.substeps, sim_s > 0 ? wall_ms / sim_s : 0.0, static_cast<double>(r.pressure_iterations) / n,
-             static_cast<double>(r.max_density_error), static_cast<double>(r.mean_density_error), cpu_ms / n,
-             sim_s > 0 ? cpu_ms / sim_s : 0.0, flag_names(r, w));
+  // Wall ms per sub-step of the main stages (step_report::times); "other" is the rest of the call.
+  const auto& st = r.times;
+  const double other = st.total - st.neighbors - st.density - st.pressure - st.viscosity - st.integrate;
+  fmt::print("{},{},{},{},{:.3f},{},{:.1f},{:.2f},{:.4f},{:.5f},{:.3f},{:.1f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f}{}\n", solver, param,
+             sim.particles().size(), threads, wall_ms / n, r.substeps, sim_s > 0 ? wall_ms / sim_s : 0.0,
+             static_cast<double>(r.pressure_iterations) / n, static_cast<double>(r.max_density_error),
+             static_cast<double>(r.mean_density_error), cpu_ms / n, sim_s > 0 ? cpu_ms / sim_s : 0.0, 1e3 * st.neighbors / n,
+             1e3 * st.density / n, 1e3 * st.viscosity / n, 1e3 * st.pressure / n, 1e3 * st.integrate / n, 1e3 * other / n,
+             flag_names(r, w));
   std::fflush(stdout);
 }
 
@@ -145,7 +152,8 @@ int main(int argc, char** argv) {
     }
     fmt::print(
         "solver,param,N,threads,ms_per_substep,substeps,ms_per_simulated_second,iterations_per_substep,max_density_error,"
-        "mean_density_error,cpu_ms_per_substep,cpu_ms_per_simulated_second\n");
+        "mean_density_error,cpu_ms_per_substep,cpu_ms_per_simulated_second,neighbors_ms,density_ms,viscosity_ms,pressure_ms,"
+        "integrate_ms,other_ms\n");
     for (const std::size_t n : o.sizes)
       for (const auto& solver : o.solvers)
         for (const std::size_t t : o.threads) {
@@ -153,12 +161,15 @@ int main(int argc, char** argv) {
             ps::pressure::pcisph::settings_type s;
             s.tolerance = static_cast<real>(o.eta);
             run<pcisph_policies>(solver, o.eta, n, t, o, s);
+          } else if (solver == "dfsph") {
+            ps::pressure::dfsph::settings_type s;
+            run<dfsph_policies>(solver, static_cast<double>(s.tolerance), n, t, o, s);
           } else if (solver.rfind("wcsph", 0) == 0) {
             ps::pressure::wcsph::settings_type s;
             s.speed_of_sound = static_cast<real>(std::stod(solver.substr(5)));
             run<wcsph_policies>("wcsph", static_cast<double>(s.speed_of_sound), n, t, o, s);
           } else {
-            fmt::print(stderr, "dam_break_bench: unknown solver {} (pcisph, wcsph<c>)\n", solver);
+            fmt::print(stderr, "dam_break_bench: unknown solver {} (pcisph, dfsph, wcsph<c>)\n", solver);
             return 2;
           }
         }
