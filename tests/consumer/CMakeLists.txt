@@ -2,6 +2,7 @@
 #   consumer: install                         cmake --install of this build into a prefix under the build tree
 #   consumer: find_package                    a project using find_package(paintsph) on that prefix
 #   consumer: precision mismatch fails to link  a program compiled with the other precision must not link
+#   consumer: C API from C99                  a C program using paintsph/paintsph.h against that prefix
 #   consumer: add_subdirectory (other precision)  a project using add_subdirectory on this source tree; it
 #       builds the library in the precision this build does not use, so CI compiles both precisions.
 # They configure separate CMake projects, so each takes some seconds; see run_consumer.cmake.
@@ -26,7 +27,8 @@ if(PAINTSPH_INSTALL)
 set_tests_properties("consumer: install" PROPERTIES FIXTURES_SETUP paintsph_installed TIMEOUT 120 COST 1000)
   add_test(NAME "consumer: find_package" COMMAND ${CMAKE_COMMAND} ${_common} -DMODE=find_package -P ${_script})
   add_test(NAME "consumer: precision mismatch fails to link" COMMAND ${CMAKE_COMMAND} ${_common} -DMODE=precision_mismatch -P ${_script})
-  set_tests_properties("consumer: find_package" "consumer: precision mismatch fails to link" PROPERTIES
+  add_test(NAME "consumer: C API from C99" COMMAND ${CMAKE_COMMAND} ${_common} -DMODE=c_api -P ${_script})
+  set_tests_properties("consumer: find_package" "consumer: precision mismatch fails to link" "consumer: C API from C99" PROPERTIES
     FIXTURES_REQUIRED paintsph_installed TIMEOUT 300 COST 500)
 else()
   message(STATUS "paintsph: PAINTSPH_INSTALL is off, so the find_package consumer tests are not registered")

@@ -2,6 +2,7 @@
 #   install             installs the main build into PREFIX (fixture setup for the next two)
 #   find_package        configures, builds and runs tests/consumer/find_package against PREFIX
 #   precision_mismatch  against PREFIX: `matched` must build and run, `mismatched` must fail to link
+#   c_api               configures, builds and runs the C99 program tests/consumer/c_api against PREFIX
 #   add_subdirectory    configures, builds and runs tests/consumer/add_subdirectory on the source tree
 # Inputs (-D): MODE SOURCE_DIR BINARY_DIR WORK_DIR PREFIX CONFIG GENERATOR MAKE_PROGRAM CXX_COMPILER CXX_FLAGS
 #              and for add_subdirectory: SUB_ARGS (-D options for the paintsph subproject, separated by |)
@@ -71,6 +72,13 @@ elseif(MODE STREQUAL "precision_mismatch")
     message(FATAL_ERROR "`mismatched` failed to build, but not with an undefined paintsph::v0_<precision> symbol")
   endif()
   message(STATUS "OK: the precision mismatch failed at link time")
+
+elseif(MODE STREQUAL "c_api")
+  set(_dir "${WORK_DIR}/c_api")
+  file(REMOVE_RECURSE "${_dir}")
+  configure("${SOURCE_DIR}/tests/consumer/c_api" "${_dir}" ${_installed_args})
+  must("${CMAKE_COMMAND}" --build "${_dir}" --config "${CONFIG}")
+  must("${_dir}/bin/c_consumer")
 
 elseif(MODE STREQUAL "add_subdirectory")
   # The build folder is kept between runs so that re-running ctest rebuilds the library incrementally.
