@@ -44,6 +44,7 @@ paper_map::paper_map(const paper_map_spec& spec, std::size_t pigments) : spec_(s
   validate::in_range("paper_map.pigments", pigments, std::size_t{0}, max_pigments);
   const std::size_t n = static_cast<std::size_t>(spec_.columns) * static_cast<std::size_t>(spec_.rows);
   pigment_.assign(n * pigments_, real(0));
+  pigment_exact_.assign(n * pigments_, 0.0);
   residue_.assign(n, real(0));
   wetness_.assign(n, real(0));
   wetness_exact_.assign(n, 0.0);
@@ -98,11 +99,20 @@ void paper_map::add_wetness(real x, real z, double volume) noexcept {
 }
 
 void paper_map::deposit_pigment(real x, real z, std::size_t k, double mass) noexcept {
-  if (k < pigments_) spread(pigment_, pigments_, k, x, z, mass);
+  if (k >= pigments_ || !valid() || !(mass != 0)) return;
+  const double c = static_cast<double>(spec_.cell);
+  const double per_area = mass / (c * c);
+  cloud_in_cell(x, z, [&](int u, int v, double w) {
+    if (w <= 0) return;
+    const std::size_t q = index(u, v) * pigments_ + k;
+    pigment_exact_[q] += per_area * w;
+    pigment_[q] = static_cast<real>(pigment_exact_[q]);
+  });
 }
 
 void paper_map::clear() noexcept {
   std::fill(pigment_.begin(), pigment_.end(), real(0));
+  std::fill(pigment_exact_.begin(), pigment_exact_.end(), 0.0);
   std::fill(residue_.begin(), residue_.end(), real(0));
   std::fill(wetness_.begin(), wetness_.end(), real(0));
   std::fill(wetness_exact_.begin(), wetness_exact_.end(), 0.0);
@@ -117,7 +127,10 @@ double layer_total(const std::vector<real>& layer, std::size_t stride, std::size
 }  // namespace
 
 double paper_map::total_pigment(std::size_t k) const noexcept {
-  return k < pigments_ ? layer_total(pigment_, pigments_, k, cell_area()) : 0.0;
+  if (k >= pigments_) return 0.0;
+  double sum = 0;
+  for (std::size_t i = k; i < pigment_exact_.size(); i += pigments_) sum += pigment_exact_[i];
+  return sum * static_cast<double>(cell_area());
 }
 double paper_map::total_residue_volume() const noexcept { return layer_total(residue_, 1, 0, cell_area()); }
 double paper_map::total_wetness_volume() const noexcept {

@@ -193,3 +193,34 @@ TEST_CASE("absorption results are bitwise identical for 1 and 2 threads", "[abso
   REQUIRE(a.size() == b.size());
   CHECK(std::equal(a.begin(), a.end(), b.begin()));
 }
+
+// Float drift (issue 19, item 5): many small contact deposits. The boundary's deposits and the paper map accumulate
+// in double, so over 1e5 sub-steps of a drop standing on slowly absorbing canvas the pigment that left the fluid is
+// on the paper to 1e-6 relative in the float build too (a float accumulator drifted by 8e-6 in 4,000 sub-steps).
+TEST_CASE("pigment deposited on paper is conserved to 1e-6 over 1e5 sub-steps", "[absorption][drift]") {
+  ps::absorption::lucas_washburn::settings_type a;
+  a.deposition_rate = real(0.05);  // 1/s: a few per cent of the pigment settles over the run, in tiny steps
+  auto sim = drop_scene::build(drop_scene::canvas(), drop_scene::watercolor(), real(0.002), real(0.003), a);
+  sim.advance(0.05);  // land on the sheet
+  const double p0 = drop_scene::fluid_pigment(sim, 0) + drop_scene::boundary_pigment(sim, 0);
+  std::size_t substeps = 0;
+  while (substeps < 100000) {
+    const ps::step_report r = sim.advance(0.05);
+    REQUIRE_FALSE(r.non_finite_state);
+    substeps += r.substeps;
+  }
+  const double fluid = drop_scene::fluid_pigment(sim, 0), paper = drop_scene::boundary_pigment(sim, 0);
+  const double on_map = sim.absorption_policy().map().total_pigment(0);
+  const auto& map = sim.absorption_policy().map();
+  double view = 0;
+  for (std::size_t c = 0; c < map.cell_count(); ++c) view += static_cast<double>(map.pigment()[c * map.pigment_count() + 0]);
+  view *= static_cast<double>(map.cell_area());
+  fmt::print(
+      "drift: {} sub-steps ({:.2f} s), {} particles standing; pigment in the fluid {:.6e} kg, on the paper particles {:.6e} kg "
+      "(relative error {:.2e}), on the map {:.6e} kg (against the particles {:.2e}), the map's float view {:.2e}\n",
+      substeps, sim.time(), sim.particles().size(), fluid, paper, (fluid + paper) / p0 - 1, on_map, on_map / paper - 1, view / on_map - 1);
+  REQUIRE(paper > 1e-3 * p0);  // the run deposited a measurable share
+  CHECK(std::abs((fluid + paper) / p0 - 1) < 1e-6);
+  CHECK(std::abs(on_map / paper - 1) < 1e-6);
+  CHECK(std::abs(view / on_map - 1) < 1e-6);
+}

@@ -352,8 +352,7 @@ class lucas_washburn {
         c[k] = after;
         out.deposit_pigment(x[i].x(), x[i].z(), k, mass);
         for (std::size_t q = 0; k < kb && q < weights_.size(); ++q) {  // (a boundary built with fewer pigments: map only)
-          real& d = b.deposited[static_cast<std::size_t>(paper_ids_[q]) * b.pigment_count + k];
-          d = static_cast<real>(static_cast<double>(d) + mass * weights_[q]);
+          b.deposited[static_cast<std::size_t>(paper_ids_[q]) * b.pigment_count + k] += mass * weights_[q];
         }
         stats_.deposited_pigment += mass;
       }

@@ -75,13 +75,16 @@ class paper_map {
   /// The cell holding world (x, z), clamped into the map.
   [[nodiscard]] std::size_t cell_of(real x, real z) const noexcept;
 
-  /// Pigment areal density, kg/m^2, cell_count() * K values (cell-major), zero copy.
+  /// Pigment areal density, kg/m^2, cell_count() * K values (cell-major), zero copy: the library scalar's view of
+  /// the double the map accumulates in (cell_pigment()), so that deposits conserve pigment in the float build too.
   [[nodiscard]] std::span<const real> pigment() const noexcept { return pigment_; }
   /// Binder residue height above the surface, m, one per cell, zero copy.
   [[nodiscard]] std::span<const real> residue() const noexcept { return residue_; }
   /// Absorbed liquid per area, m (volume / area), one per cell, zero copy.
   [[nodiscard]] std::span<const real> wetness() const noexcept { return wetness_; }
 
+  /// Pigment areal density of pigment k in cell c, kg/m^2, in double (the value pigment() shows).
+  [[nodiscard]] double cell_pigment(std::size_t c, std::size_t k) const noexcept { return pigment_exact_[c * pigments_ + k]; }
   /// Adds `mass` kg of pigment k around world (x, z) (cloud-in-cell).
   void deposit_pigment(real x, real z, std::size_t k, double mass) noexcept;
   /// Adds `volume` m^3 of binder residue around (x, z).
@@ -109,7 +112,7 @@ class paper_map {
   /// (core/state_archive.hpp).
   template <class Archive>
   void state(Archive& a) {
-    a(pigments_, pigment_, residue_, wetness_, wetness_exact_);
+    a(pigments_, pigment_, pigment_exact_, residue_, wetness_, wetness_exact_);
   }
 
  private:
@@ -120,7 +123,7 @@ class paper_map {
   paper_map_spec spec_;
   std::size_t pigments_ = 0;
   std::vector<real> pigment_, residue_, wetness_;
-  std::vector<double> wetness_exact_;
+  std::vector<double> pigment_exact_, wetness_exact_;
 };
 
 }  // namespace absorption

@@ -24,9 +24,11 @@ struct boundary_set {
   std::vector<real> volumes;          ///< Akinci psi, m^3
   std::vector<boundary_kind> kinds;   ///< wall or paper
   std::vector<std::uint16_t> papers;  ///< index into the paper materials (paper particles only)
-  std::vector<real> deposited;        ///< pigment deposited on each particle, kg, pigment_count per particle
-  std::vector<real> wetness;          ///< liquid volume held by each paper particle, m^3
-  std::size_t pigment_count = 0;      ///< K
+  /// pigment deposited on each particle, kg, pigment_count per particle; double in both precisions, so that many
+  /// small deposits conserve pigment (in float it drifted by 8e-6 relative in 4,000 sub-steps)
+  std::vector<double> deposited;
+  std::vector<real> wetness;      ///< liquid volume held by each paper particle, m^3
+  std::size_t pigment_count = 0;  ///< K
 
   /// Lists the set's state for state_writer and state_reader (core/state_archive.hpp).
   template <class Archive>
@@ -48,7 +50,7 @@ struct boundary_set {
     volumes.push_back(0);
     kinds.push_back(kind);
     papers.push_back(paper);
-    deposited.resize(deposited.size() + pigment_count, real(0));
+    deposited.resize(deposited.size() + pigment_count, 0.0);
     wetness.push_back(0);
   }
 };
