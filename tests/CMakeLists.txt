@@ -1,12 +1,24 @@
-# One test program per module folder (tests/<folder>/*.cpp), sharing one precompiled Catch2 main. (tests/allocation
+# One test program per module folder (tests/<folder>/*.cpp), sharing one Catch2 main. (tests/allocation
 # is one on purpose: it replaces the global operator new, which must not reach the other programs.)
 # Test cases are registered with ctest one by one, so `ctest -j` runs them in parallel.
 find_package(Catch2 2 REQUIRED)
 include(Catch)
 
-add_library(paintsph_test_main OBJECT main.cpp)
+# The main is Catch2's own: Debian's catch2 package ships it prebuilt (Catch2::Catch2WithMain), which saves
+# compiling Catch2's implementation (the most expensive file of the tests) in every build; without it,
+# catch_main.cpp compiles it once. fe_traps.cpp switches on the floating-point traps before main().
+add_library(paintsph_test_main OBJECT fe_traps.cpp)
+if(TARGET Catch2::Catch2WithMain)
+  target_link_libraries(paintsph_test_main PUBLIC Catch2::Catch2WithMain)
+else()
+  target_sources(paintsph_test_main PRIVATE catch_main.cpp)
+endif()
 target_link_libraries(paintsph_test_main PUBLIC Catch2::Catch2 paintsph::paintsph)
 paintsph_configure_program(paintsph_test_main)
+
+# counting_new.cpp replaces the global operator new: in a unity build it stays a translation unit of its own,
+# as before, so the test code around it is compiled without the replacement's definition in view.
+set_source_files_properties(allocation/counting_new.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 
 file(GLOB _test_dirs LIST_DIRECTORIES true RELATIVE "${CMAKE_CURRENT_SOURCE_DIR}" CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*")
 foreach(_dir IN LISTS _test_dirs)

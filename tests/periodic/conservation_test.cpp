@@ -15,14 +15,14 @@ using ps::vec3;
 
 namespace {
 
-constexpr real s = real(0.005);  // spacing, m
-constexpr int cells = 12;        // box edge in spacings (6 supports)
+constexpr real spacing = real(0.005);  // m
+constexpr int cells = 12;              // box edge in spacings (6 supports)
 
 ps::simulation_settings periodic_settings() {
   ps::simulation_settings st;
-  st.spacing = s;
+  st.spacing = spacing;
   st.gravity = vec3::Zero();
-  st.domain = ps::aabb{vec3::Zero(), vec3::Constant(cells * s)};
+  st.domain = ps::aabb{vec3::Zero(), vec3::Constant(cells * spacing)};
   st.periodic = {true, true, true};
   return st;
 }
@@ -45,7 +45,7 @@ TEST_CASE("fully periodic box filled with fluid reads the rest density everywher
   ps::fluid_material water;
   auto sim = ps::simulation_builder<>{}
                  .settings(periodic_settings())
-                 .add_fluid(water, ps::shapes::box(vec3::Zero(), vec3::Constant(cells * s)))
+                 .add_fluid(water, ps::shapes::box(vec3::Zero(), vec3::Constant(cells * spacing)))
                  .build();
   const auto& f = sim.particles();
   REQUIRE(f.size() == static_cast<std::size_t>(cells * cells * cells));
@@ -76,7 +76,7 @@ TEST_CASE("fluid block crossing the faces of a fully periodic box keeps mass and
   const vec3 u(real(-0.3), real(0.2), real(0.1));  // m/s: the block wraps around the 6 cm box in 0.2 s along x
   auto sim = ps::simulation_builder<>{}
                  .settings(periodic_settings())
-                 .add_fluid(water, ps::shapes::box(vec3::Zero(), vec3(6 * s, cells * s, 8 * s)), u)
+                 .add_fluid(water, ps::shapes::box(vec3::Zero(), vec3(6 * spacing, cells * spacing, 8 * spacing)), u)
                  .build();
   auto& f = sim.particles();
   // A random perturbation of +-0.05 m/s per component (seeded), so that viscosity and pressure both act.
@@ -99,10 +99,10 @@ TEST_CASE("fluid block crossing the faces of a fully periodic box keeps mass and
   }
   const double dp = (momentum(f) - p0).norm() / scale;
   fmt::print("periodic moving block: {} particles, {} sub-steps, moved {:.3f} m along x (box {:.3f} m), |dP| / sum m|v| = {:.2e}\n", n0,
-             steps, crossed, static_cast<double>(cells * s), dp);
+             steps, crossed, static_cast<double>(cells * spacing), dp);
   CHECK(f.size() == n0);
   CHECK(mass(f) == Approx(m0).epsilon(1e-12));
-  CHECK(crossed > static_cast<double>(cells * s));  // the block went all the way round
+  CHECK(crossed > static_cast<double>(cells * spacing));  // the block went all the way round
   CHECK(dp < 1e-4);
   const ps::aabb d = sim.settings().domain;
   for (const vec3& x : f.positions()) {
@@ -113,11 +113,13 @@ TEST_CASE("fluid block crossing the faces of a fully periodic box keeps mass and
 
 TEST_CASE("periodic settings are validated", "[periodic][simulation]") {
   ps::fluid_material water;
-  auto base = [&] { return ps::simulation_builder<>{}.spacing(s).add_fluid(water, ps::shapes::box(vec3::Zero(), vec3::Constant(8 * s))); };
+  auto base = [&] {
+    return ps::simulation_builder<>{}.spacing(spacing).add_fluid(water, ps::shapes::box(vec3::Zero(), vec3::Constant(8 * spacing)));
+  };
   // No domain given: a periodic axis needs one.
   CHECK_THROWS_AS(base().periodic(true, false, false).build(), ps::config_error);
   // An extent below 3 supports (3 * 2 s = 6 s) on a periodic axis.
-  CHECK_THROWS_WITH(base().domain(ps::aabb{vec3::Zero(), vec3(5 * s, 8 * s, 8 * s)}).periodic(true, false, false).build(),
+  CHECK_THROWS_WITH(base().domain(ps::aabb{vec3::Zero(), vec3(5 * spacing, 8 * spacing, 8 * spacing)}).periodic(true, false, false).build(),
                     Catch::Contains("settings.periodic[0]"));
-  CHECK_NOTHROW(base().domain(ps::aabb{vec3::Zero(), vec3(8 * s, 8 * s, 8 * s)}).periodic(true, false, true).build());
+  CHECK_NOTHROW(base().domain(ps::aabb{vec3::Zero(), vec3(8 * spacing, 8 * spacing, 8 * spacing)}).periodic(true, false, true).build());
 }

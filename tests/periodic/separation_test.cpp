@@ -22,10 +22,10 @@ void plain_viscosity(Ctx& ctx, real factor) {
     const real nu_i = ctx.materials[mat[i]].kinematic_viscosity;
     vec3 acc = vec3::Zero();
     for (const std::uint32_t j : ctx.fluid_neighbors.of(i)) {
-      const real nu = real(0.5) * (nu_i + ctx.materials[mat[j]].kinematic_viscosity);
+      const real nu_ij = real(0.5) * (nu_i + ctx.materials[mat[j]].kinematic_viscosity);
       const vec3 d = x[i] - x[j];
       const real c = ps::viscosity::central_coefficient(ctx.kernel, d.squaredNorm(), eta2, factor);
-      acc -= (nu * ps::viscosity::pair_volume(m[j], rho[i], rho[j]) * c * d.dot(v[i] - v[j])) * d;
+      acc -= (nu_ij * ps::viscosity::pair_volume(m[j], rho[i], rho[j]) * c * d.dot(v[i] - v[j])) * d;
     }
     ctx.acceleration[i] += acc;
   });

@@ -20,18 +20,18 @@ using ps::vec3;
 
 namespace {
 
-constexpr real s = real(0.01);
+constexpr real spacing = real(0.01);
 
 using sim_type = ps::basic_simulation<>;
 
 sim_type small_sim(std::size_t max_particles = 100'000'000) {
   ps::simulation_settings st;
-  st.spacing = s;
+  st.spacing = spacing;
   st.max_particles = max_particles;
-  st.domain = {vec3(-4 * s, -4 * s, -4 * s), vec3(12 * s, 12 * s, 12 * s)};
+  st.domain = {vec3(-4 * spacing, -4 * spacing, -4 * spacing), vec3(12 * spacing, 12 * spacing, 12 * spacing)};
   return ps::simulation_builder<>{}
       .settings(st)
-      .add_fluid({}, ps::shapes::box(vec3::Zero(), vec3(4 * s, 4 * s, 4 * s)), vec3(0, real(0.1), 0))
+      .add_fluid({}, ps::shapes::box(vec3::Zero(), vec3(4 * spacing, 4 * spacing, 4 * spacing)), vec3(0, real(0.1), 0))
       .build();
 }
 
@@ -63,24 +63,24 @@ std::size_t run_unchanged(sim_type& sim, const std::vector<bad_case>& cases) {
 
 TEST_CASE("bad input: add_particles leaves the simulation unchanged") {
   sim_type sim = small_sim(200);
-  const std::vector<vec3> good{vec3(s, 6 * s, s)};
+  const std::vector<vec3> good{vec3(spacing, 6 * spacing, spacing)};
   const std::vector<bad_case> cases = {
       {"unknown material", [&] { sim.add_particles(3, good); }, "add_particles.material", "= 3 ", "an index below 1"},
       {"NaN position",
        [&] {
-         sim.add_particles(0, std::vector<vec3>{vec3(s, 6 * s, s), vec3(qnan, 0, 0)});
+         sim.add_particles(0, std::vector<vec3>{vec3(spacing, 6 * spacing, spacing), vec3(qnan, 0, 0)});
        },
        "add_particles.positions", "nan", "finite"},
       {"infinite position", [&] { sim.add_particles(0, std::vector<vec3>{vec3(0, pinf, 0)}); }, "add_particles.positions", "inf"},
       {"position outside the domain",
        [&] {
-         sim.add_particles(0, std::vector<vec3>{vec3(s, 6 * s, s), vec3(1, 0, 0)});
+         sim.add_particles(0, std::vector<vec3>{vec3(spacing, 6 * spacing, spacing), vec3(1, 0, 0)});
        },
        "add_particles.positions", "(1, 0, 0) m", "inside settings.domain"},
       {"particle_mass of an unknown material", [&] { (void)sim.particle_mass(7); }, "particle_mass.material", "= 7 ", "an index below 1"},
       {"NaN velocity", [&] { sim.add_particles(0, good, vec3(0, qnan, 0)); }, "add_particles.velocity", "nan"},
-      {"past max_particles", [&] { sim.add_particles(0, std::vector<vec3>(137, vec3(s, 6 * s, s))); }, "add_particles.positions",
-       "137 new particles beside 64 fluid", "settings.max_particles = 200"},
+      {"past max_particles", [&] { sim.add_particles(0, std::vector<vec3>(137, vec3(spacing, 6 * spacing, spacing))); },
+       "add_particles.positions", "137 new particles beside 64 fluid", "settings.max_particles = 200"},
   };
   CHECK(run_unchanged(sim, cases) == 7);
   CHECK(sim.add_particles(0, good) == 64);  // the same simulation still takes a good call
@@ -105,17 +105,17 @@ TEST_CASE("bad input: advance with a bad frame time reports it and steps nothing
 
 TEST_CASE("bad input: grab and drag") {
   sim_type sim = small_sim();
-  const vec3 centre(2 * s, 2 * s, 2 * s);
-  ps::drag_handle h = ps::grab(sim.particles(), centre, 2 * s);
+  const vec3 centre(2 * spacing, 2 * spacing, 2 * spacing);
+  ps::drag_handle h = ps::grab(sim.particles(), centre, 2 * spacing);
   REQUIRE(h.size() > 0);
   const ps::drag_handle h0 = h;
   ps::drag_handle broken = h;
   broken.offsets.pop_back();
   const std::vector<bad_case> cases = {
-      {"grab at NaN", [&] { (void)ps::grab(sim.particles(), vec3(qnan, 0, 0), s); }, "grab.point", "nan", "finite"},
-      {"grab at infinity", [&] { (void)ps::grab(sim.particles(), vec3(0, pinf, 0), s); }, "grab.point", "inf"},
+      {"grab at NaN", [&] { (void)ps::grab(sim.particles(), vec3(qnan, 0, 0), spacing); }, "grab.point", "nan", "finite"},
+      {"grab at infinity", [&] { (void)ps::grab(sim.particles(), vec3(0, pinf, 0), spacing); }, "grab.point", "inf"},
       {"grab radius zero", [&] { (void)ps::grab(sim.particles(), centre, 0); }, "grab.radius", "= 0 ", "> 0"},
-      {"grab radius negative", [&] { (void)ps::grab(sim.particles(), centre, -s); }, "grab.radius", "-0.01"},
+      {"grab radius negative", [&] { (void)ps::grab(sim.particles(), centre, -spacing); }, "grab.radius", "-0.01"},
       {"grab radius NaN", [&] { (void)ps::grab(sim.particles(), centre, qnan); }, "grab.radius", "nan"},
       {"drag toward NaN", [&] { ps::drag(sim.particles(), h, vec3(qnan, 0, 0), 10, real(0.01)); }, "drag.target", "nan", "finite"},
       {"drag toward infinity", [&] { ps::drag(sim.particles(), h, vec3(0, 0, -pinf), 10, real(0.01)); }, "drag.target", "-inf"},
@@ -141,8 +141,8 @@ TEST_CASE("bad input: nozzle settings and emit") {
     };
   };
   ps::nozzle_settings ok;
-  ok.position = vec3(2 * s, 10 * s, 2 * s);
-  ok.radius = s;
+  ok.position = vec3(2 * spacing, 10 * spacing, 2 * spacing);
+  ok.radius = spacing;
   ok.rate = real(1e-4);  // 100 particles per second at this spacing
   auto emit = [&](auto edit, real dt) {
     return [&sim, ok, edit, dt] {

@@ -8,13 +8,15 @@
 #include <fmt/format.h>
 
 #include "paintsph/builder.hpp"
+#include "simulation_test_util.hpp"
 
 namespace ps = paintsph;
 using ps::real;
 using ps::vec3;
 
+using simulation_test::v;
+
 namespace {
-vec3 v(double x, double y, double z) { return vec3(real(x), real(y), real(z)); }
 
 // A tank 0.3 m long, water 6 cm deep at x in [0.06, 0.16], and left of it a 3-layer vertical plate (a wall box at
 // x in [0.02, 0.05]) standing on the tank floor. The plate's particles are the boundary particles inside that box.

@@ -1,13 +1,15 @@
 #include <catch2/catch.hpp>
 
 #include "paintsph/builder.hpp"
+#include "simulation_test_util.hpp"
 
 namespace ps = paintsph;
 using ps::real;
 using ps::vec3;
 
+using simulation_test::v;
+
 namespace {
-vec3 v(double x, double y, double z) { return vec3(real(x), real(y), real(z)); }
 
 // A 5 x 5 x 5 block of water on a 2 cm plate that covers only the left half of it (x < 0.025 m). The right
 // half falls past the plate's edge and, 3 cm below the plate, out of the domain.

@@ -56,29 +56,29 @@ double couette(double y, double t, double v0, double nu, double l) {
   return u;
 }
 
-constexpr int rows = 12;            // channel width in spacings
-constexpr real s = real(1e-3);      // spacing, m
-constexpr real l = rows * s;        // channel width, m
-constexpr real nu = real(1e-3);     // m^2/s
-constexpr real u_ref = real(0.01);  // Poiseuille u_max = Couette plate speed, m/s
+constexpr int rows = 12;              // channel width in spacings
+constexpr real spacing = real(1e-3);  // m
+constexpr real l = rows * spacing;    // channel width, m
+constexpr real nu = real(1e-3);       // m^2/s
+constexpr real u_ref = real(0.01);    // Poiseuille u_max = Couette plate speed, m/s
 
 template <class Viscosity>
 auto make_channel(real force, real dt, const typename Viscosity::settings_type& vs) {
   using pol = ps::policies<ps::neighbor::uniform_grid, ps::pressure::pcisph, Viscosity>;
   ps::simulation_settings st;
-  st.spacing = s;
+  st.spacing = spacing;
   st.gravity = vec3(force, 0, 0);
   st.fixed_dt = dt;
   st.max_dt = dt;
   ps::fluid_material m;
   m.kinematic_viscosity = nu;
-  const real len = 40 * s, wid = 10 * s;
+  const real len = 40 * spacing, wid = 10 * spacing;
   return ps::simulation_builder<pol>{}
       .settings(st)
       .viscosity(vs)
       .add_fluid(m, ps::shapes::box(vec3(0, 0, 0), vec3(len, l, wid)))
-      .add_wall(ps::shapes::box(vec3(-10 * s, -3 * s, -3 * s), vec3(len + 10 * s, 0, wid + 3 * s)))
-      .add_wall(ps::shapes::box(vec3(-10 * s, l, -3 * s), vec3(len + 10 * s, l + 3 * s, wid + 3 * s)))
+      .add_wall(ps::shapes::box(vec3(-10 * spacing, -3 * spacing, -3 * spacing), vec3(len + 10 * spacing, 0, wid + 3 * spacing)))
+      .add_wall(ps::shapes::box(vec3(-10 * spacing, l, -3 * spacing), vec3(len + 10 * spacing, l + 3 * spacing, wid + 3 * spacing)))
       .build();
 }
 
@@ -96,8 +96,8 @@ profile_error measure(const Sim& sim, Exact&& exact) {
   xc /= static_cast<double>(x.size());
   std::vector<double> su(rows, 0), sy(rows, 0), cnt(rows, 0);
   for (std::size_t i = 0; i < x.size(); ++i) {
-    if (std::abs(static_cast<double>(x[i].x()) - xc) > 8 * s || std::abs(x[i].z() - 5 * s) > real(2.5) * s) continue;
-    const int b = static_cast<int>(std::floor(x[i].y() / s));
+    if (std::abs(static_cast<double>(x[i].x()) - xc) > 8 * spacing || std::abs(x[i].z() - 5 * spacing) > real(2.5) * spacing) continue;
+    const int b = static_cast<int>(std::floor(x[i].y() / spacing));
     if (b < 0 || b >= rows) continue;
     su[b] += static_cast<double>(v[i].x());
     sy[b] += static_cast<double>(x[i].y());
@@ -108,7 +108,7 @@ profile_error measure(const Sim& sim, Exact&& exact) {
   for (int b = 0; b < rows; ++b) {
     REQUIRE(cnt[b] > 0);
     const double u = su[b] / cnt[b], y = sy[b] / cnt[b];
-    const double ue = exact(y + static_cast<double>(s) / 2);
+    const double ue = exact(y + static_cast<double>(spacing) / 2);
     const double d = std::abs(u - ue) / static_cast<double>(u_ref);
     e.max = std::max(e.max, d);
     e.rms += d * d;
@@ -122,17 +122,17 @@ profile_error measure(const Sim& sim, Exact&& exact) {
 // The sub-steps: the explicit viscous limit dt_factor h^2 / nu (0.015 h^2 / nu = 6e-5 s), and for the implicit
 // solver the steps the Brookshaw operator's tests used, 2e-4 s and 4e-3 s (0.05 and 1 h^2 / nu).
 real explicit_limit() {
-  const real h = 2 * s;
+  const real h = 2 * spacing;
   return ps::viscosity::explicit_laplacian{}.settings.dt_factor * h * h / nu;
 }
 
 template <class Viscosity>
 void run_poiseuille(const char* name, real dt, double tol_early, double tol_late, const typename Viscosity::settings_type& vs = {}) {
-  const real h = 2 * s;
+  const real h = 2 * spacing;
   const real dt_multiple = dt / (h * h / nu);
-  const real force = 8 * nu * u_ref / ((l + s) * (l + s));
+  const real force = 8 * nu * u_ref / ((l + spacing) * (l + spacing));
   auto sim = make_channel<Viscosity>(force, dt, vs);
-  const double diffusion_time = static_cast<double>((l + s) * (l + s) / nu);
+  const double diffusion_time = static_cast<double>((l + spacing) * (l + spacing) / nu);
   fmt::print("Poiseuille, {}, dt = {:.3f} h^2/nu ({:.2e} s):\n", name, static_cast<double>(dt_multiple), static_cast<double>(dt));
   profile_error early, late;
   for (const double frac : {0.1, 0.3}) {
@@ -142,7 +142,7 @@ void run_poiseuille(const char* name, real dt, double tol_early, double tol_late
       REQUIRE_FALSE(r.non_finite_state);
     }
     const double t = static_cast<double>(sim.time());
-    const auto e = measure(sim, [&](double y) { return poiseuille(y, t, force, nu, l + s); });
+    const auto e = measure(sim, [&](double y) { return poiseuille(y, t, force, nu, l + spacing); });
     (frac < 0.2 ? early : late) = e;
   }
   fmt::print("  error / u_max: early max {:.3f} rms {:.3f}; late max {:.3f} rms {:.3f}\n", early.max, early.rms, late.max, late.rms);
@@ -152,13 +152,13 @@ void run_poiseuille(const char* name, real dt, double tol_early, double tol_late
 
 template <class Viscosity>
 void run_couette(const char* name, real dt, double tol_early, double tol_late, const typename Viscosity::settings_type& vs = {}) {
-  const real h = 2 * s;
+  const real h = 2 * spacing;
   const real dt_multiple = dt / (h * h / nu);
   auto sim = make_channel<Viscosity>(0, dt, vs);
   auto& b = sim.boundary();
   for (std::size_t k = 0; k < b.size(); ++k)
     if (b.positions[k].y() > l) b.velocities[k] = vec3(u_ref, 0, 0);
-  const double diffusion_time = static_cast<double>((l + s) * (l + s) / nu);
+  const double diffusion_time = static_cast<double>((l + spacing) * (l + spacing) / nu);
   fmt::print("Couette, {}, dt = {:.3f} h^2/nu ({:.2e} s):\n", name, static_cast<double>(dt_multiple), static_cast<double>(dt));
   profile_error early, late;
   for (const double frac : {0.1, 0.3}) {
@@ -168,7 +168,7 @@ void run_couette(const char* name, real dt, double tol_early, double tol_late, c
       REQUIRE_FALSE(r.non_finite_state);
     }
     const double t = static_cast<double>(sim.time());
-    const auto e = measure(sim, [&](double y) { return couette(y, t, u_ref, nu, l + s); });
+    const auto e = measure(sim, [&](double y) { return couette(y, t, u_ref, nu, l + spacing); });
     (frac < 0.2 ? early : late) = e;
   }
   fmt::print("  error / V0: early max {:.3f} rms {:.3f}; late max {:.3f} rms {:.3f}\n", early.max, early.rms, late.max, late.rms);
