@@ -20,10 +20,11 @@ option(PAINTSPH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanit
 option(PAINTSPH_DOUBLE "Use double instead of float as the scalar type" OFF)
 option(PAINTSPH_NATIVE "Compile for the build machine's CPU (-march=native)" OFF)
 option(PAINTSPH_INSTALL "Generate the install target" ${PROJECT_IS_TOP_LEVEL})
-# Unity builds of the project's own programs (tests, benchmarks, examples; not the library): the files of one
-# program are compiled as one translation unit, so the headers (Catch2, Eigen, the simulation templates) are
-# parsed and instantiated once per program instead of once per file.
-option(PAINTSPH_UNITY_BUILD "Compile each test, benchmark and example program as one translation unit" ON)
+# Unity builds of the test programs: the files of one program (tests/<folder>/) are compiled as one translation
+# unit, so Catch2, Eigen and the simulation templates they share are parsed and instantiated once per program
+# instead of once per file. The examples and benchmarks are one file per program, except bench/micro, whose
+# files still share helper names (spacing, scene, make_scene) and so are compiled one by one.
+option(PAINTSPH_UNITY_BUILD "Compile each test program as one translation unit (faster clean builds)" ON)
 
 # Only a top-level build picks a default build type; a parent project keeps its own choice.
 if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)

@@ -26,14 +26,9 @@ function(paintsph_set_fast_math_flags target)
   endif()
 endfunction()
 
-# Tests, examples and benchmarks get the same treatment as the library, and are unity builds when
-# PAINTSPH_UNITY_BUILD is on: up to 8 source files of one program in one translation unit (CMake's batching),
-# which in practice is every program whole. A file that must stay apart sets SKIP_UNITY_BUILD_INCLUSION.
+# Tests, examples and benchmarks get the same treatment as the library.
 function(paintsph_configure_program target)
   paintsph_set_warnings(${target})
   paintsph_set_fast_math_flags(${target})
   paintsph_enable_sanitizers(${target})
-  if(PAINTSPH_UNITY_BUILD)
-    set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
-  endif()
 endfunction()

@@ -34,6 +34,10 @@ foreach(_dir IN LISTS _test_dirs)
   target_link_libraries(${_exe} PRIVATE paintsph_test_main paintsph::paintsph Catch2::Catch2)
   target_include_directories(${_exe} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
   paintsph_configure_program(${_exe})
+  if(PAINTSPH_UNITY_BUILD)
+    # Up to 8 files per translation unit: every folder is one today (the largest has 6 files).
+    set_target_properties(${_exe} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+  endif()
   # ctest -j starts the tests with the highest COST first. A clean build has no timing history, so without
   # this the slowest folders (registered last, alphabetically) would start last and leave one core idle at the
   # end of the sanitizer pass while a minutes-long validation case runs alone.

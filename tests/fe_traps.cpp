@@ -3,9 +3,9 @@
 // switched on by a static initializer, before main(), so the test programs can use Catch2's own main: the
 // prebuilt Catch2::Catch2WithMain of Debian's catch2 package where it exists, else catch_main.cpp. Threads
 // started later (oneTBB's workers) inherit the floating-point environment.
-#if defined(__GLIBC__) && (defined(__x86_64__) || defined(__i386__))
-#include <cfenv>
+#include <cfenv>  // first: it defines __GLIBC__, which the test below needs
 
+#if defined(__GLIBC__) && (defined(__x86_64__) || defined(__i386__))
 namespace {
 const bool paintsph_fe_traps_enabled = [] {
   feenableexcept(FE_INVALID | FE_DIVBYZERO);
