@@ -23,6 +23,11 @@ option(PAINTSPH_INSTALL "Generate the install target" ${PROJECT_IS_TOP_LEVEL})
 # libFuzzer targets of tests/fuzz (clang only; scripts/fuzz.sh configures and runs them): they are compiled with
 # -fsanitize=fuzzer,address,undefined against an instrumented copy of the library sources they need.
 option(PAINTSPH_FUZZ "Build the libFuzzer targets in tests/fuzz (needs clang)" OFF)
+# Unity builds of the test programs: the files of one program (tests/<folder>/) are compiled as one translation
+# unit, so Catch2, Eigen and the simulation templates they share are parsed and instantiated once per program
+# instead of once per file. The examples and benchmarks are one file per program, except bench/micro, whose
+# files still share helper names (spacing, scene, make_scene) and so are compiled one by one.
+option(PAINTSPH_UNITY_BUILD "Compile each test program as one translation unit (faster clean builds)" ON)
 
 # Only a top-level build picks a default build type; a parent project keeps its own choice.
 if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
