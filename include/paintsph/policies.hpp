@@ -46,9 +46,17 @@ void measure_compression(std::size_t n, F&& e, pressure_result& r) {
 /// The canonical context the concepts are checked against.
 using canonical_context = step_context<kernels::cubic_spline>;
 
+/// What the builder needs of every policy: default construction, copies (it keeps a policy object per slot and
+/// copies it into the simulation), and public settings of type settings_type (the builder's setters take one).
+template <class P>
+concept configurable_policy = std::default_initializable<P> && std::copyable<P> && requires(P p) {
+  typename P::settings_type;
+  { p.settings } -> std::same_as<typename P::settings_type&>;
+};
+
 /// Pressure slot: adds the pressure acceleration to ctx.acceleration, given the other accelerations.
 template <class P, class Ctx = canonical_context>
-concept pressure_policy = std::default_initializable<P> && requires(P p, const P cp, Ctx& ctx) {
+concept pressure_policy = configurable_policy<P> && requires(P p, const P cp, Ctx& ctx) {
   { P::enabled } -> std::convertible_to<bool>;
   { p.solve(ctx) } -> std::same_as<pressure_result>;
   { cp.max_dt(ctx) } -> std::convertible_to<real>;
@@ -57,7 +65,7 @@ concept pressure_policy = std::default_initializable<P> && requires(P p, const P
 /// Force slots (viscosity, elasticity) and post-integration slots (diffusion, absorption): apply() acts
 /// on the context, max_dt() is the policy's stability limit on the sub-step (no_dt_limit if none).
 template <class P, class Ctx = canonical_context>
-concept step_policy = std::default_initializable<P> && requires(P p, const P cp, Ctx& ctx) {
+concept step_policy = configurable_policy<P> && requires(P p, const P cp, Ctx& ctx) {
   { P::enabled } -> std::convertible_to<bool>;
   p.apply(ctx);
   { cp.max_dt(ctx) } -> std::convertible_to<real>;

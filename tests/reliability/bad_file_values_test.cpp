@@ -17,6 +17,8 @@
 namespace ps = paintsph;
 namespace fs = std::filesystem;
 using bad_input::bad_case;
+using bad_input::be32;
+using bad_input::ply;
 using bad_input::put_bytes;
 
 namespace {
@@ -24,17 +26,11 @@ namespace {
 constexpr float fnan = std::numeric_limits<float>::quiet_NaN();
 constexpr float finf = std::numeric_limits<float>::infinity();
 
-std::string ply(const std::string& header_lines, const std::string& body) {
-  return "ply\nformat binary_little_endian 1.0\n" + header_lines + "end_header\n" + body;
-}
 template <class T>
 std::string bytes(std::initializer_list<T> v) {
   std::string out;
   for (const T x : v) out.append(reinterpret_cast<const char*>(&x), sizeof(T));
   return out;
-}
-std::string be32(std::uint32_t v) {
-  return {static_cast<char>(v >> 24), static_cast<char>(v >> 16), static_cast<char>(v >> 8), static_cast<char>(v)};
 }
 
 const std::string xyz = "property float x\nproperty float y\nproperty float z\n";

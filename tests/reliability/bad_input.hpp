@@ -4,6 +4,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <cstdint>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
@@ -76,6 +77,17 @@ inline constexpr paintsph::real pinf = std::numeric_limits<paintsph::real>::infi
 inline void put_bytes(const std::filesystem::path& p, const std::string& data) {
   std::ofstream f(p, std::ios::binary);
   f.write(data.data(), static_cast<std::streamsize>(data.size()));
+}
+
+/// A binary little-endian PLY file: the header lines (elements and properties) between the format line and
+/// end_header, then `body`.
+inline std::string ply(const std::string& header_lines, const std::string& body = "") {
+  return "ply\nformat binary_little_endian 1.0\n" + header_lines + "end_header\n" + body;
+}
+
+/// v as 4 big-endian bytes (PNG lengths and sizes).
+inline std::string be32(std::uint32_t v) {
+  return {static_cast<char>(v >> 24), static_cast<char>(v >> 16), static_cast<char>(v >> 8), static_cast<char>(v)};
 }
 
 }  // namespace bad_input

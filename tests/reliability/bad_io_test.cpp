@@ -24,7 +24,9 @@
 namespace ps = paintsph;
 namespace fs = std::filesystem;
 using bad_input::bad_case;
+using bad_input::be32;
 using bad_input::pinf;
+using bad_input::ply;
 using bad_input::put_bytes;
 using bad_input::qnan;
 using ps::real;
@@ -41,9 +43,6 @@ std::uint32_t crc32(const std::string& bytes) {
   }
   return c ^ 0xffffffffu;
 }
-std::string be32(std::uint32_t v) {
-  return {static_cast<char>(v >> 24), static_cast<char>(v >> 16), static_cast<char>(v >> 8), static_cast<char>(v)};
-}
 std::string chunk(const std::string& type, const std::string& data, bool good_crc = true) {
   return be32(static_cast<std::uint32_t>(data.size())) + type + data + be32(crc32(type + data) ^ (good_crc ? 0u : 1u));
 }
@@ -55,9 +54,6 @@ std::string png_claiming(std::uint32_t w, std::uint32_t h, bool good_crc = true)
 }
 
 // ---- PLY headers ----
-std::string ply(const std::string& header_lines, const std::string& body = "") {
-  return "ply\nformat binary_little_endian 1.0\n" + header_lines + "end_header\n" + body;
-}
 std::string floats(std::initializer_list<float> v) {
   std::string out;
   for (const float f : v) out.append(reinterpret_cast<const char*>(&f), 4);

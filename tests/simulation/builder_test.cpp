@@ -149,3 +149,28 @@ TEST_CASE("add_particles emits particles at run time with every field set", "[si
   CHECK(sim.particles().size() == before + 2);  // a rejected call adds nothing
   CHECK_FALSE(sim.advance(real(0.01)).non_finite_state);
 }
+
+namespace {
+// A force policy that is complete but for its settings: the slot's concept must refuse it at the slot, not deep
+// inside the builder.
+struct no_settings_force {
+  static constexpr bool enabled = true;
+  template <class Ctx>
+  void apply(Ctx&) {}
+  template <class Ctx>
+  [[nodiscard]] ps::real max_dt(const Ctx&) const noexcept {
+    return ps::no_dt_limit;
+  }
+};
+struct with_settings_force : no_settings_force {
+  struct settings_type {};
+  settings_type settings;
+};
+}  // namespace
+
+TEST_CASE("the policy concepts require what the builder needs: settings_type and settings", "[builder][policy]") {
+  STATIC_REQUIRE_FALSE(ps::step_policy<no_settings_force>);
+  STATIC_REQUIRE(ps::step_policy<with_settings_force>);
+  STATIC_REQUIRE(ps::pressure_policy<ps::pressure::pcisph>);
+  STATIC_REQUIRE(ps::step_policy<ps::viscosity::implicit>);
+}
