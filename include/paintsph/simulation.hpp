@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <span>
 #include <string_view>
+#include <type_traits>
 #include <vector>
 
 #include "paintsph/core/boundary_set.hpp"
@@ -516,18 +517,16 @@ class basic_simulation {
     remove_.assign(n, 0);
     context_type ctx = make_context(dt, t, r);
     lap(r.times.density);
-    if constexpr (viscosity_type::enabled) {
-      viscosity_.apply(ctx);
-      lap(r.times.viscosity);
-    }
-    if constexpr (elasticity_type::enabled) {
-      elasticity_.apply(ctx);
-      lap(r.times.elasticity);
-    }
-    if constexpr (surface_tension_type::enabled) {
-      surface_tension_.apply(ctx);
-      lap(r.times.surface_tension);
-    }
+    // Runs an enabled step policy and books its time to `slot`.
+    const auto run = [&](auto& policy, double& slot) {
+      if constexpr (std::remove_reference_t<decltype(policy)>::enabled) {
+        policy.apply(ctx);
+        lap(slot);
+      }
+    };
+    run(viscosity_, r.times.viscosity);
+    run(elasticity_, r.times.elasticity);
+    run(surface_tension_, r.times.surface_tension);
     // The force limit dt <= force_factor sqrt(h / |a|) is for the explicit forces. A constraint solver's
     // pressure acceleration is whatever holds the density at this dt (it scales with 1 / dt), so it is left
     // out: counting it made the limit shrink with the step it chose (the 100k dam break ran at 0.16 ms).
@@ -550,14 +549,8 @@ class basic_simulation {
     });
     if (periodic_.any) parallel_for_each(n, [&](std::size_t i) { x[i] = periodic_.wrap(x[i]); });
     lap(r.times.integrate);
-    if constexpr (diffusion_type::enabled) {
-      diffusion_.apply(ctx);
-      lap(r.times.diffusion);
-    }
-    if constexpr (absorption_type::enabled) {
-      absorption_.apply(ctx);
-      lap(r.times.absorption);
-    }
+    run(diffusion_, r.times.diffusion);
+    run(absorption_, r.times.absorption);
     if (std::find(remove_.begin(), remove_.end(), std::uint8_t{1}) != remove_.end()) {
       r.absorbed += fluid_.remove_if(remove_);
     }

@@ -6,18 +6,12 @@
 #include <vector>
 
 #include "paintsph/scenes/scenes.hpp"
+#include "simulation_test_util.hpp"
 
 namespace ps = paintsph;
 using ps::real;
 
 namespace {
-ps::simulation resting_column() {
-  ps::scenes::hydrostatic_column scene;
-  ps::simulation_builder<> b;
-  scene.configure(b);
-  return b.build();
-}
-
 double sum_of_stages(const ps::stage_times& t) {
   return t.neighbors + t.density + t.viscosity + t.elasticity + t.surface_tension + t.pressure + t.integrate + t.diffusion + t.absorption +
          t.removal;
@@ -25,7 +19,7 @@ double sum_of_stages(const ps::stage_times& t) {
 }  // namespace
 
 TEST_CASE("step_report times each stage and the stages add up to at most the whole call", "[simulation][budget]") {
-  auto sim = resting_column();
+  auto sim = simulation_test::hydrostatic_column();
   const auto r = sim.advance(0.02);
   REQUIRE(r.substeps > 0);
   const auto& t = r.times;
@@ -50,8 +44,8 @@ TEST_CASE("step_report times each stage and the stages add up to at most the who
 }
 
 TEST_CASE("advance_limits caps the sub-steps of one call and drops the rest of the frame", "[simulation][budget]") {
-  auto sim = resting_column();
-  const auto free_run = resting_column().advance(0.1);
+  auto sim = simulation_test::hydrostatic_column();
+  const auto free_run = simulation_test::hydrostatic_column().advance(0.1);
   REQUIRE(free_run.substeps > 3);
   const double t0 = sim.time();
   ps::advance_limits limits;
@@ -71,7 +65,7 @@ TEST_CASE("advance_limits caps the sub-steps of one call and drops the rest of t
 }
 
 TEST_CASE("advance_limits stops a call at its wall-time budget after at least one sub-step", "[simulation][budget]") {
-  auto sim = resting_column();
+  auto sim = simulation_test::hydrostatic_column();
   ps::advance_limits limits;
   limits.max_seconds = 1e-9;  // less than any sub-step takes: exactly one runs
   const auto r = sim.advance(0.1, limits);
@@ -83,7 +77,7 @@ TEST_CASE("advance_limits stops a call at its wall-time budget after at least on
 }
 
 TEST_CASE("advance_limits with a bad wall-time budget is refused before anything changes", "[simulation][budget]") {
-  auto sim = resting_column();
+  auto sim = simulation_test::hydrostatic_column();
   sim.advance(0.01);
   const double t0 = sim.time();
   const std::vector<ps::vec3> x0(sim.particles().positions().begin(), sim.particles().positions().end());

@@ -172,5 +172,5 @@ TEST_CASE("the policy concepts require what the builder needs: settings_type and
   STATIC_REQUIRE_FALSE(ps::step_policy<no_settings_force>);
   STATIC_REQUIRE(ps::step_policy<with_settings_force>);
   STATIC_REQUIRE(ps::pressure_policy<ps::pressure::pcisph>);
-  STATIC_REQUIRE(ps::step_policy<ps::viscosity::implicit>);
+  STATIC_REQUIRE(ps::step_policy<ps::viscosity::explicit_laplacian>);
 }

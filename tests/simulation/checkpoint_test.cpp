@@ -10,14 +10,14 @@
 #include <paintsph/paintsph.hpp>
 #include <paintsph/scenes/scenes.hpp>
 
+#include "simulation_test_util.hpp"
+
 namespace ps = paintsph;
 using ps::real;
 using ps::vec3;
 
 namespace {
 constexpr double frame = 1.0 / 60;
-
-vec3 v3(double x, double y, double z) { return {static_cast<real>(x), static_cast<real>(y), static_cast<real>(z)}; }
 
 // A drop of elastic paint with two pigments falling on absorbing paper at 1 mm spacing: springs of state in the
 // absorption (fronts, deposits), the diffusion, the viscosity's warm start and the pressure's.
@@ -40,8 +40,8 @@ typename ps::simulation_builder<P>::simulation_type paint_on_paper() {
   p.thickness = real(0.02);
   return ps::simulation_builder<P>{}
       .settings(s)
-      .add_paper(p, ps::shapes::box(v3(-7e-3, -3e-3, -7e-3), v3(7e-3, 0, 7e-3)))
-      .add_fluid(m, ps::shapes::sphere(v3(0, 4e-3, 0), 3 * dx), v3(0, -0.3, 0))
+      .add_paper(p, ps::shapes::box(simulation_test::v(-7e-3, -3e-3, -7e-3), simulation_test::v(7e-3, 0, 7e-3)))
+      .add_fluid(m, ps::shapes::sphere(simulation_test::v(0, 4e-3, 0), 3 * dx), simulation_test::v(0, -0.3, 0))
       .build();
 }
 
@@ -51,11 +51,11 @@ using clavet = ps::policies<ps::neighbor::uniform_grid, ps::pressure::clavet_rel
 ps::simulation_builder<clavet>::simulation_type ink() {
   ps::simulation_settings s;
   s.spacing = real(0.01);
-  s.domain = ps::aabb{v3(-0.2, -0.05, -0.2), v3(0.2, 0.2, 0.2)};
+  s.domain = ps::aabb{simulation_test::v(-0.2, -0.05, -0.2), simulation_test::v(0.2, 0.2, 0.2)};
   return ps::simulation_builder<clavet>{}
       .settings(s)
-      .add_wall(ps::shapes::box(v3(-0.12, -0.03, -0.12), v3(0.12, 0, 0.12)))
-      .add_fluid(ps::fluid_material{}, ps::shapes::box(v3(-0.04, 0.02, -0.04), v3(0.04, 0.08, 0.04)))
+      .add_wall(ps::shapes::box(simulation_test::v(-0.12, -0.03, -0.12), simulation_test::v(0.12, 0, 0.12)))
+      .add_fluid(ps::fluid_material{}, ps::shapes::box(simulation_test::v(-0.04, 0.02, -0.04), simulation_test::v(0.04, 0.08, 0.04)))
       .build();
 }
 
@@ -81,14 +81,7 @@ void check_round_trip(Make make, int n, int m) {
 
 TEST_CASE("checkpoint: a restored simulation continues bitwise as the saved one did", "[simulation][checkpoint]") {
   SECTION("default bundle, a resting column (pcisph warm pressures in the particles)") {
-    check_round_trip(
-        [] {
-          ps::scenes::hydrostatic_column scene;
-          ps::simulation_builder<> b;
-          scene.configure(b);
-          return b.build();
-        },
-        3, 3);
+    check_round_trip(simulation_test::hydrostatic_column, 3, 3);
   }
   SECTION("paint on paper: pcisph, implicit viscosity, von Mises, curvature Fick, Lucas-Washburn, Akinci") {
     using pol =
@@ -147,10 +140,7 @@ TEST_CASE("checkpoint: bad data is refused and the simulation is left as it was"
     unchanged();
   }
   SECTION("another policy bundle") {
-    ps::scenes::hydrostatic_column scene;
-    ps::simulation_builder<> b;
-    scene.configure(b);
-    auto water = b.build();
+    auto water = simulation_test::hydrostatic_column();
     CHECK_THROWS_WITH(sim.restore_state(water.save_state()), Catch::Contains("checkpoint.policies"));
     unchanged();
   }

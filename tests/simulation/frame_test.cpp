@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "paintsph/scenes/scenes.hpp"
+#include "simulation_test_util.hpp"
 
 namespace ps = paintsph;
 using ps::real;
@@ -16,10 +17,7 @@ using ps::real;
 namespace {
 // The validated resting column, settled for 0.5 s.
 ps::simulation settled_column() {
-  ps::scenes::hydrostatic_column scene;
-  ps::simulation_builder<> b;
-  scene.configure(b);
-  auto sim = b.build();
+  auto sim = simulation_test::hydrostatic_column();
   for (int f = 0; f < 5; ++f) sim.advance(0.1);
   return sim;
 }
