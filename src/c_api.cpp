@@ -165,8 +165,13 @@ psph_world_id psph_create_world(const psph_world_def* def) {
   return guarded(
       [&]() -> psph_world_id {
         if (def == nullptr) throw ps::config_error("psph_create_world.def", "null", "a definition (psph_default_world_def())");
+        // The preset as the int a C caller stored: a C enum may hold any int, and loading a value outside the
+        // enumerators as the C++ enum type would be undefined behaviour.
+        static_assert(sizeof(def->preset) == sizeof(int));
+        int preset = 0;
+        std::memcpy(&preset, &def->preset, sizeof preset);
         std::unique_ptr<world_base> w;
-        switch (def->preset) {
+        switch (preset) {
           case PSPH_PRESET_FLUID:
             w = make_world<fluid_bundle>(*def);
             break;
@@ -180,7 +185,7 @@ psph_world_id psph_create_world(const psph_world_def* def) {
             w = make_world<ink_bundle>(*def);
             break;
           default:
-            throw ps::config_error("psph_world_def.preset", std::to_string(static_cast<int>(def->preset)),
+            throw ps::config_error("psph_world_def.preset", std::to_string(preset),
                                    "PSPH_PRESET_FLUID, _VISCOELASTIC, _WATERCOLOR or _INK");
         }
         const std::lock_guard lock(table_mutex);

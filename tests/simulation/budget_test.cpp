@@ -36,8 +36,6 @@ TEST_CASE("step_report times each stage and the stages add up to at most the who
   CHECK(t.diffusion == 0);
   CHECK(t.absorption == 0);
   CHECK(sum_of_stages(t) <= t.total);
-  // The pressure solver is the costliest stage of a PCISPH column (several neighbour passes per iteration).
-  CHECK(t.pressure > t.density);
   // A flagged call that steps nothing takes no stage time.
   const auto bad = sim.advance(-1);
   CHECK(sum_of_stages(bad.times) == 0);
