@@ -359,8 +359,9 @@ class basic_simulation {
     if (materials != materials_.size() || papers != papers_.size())
       throw config_error("checkpoint.materials", fmt::format("{} fluid materials and {} papers", materials, papers),
                          fmt::format("this simulation's {} and {}", materials_.size(), papers_.size()));
-    std::vector<std::byte> backup;
-    save_state(backup);
+    std::vector<std::byte> backup;  // the state as it is, without the header, put back if the data fails
+    state_writer keep(backup);
+    state(keep);
     try {
       state(rd);
       if (rd.remaining() != 0)
@@ -374,9 +375,6 @@ class basic_simulation {
         throw config_error("checkpoint", "a material or paper index out of range", "indices below this simulation's counts");
     } catch (...) {
       state_reader back(backup);
-      std::uint64_t m0 = 0, b0 = 0, c0 = 0, p0 = 0;
-      std::uint32_t f0 = 0, r0 = 0;
-      back(m0, f0, r0, b0, c0, p0);
       state(back);
       throw;
     }

@@ -78,34 +78,29 @@ void paper_map::cloud_in_cell(real x, real z, Add&& add) const noexcept {
   if (spec_.columns > 1 && spec_.rows > 1) add(iu + 1, iv + 1, fu * fv);
 }
 
-void paper_map::spread(std::vector<real>& layer, std::size_t stride, std::size_t k, real x, real z, double amount) noexcept {
+template <class Add>
+void paper_map::spread(real x, real z, double amount, Add&& add) noexcept {
   if (!valid() || !(amount != 0)) return;
   const double c = static_cast<double>(spec_.cell);
   const double per_area = amount / (c * c);
   cloud_in_cell(x, z, [&](int u, int v, double w) {
-    if (w <= 0) return;
-    real& cell = layer[index(u, v) * stride + k];
-    cell = static_cast<real>(static_cast<double>(cell) + per_area * w);
+    if (w > 0) add(index(u, v), per_area * w);
   });
+}
+
+void paper_map::deposit_residue(real x, real z, double volume) noexcept {
+  spread(x, z, volume, [&](std::size_t c, double a) { residue_[c] = static_cast<real>(static_cast<double>(residue_[c]) + a); });
 }
 
 void paper_map::add_wetness(real x, real z, double volume) noexcept {
-  if (!valid() || !(volume != 0)) return;
-  const double c = static_cast<double>(spec_.cell);
-  const double per_area = volume / (c * c);
-  cloud_in_cell(x, z, [&](int u, int v, double w) {
-    if (w > 0) add_cell_wetness(index(u, v), per_area * w);
-  });
+  spread(x, z, volume, [&](std::size_t c, double a) { add_cell_wetness(c, a); });
 }
 
 void paper_map::deposit_pigment(real x, real z, std::size_t k, double mass) noexcept {
-  if (k >= pigments_ || !valid() || !(mass != 0)) return;
-  const double c = static_cast<double>(spec_.cell);
-  const double per_area = mass / (c * c);
-  cloud_in_cell(x, z, [&](int u, int v, double w) {
-    if (w <= 0) return;
-    const std::size_t q = index(u, v) * pigments_ + k;
-    pigment_exact_[q] += per_area * w;
+  if (k >= pigments_) return;
+  spread(x, z, mass, [&](std::size_t c, double a) {
+    const std::size_t q = c * pigments_ + k;
+    pigment_exact_[q] += a;
     pigment_[q] = static_cast<real>(pigment_exact_[q]);
   });
 }

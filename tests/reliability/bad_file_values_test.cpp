@@ -18,6 +18,7 @@ namespace ps = paintsph;
 namespace fs = std::filesystem;
 using bad_input::bad_case;
 using bad_input::be32;
+using bad_input::bytes;
 using bad_input::ply;
 using bad_input::put_bytes;
 
@@ -25,13 +26,6 @@ namespace {
 
 constexpr float fnan = std::numeric_limits<float>::quiet_NaN();
 constexpr float finf = std::numeric_limits<float>::infinity();
-
-template <class T>
-std::string bytes(std::initializer_list<T> v) {
-  std::string out;
-  for (const T x : v) out.append(reinterpret_cast<const char*>(&x), sizeof(T));
-  return out;
-}
 
 const std::string xyz = "property float x\nproperty float y\nproperty float z\n";
 

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <initializer_list>
 #include <limits>
 #include <string>
 #include <type_traits>
@@ -83,6 +84,14 @@ inline void put_bytes(const std::filesystem::path& p, const std::string& data) {
 /// end_header, then `body`.
 inline std::string ply(const std::string& header_lines, const std::string& body = "") {
   return "ply\nformat binary_little_endian 1.0\n" + header_lines + "end_header\n" + body;
+}
+
+/// The bytes of the values in v, in memory order (little-endian PLY bodies).
+template <class T>
+std::string bytes(std::initializer_list<T> v) {
+  std::string out;
+  for (const T x : v) out.append(reinterpret_cast<const char*>(&x), sizeof(T));
+  return out;
 }
 
 /// v as 4 big-endian bytes (PNG lengths and sizes).

@@ -25,6 +25,7 @@ namespace ps = paintsph;
 namespace fs = std::filesystem;
 using bad_input::bad_case;
 using bad_input::be32;
+using bad_input::bytes;
 using bad_input::pinf;
 using bad_input::ply;
 using bad_input::put_bytes;
@@ -35,9 +36,9 @@ using ps::vec3;
 namespace {
 
 // ---- a PNG written by hand, to claim any size in its header ----
-std::uint32_t crc32(const std::string& bytes) {
+std::uint32_t crc32(const std::string& data) {
   std::uint32_t c = 0xffffffffu;
-  for (const char ch : bytes) {
+  for (const char ch : data) {
     c ^= static_cast<std::uint8_t>(ch);
     for (int k = 0; k < 8; ++k) c = (c >> 1) ^ (0xedb88320u & (0u - (c & 1u)));
   }
@@ -54,11 +55,6 @@ std::string png_claiming(std::uint32_t w, std::uint32_t h, bool good_crc = true)
 }
 
 // ---- PLY headers ----
-std::string floats(std::initializer_list<float> v) {
-  std::string out;
-  for (const float f : v) out.append(reinterpret_cast<const char*>(&f), 4);
-  return out;
-}
 
 ps::particle_set three_particles() {
   ps::particle_set p(1);
@@ -77,8 +73,8 @@ ps::render::triangle_mesh one_triangle() {
 
 TEST_CASE("bad input: readers name the path and the trouble") {
   const fs::path d = bad_input::scratch_dir("readers");
-  auto file = [&](const std::string& name, const std::string& bytes) {
-    put_bytes(d / name, bytes);
+  auto file = [&](const std::string& name, const std::string& data) {
+    put_bytes(d / name, data);
     return d / name;
   };
   const fs::path missing = d / "missing.file";
@@ -91,18 +87,18 @@ TEST_CASE("bad input: readers name the path and the trouble") {
   const fs::path ply_magic = file("magic.ply", "plx\nformat binary_little_endian 1.0\nend_header\n");
   const fs::path ply_ascii = file("ascii.ply", "ply\nformat ascii 1.0\n" + xyz + "end_header\n0 0 0\n");
   const fs::path ply_no_end = file("noend.ply", "ply\nformat binary_little_endian 1.0\n" + xyz);
-  const fs::path ply_no_format = file("noformat.ply", "ply\n" + xyz + "end_header\n" + floats({0, 0, 0}));
+  const fs::path ply_no_format = file("noformat.ply", "ply\n" + xyz + "end_header\n" + bytes<float>({0, 0, 0}));
   const fs::path ply_bad_count = file("count.ply", ply("element vertex -3\nproperty float x\n"));
   const fs::path ply_orphan = file("orphan.ply", ply("property float x\n"));
   const fs::path ply_type = file("type.ply", ply("element vertex 1\nproperty quaternion x\n"));
-  const fs::path ply_no_vertex = file("novertex.ply", ply("element edge 1\nproperty float a\n", floats({1})));
-  const fs::path ply_no_xyz = file("noxyz.ply", ply("element vertex 1\nproperty float x\nproperty float y\n", floats({0, 0})));
+  const fs::path ply_no_vertex = file("novertex.ply", ply("element edge 1\nproperty float a\n", bytes<float>({1})));
+  const fs::path ply_no_xyz = file("noxyz.ply", ply("element vertex 1\nproperty float x\nproperty float y\n", bytes<float>({0, 0})));
   const fs::path ply_short =
-      file("short.ply", ply("element vertex 2\nproperty float x\nproperty float y\nproperty float z\n", floats({0, 0, 0, 1})));
+      file("short.ply", ply("element vertex 2\nproperty float x\nproperty float y\nproperty float z\n", bytes<float>({0, 0, 0, 1})));
   const fs::path ply_4e9 =
-      file("4e9.ply", ply("element vertex 4000000000\nproperty float x\nproperty float y\nproperty float z\n", floats({0, 0, 0})));
+      file("4e9.ply", ply("element vertex 4000000000\nproperty float x\nproperty float y\nproperty float z\n", bytes<float>({0, 0, 0})));
   const std::string tri_vertices = "element vertex 3\nproperty float x\nproperty float y\nproperty float z\n";
-  const std::string tri_body = floats({0, 0, 0, 1, 0, 0, 0, 1, 0});
+  const std::string tri_body = bytes<float>({0, 0, 0, 1, 0, 0, 0, 1, 0});
   auto face = [](std::uint8_t n, std::initializer_list<std::uint32_t> idx) {
     std::string out(1, static_cast<char>(n));
     for (const std::uint32_t i : idx) out.append(reinterpret_cast<const char*>(&i), 4);
@@ -118,15 +114,16 @@ TEST_CASE("bad input: readers name the path and the trouble") {
   const fs::path mesh_4e9_faces = file(
       "faces.ply", ply(tri_vertices + "element face 4000000000\nproperty list uchar uint vertex_indices\n", tri_body + face(3, {0, 1, 2})));
   const std::string xyz_plus = "element vertex 1\nproperty float x\nproperty float y\nproperty float z\n";
-  const fs::path ply_material = file("material.ply", ply(xyz_plus + "property float material\n", floats({0, 0, 0, 1e30f})));
-  const fs::path ply_id = file("id.ply", ply(xyz_plus + "property float id\n", floats({0, 0, 0, std::numeric_limits<float>::quiet_NaN()})));
+  const fs::path ply_material = file("material.ply", ply(xyz_plus + "property float material\n", bytes<float>({0, 0, 0, 1e30f})));
+  const fs::path ply_id =
+      file("id.ply", ply(xyz_plus + "property float id\n", bytes<float>({0, 0, 0, std::numeric_limits<float>::quiet_NaN()})));
   const fs::path mesh_float_count =
-      file("fcount.ply", ply(tri_vertices + "element face 1\nproperty list float uint vertex_indices\n", tri_body + floats({1e30f})));
+      file("fcount.ply", ply(tri_vertices + "element face 1\nproperty list float uint vertex_indices\n", tri_body + bytes<float>({1e30f})));
   const fs::path mesh_float_index = file("findex.ply", ply(tri_vertices + "element face 1\nproperty list uchar float vertex_indices\n",
-                                                           tri_body + std::string(1, '\x03') + floats({0, 1, 1e20f})));
+                                                           tri_body + std::string(1, '\x03') + bytes<float>({0, 1, 1e20f})));
   const fs::path mesh_nan_index =
       file("nanindex.ply", ply(tri_vertices + "element face 1\nproperty list uchar float vertex_indices\n",
-                               tri_body + std::string(1, '\x03') + floats({0, 1, std::numeric_limits<float>::quiet_NaN()})));
+                               tri_body + std::string(1, '\x03') + bytes<float>({0, 1, std::numeric_limits<float>::quiet_NaN()})));
   const fs::path obj_short = file("short.obj", "v 0 0 0\nv 1 0\n");
   const fs::path obj_index = file("index.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 x\n");
   const fs::path obj_range = file("range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n");

@@ -88,7 +88,7 @@ class paper_map {
   /// Adds `mass` kg of pigment k around world (x, z) (cloud-in-cell).
   void deposit_pigment(real x, real z, std::size_t k, double mass) noexcept;
   /// Adds `volume` m^3 of binder residue around (x, z).
-  void deposit_residue(real x, real z, double volume) noexcept { spread(residue_, 1, 0, x, z, volume); }
+  void deposit_residue(real x, real z, double volume) noexcept;
   /// Adds `volume` m^3 of absorbed liquid around (x, z) (cloud-in-cell).
   void add_wetness(real x, real z, double volume) noexcept;
   /// Absorbed liquid per area of cell c, m, in double (the value wetness() shows).
@@ -118,7 +118,9 @@ class paper_map {
  private:
   template <class Add>
   void cloud_in_cell(real x, real z, Add&& add) const noexcept;
-  void spread(std::vector<real>& layer, std::size_t stride, std::size_t k, real x, real z, double amount) noexcept;
+  // Cloud-in-cell of `amount` around (x, z): add(cell, amount per area times the cell's weight) for each cell.
+  template <class Add>
+  void spread(real x, real z, double amount, Add&& add) noexcept;
 
   paper_map_spec spec_;
   std::size_t pigments_ = 0;
