@@ -17,6 +17,9 @@ option(PAINTSPH_BUILD_EXAMPLES "Build the example programs" ${PROJECT_IS_TOP_LEV
 option(PAINTSPH_BUILD_BENCH "Build the benchmarks and sweeps" ${PROJECT_IS_TOP_LEVEL})
 option(PAINTSPH_WERROR "Treat compiler warnings as errors" OFF)
 option(PAINTSPH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# ThreadSanitizer: the library and the test programs that hold [threads] test cases, which run on a task system
+# on std::thread (tests/thread_pool_tasks.hpp) since TSan cannot see oneTBB's uninstrumented synchronisation.
+option(PAINTSPH_TSAN "Build with ThreadSanitizer (the [threads] tests only)" OFF)
 option(PAINTSPH_DOUBLE "Use double instead of float as the scalar type" OFF)
 option(PAINTSPH_NATIVE "Compile for the build machine's CPU (-march=native)" OFF)
 option(PAINTSPH_INSTALL "Generate the install target" ${PROJECT_IS_TOP_LEVEL})
@@ -28,6 +31,10 @@ option(PAINTSPH_FUZZ "Build the libFuzzer targets in tests/fuzz (needs clang)" O
 # instead of once per file. The examples and benchmarks are one file per program, except bench/micro, whose
 # files still share helper names (spacing, scene, make_scene) and so are compiled one by one.
 option(PAINTSPH_UNITY_BUILD "Compile each test program as one translation unit (faster clean builds)" ON)
+
+if(PAINTSPH_TSAN AND PAINTSPH_SANITIZE)
+  message(FATAL_ERROR "PAINTSPH_TSAN and PAINTSPH_SANITIZE cannot be combined (ThreadSanitizer excludes AddressSanitizer)")
+endif()
 
 # Only a top-level build picks a default build type; a parent project keeps its own choice.
 if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)

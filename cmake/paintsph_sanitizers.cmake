@@ -1,7 +1,12 @@
-# ASan + UBSan for the library and everything built beside it (PAINTSPH_SANITIZE=ON).
+# ASan + UBSan (PAINTSPH_SANITIZE=ON) or ThreadSanitizer (PAINTSPH_TSAN=ON) for the library and everything built
+# beside it.
 # The link options are PUBLIC, so every program that links paintsph::paintsph (installed or not) links the
 # sanitizer runtimes too.
 function(paintsph_enable_sanitizers target)
+  if(PAINTSPH_TSAN AND NOT MSVC)
+    target_compile_options(${target} PRIVATE -fsanitize=thread -fno-omit-frame-pointer)
+    target_link_options(${target} PUBLIC -fsanitize=thread)
+  endif()
   if(PAINTSPH_SANITIZE AND NOT MSVC)
     set(_flags -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
     # GCC 12's ASan instrumentation makes -Wmaybe-uninitialized report false positives inside libstdc++

@@ -3,7 +3,9 @@
 #   1. checks the formatting of every tracked C++ file with clang-format,
 #   2. builds everything in Release with warnings as errors and runs the whole test suite,
 #   3. builds the libFuzzer targets with clang and runs each for a few seconds from its seed corpus (scripts/fuzz.sh),
-#   4. builds again under ASan + UBSan and runs the whole test suite again.
+#   4. builds again under ASan + UBSan and runs the whole test suite again,
+#   5. builds the test programs with [threads] cases under ThreadSanitizer and runs those cases, with the library's
+#      loops on a std::thread task system that TSan can see (tests/tsan_tasks.cpp; oneTBB is not instrumented).
 # Usage: scripts/test.sh [--no-sanitize]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -76,6 +78,13 @@ if [[ "${1:-}" != "--no-sanitize" ]]; then
   stage "ASan + UBSan tests"
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     ctest --test-dir build/ci-sanitize --output-on-failure -j "$jobs" --timeout 1800
+
+  stage "ThreadSanitizer build (the [threads] test cases)"
+  cmake -S . -B build/ci-tsan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" \
+    -DPAINTSPH_WERROR=ON -DPAINTSPH_TSAN=ON -DPAINTSPH_BUILD_BENCH=OFF -DPAINTSPH_BUILD_EXAMPLES=OFF >/dev/null
+  cmake --build build/ci-tsan -j "$jobs"
+  stage "ThreadSanitizer tests"
+  TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 ctest --test-dir build/ci-tsan --output-on-failure -j "$jobs" --timeout 1800
 fi
 stage "done"
 if [[ ${#failed[@]} -gt 0 ]]; then

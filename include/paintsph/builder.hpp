@@ -80,6 +80,12 @@ class simulation_builder {
     seed_ = seed;
     return *this;
   }
+  /// The task system the simulation's parallel loops run on (a host's job system; core/task_system.hpp), from
+  /// build() on; it must outlive the simulation. Default: the calling thread's current one (oneTBB).
+  simulation_builder& tasks(task_system& t) {
+    tasks_ = &t;
+    return *this;
+  }
   /// Adds fluid of material m filling shape s, moving at velocity v (m/s).
   simulation_builder& add_fluid(fluid_material m, shape s, const vec3& v = vec3::Zero()) {
     fluids_.push_back({std::move(m), std::move(s), v});
@@ -130,6 +136,7 @@ class simulation_builder {
 
   /// Validates everything and builds the simulation. Throws config_error.
   [[nodiscard]] simulation_type build() const {
+    const task_scope scope(tasks_);
     simulation_settings s = settings_;
     s.validate();
     detail::validate_settings(pressure_.settings);
@@ -234,6 +241,7 @@ class simulation_builder {
     sim.diffusion_ = diffusion_;
     sim.absorption_ = absorption_;
     sim.surface_tension_ = surface_tension_;
+    sim.set_task_system(tasks_);
     sim.refresh();
     return sim;
   }
@@ -307,6 +315,7 @@ class simulation_builder {
   std::size_t pigments_ = 0;
   real jitter_ = 0;
   std::uint32_t seed_ = 1;
+  task_system* tasks_ = nullptr;
   std::vector<fluid_entry> fluids_;
   std::vector<shape> walls_;
   std::vector<paper_entry> papers_;

@@ -19,6 +19,7 @@
 #include "paintsph/core/state_hash.hpp"
 #include "paintsph/core/storage.hpp"
 #include "paintsph/core/table1.hpp"
+#include "paintsph/core/task_system.hpp"
 #include "paintsph/core/validate.hpp"
 #include "paintsph/core/vec.hpp"
 #include "paintsph/diffusion/curvature_fick.hpp"

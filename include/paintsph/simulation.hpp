@@ -20,6 +20,7 @@
 #include "paintsph/core/parallel.hpp"
 #include "paintsph/core/particle_set.hpp"
 #include "paintsph/core/state_archive.hpp"
+#include "paintsph/core/task_system.hpp"
 #include "paintsph/core/validate.hpp"
 #include "paintsph/forces/viscosity.hpp"
 #include "paintsph/neighbor/uniform_grid.hpp"
@@ -153,6 +154,13 @@ class basic_simulation {
     if (boundary_.size() > 0) index_boundary();
   }
 
+  /// Runs this simulation's parallel loops on `tasks` (a host's job system; core/task_system.hpp), which must
+  /// outlive the simulation or the next call of this function; null (the default) uses the task system current
+  /// on the calling thread (oneTBB unless a task_scope says otherwise). Results do not depend on the choice.
+  void set_task_system(task_system* tasks) noexcept { tasks_ = tasks; }
+  /// The task system set with set_task_system(), or null.
+  [[nodiscard]] task_system* tasks() const noexcept { return tasks_; }
+
   /// Advances the simulation by frame_dt seconds in adaptive sub-steps (or settings.fixed_dt ones).
   /// Never throws on physics trouble: the report carries flags. If the state becomes non-finite, it is
   /// rolled back to where it was at the start of this call and non_finite_state is set. A frame_dt that is
@@ -170,6 +178,7 @@ class basic_simulation {
   /// Throws config_error, before changing anything, when limits.max_seconds is NaN, negative or above 1e6.
   step_report advance(double frame_dt, const advance_limits& limits = {}) {
     const auto start = std::chrono::steady_clock::now();
+    const task_scope scope(tasks_);
     validate::in_range("advance_limits.max_seconds", limits.max_seconds, 0.0, 1e6);
     step_report r;
     if (!(std::isfinite(frame_dt) && frame_dt > 0)) {
@@ -314,12 +323,13 @@ class basic_simulation {
   /// Recomputes neighbour lists and densities for the current positions (done by every sub-step; call it
   /// to read consistent densities after editing particles).
   void refresh() {
+    const task_scope scope(tasks_);
     update_neighbors();
     compute_density();
   }
 
   /// Format of save_state(); restore_state() refuses data of another format.
-  static constexpr std::uint32_t state_format = 1;
+  static constexpr std::uint32_t state_format = 2;  // 2: classes with padding are saved member by member
 
   /// Appends the state to `out` (a kept buffer's capacity is reused): the fluid and boundary particles (every
   /// field), the clock, the carried time, the sub-step counter, and the state every policy carries from one
@@ -617,6 +627,7 @@ class basic_simulation {
   neighbor::neighbor_lists ff_, fb_;
   std::vector<vec3> accel_;
   std::vector<std::uint8_t> remove_;
+  task_system* tasks_ = nullptr;  // set_task_system(); null: the calling thread's current one
   pressure_type pressure_;
   viscosity_type viscosity_;
   elasticity_type elasticity_;

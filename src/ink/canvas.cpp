@@ -1,8 +1,6 @@
 #include "paintsph/ink/canvas.hpp"
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-#include <tbb/partitioner.h>
+#include "paintsph/core/parallel.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -157,17 +155,14 @@ void canvas::stamp_dabs() {
     for (const dab_t& d : dabs_) sorted_[fill[band_of(d.cy)]++] = d;
   }
   // Each band adds the dabs of its own bin and its two neighbours (a dab reaches at most R <= band rows).
-  tbb::parallel_for(
-      tbb::blocked_range<std::size_t>(0, bands, 1),
-      [&](const tbb::blocked_range<std::size_t>& range) {
-        for (std::size_t b = range.begin(); b != range.end(); ++b) {
-          const std::size_t row_begin = b * band_, row_end = std::min(h_, row_begin + band_);
-          const std::size_t src0 = b > 0 ? b - 1 : 0, src1 = std::min(bands - 1, b + 1);
-          for (std::size_t src = src0; src <= src1; ++src)
-            for (std::uint32_t k = bin_start_[src]; k < bin_start_[src + 1]; ++k) rasterise(sorted_[k], row_begin, row_end);
-        }
-      },
-      tbb::simple_partitioner{});
+  parallel_for_ranges(bands, 1, [&](std::size_t range_begin, std::size_t range_end) {
+    for (std::size_t b = range_begin; b != range_end; ++b) {
+      const std::size_t row_begin = b * band_, row_end = std::min(h_, row_begin + band_);
+      const std::size_t src0 = b > 0 ? b - 1 : 0, src1 = std::min(bands - 1, b + 1);
+      for (std::size_t src = src0; src <= src1; ++src)
+        for (std::uint32_t k = bin_start_[src]; k < bin_start_[src + 1]; ++k) rasterise(sorted_[k], row_begin, row_end);
+    }
+  });
 }
 
 double canvas::total_ink() const noexcept {

@@ -2,8 +2,7 @@
 
 #include <algorithm>
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
+#include "paintsph/core/parallel.hpp"
 
 PAINTSPH_NAMESPACE_BEGIN
 
@@ -27,17 +26,14 @@ void counting_sort(std::span<const std::uint32_t> keys, std::size_t buckets, std
 
   scratch.resize(chunks * buckets);
   std::uint32_t* const hist = scratch.data();
-  tbb::parallel_for(
-      tbb::blocked_range<std::size_t>(0, chunks, 1),
-      [&](const tbb::blocked_range<std::size_t>& r) {
-        for (std::size_t t = r.begin(); t != r.end(); ++t) {
-          std::uint32_t* row = hist + t * buckets;
-          std::fill(row, row + buckets, 0u);
-          const std::size_t e = std::min(n, (t + 1) * per);
-          for (std::size_t i = t * per; i < e; ++i) ++row[keys[i]];
-        }
-      },
-      tbb::simple_partitioner{});
+  parallel_for_ranges(chunks, 1, [&](std::size_t r_begin, std::size_t r_end) {
+    for (std::size_t t = r_begin; t != r_end; ++t) {
+      std::uint32_t* row = hist + t * buckets;
+      std::fill(row, row + buckets, 0u);
+      const std::size_t e = std::min(n, (t + 1) * per);
+      for (std::size_t i = t * per; i < e; ++i) ++row[keys[i]];
+    }
+  });
 
   // Column scan: row t of bucket b becomes the number of points of b in chunks before t; start[b + 1]
   // the count of b. Then the prefix over buckets, block sums first.
@@ -46,57 +42,48 @@ void counting_sort(std::span<const std::uint32_t> keys, std::size_t buckets, std
   const std::size_t nblocks = (buckets + bucket_block - 1) / bucket_block;
   sums.assign(nblocks + 1, 0);
   std::uint64_t* const block_sum = sums.data();
-  tbb::parallel_for(
-      tbb::blocked_range<std::size_t>(0, nblocks, 1),
-      [&](const tbb::blocked_range<std::size_t>& r) {
-        for (std::size_t blk = r.begin(); blk != r.end(); ++blk) {
-          const std::size_t b0 = blk * bucket_block, len = std::min(buckets, b0 + bucket_block) - b0;
-          // The running total of bucket b0 + b over the chunks is kept in start[b0 + b + 1] (its final value).
-          std::uint32_t* const total = start.data() + b0 + 1;
-          std::fill(total, total + len, 0u);
-          for (std::size_t t = 0; t < chunks; ++t) {
-            std::uint32_t* row = hist + t * buckets + b0;
-            for (std::size_t b = 0; b < len; ++b) {
-              const std::uint32_t v = row[b];
-              row[b] = total[b];
-              total[b] += v;
-            }
-          }
-          std::uint64_t s = 0;
-          for (std::size_t b = 0; b < len; ++b) s += total[b];
-          block_sum[blk + 1] = s;
+  parallel_for_ranges(nblocks, 1, [&](std::size_t r_begin, std::size_t r_end) {
+    for (std::size_t blk = r_begin; blk != r_end; ++blk) {
+      const std::size_t b0 = blk * bucket_block, len = std::min(buckets, b0 + bucket_block) - b0;
+      // The running total of bucket b0 + b over the chunks is kept in start[b0 + b + 1] (its final value).
+      std::uint32_t* const total = start.data() + b0 + 1;
+      std::fill(total, total + len, 0u);
+      for (std::size_t t = 0; t < chunks; ++t) {
+        std::uint32_t* row = hist + t * buckets + b0;
+        for (std::size_t b = 0; b < len; ++b) {
+          const std::uint32_t v = row[b];
+          row[b] = total[b];
+          total[b] += v;
         }
-      },
-      tbb::simple_partitioner{});
+      }
+      std::uint64_t s = 0;
+      for (std::size_t b = 0; b < len; ++b) s += total[b];
+      block_sum[blk + 1] = s;
+    }
+  });
   for (std::size_t blk = 0; blk < nblocks; ++blk) block_sum[blk + 1] += block_sum[blk];
-  tbb::parallel_for(
-      tbb::blocked_range<std::size_t>(0, nblocks, 1),
-      [&](const tbb::blocked_range<std::size_t>& r) {
-        for (std::size_t blk = r.begin(); blk != r.end(); ++blk) {
-          const std::size_t b0 = blk * bucket_block, b1 = std::min(buckets, b0 + bucket_block);
-          auto run = static_cast<std::uint32_t>(block_sum[blk]);
-          for (std::size_t b = b0; b < b1; ++b) {
-            run += start[b + 1];
-            start[b + 1] = run;
-          }
-        }
-      },
-      tbb::simple_partitioner{});
+  parallel_for_ranges(nblocks, 1, [&](std::size_t r_begin, std::size_t r_end) {
+    for (std::size_t blk = r_begin; blk != r_end; ++blk) {
+      const std::size_t b0 = blk * bucket_block, b1 = std::min(buckets, b0 + bucket_block);
+      auto run = static_cast<std::uint32_t>(block_sum[blk]);
+      for (std::size_t b = b0; b < b1; ++b) {
+        run += start[b + 1];
+        start[b + 1] = run;
+      }
+    }
+  });
 
   order.resize(n);
-  tbb::parallel_for(
-      tbb::blocked_range<std::size_t>(0, chunks, 1),
-      [&](const tbb::blocked_range<std::size_t>& r) {
-        for (std::size_t t = r.begin(); t != r.end(); ++t) {
-          std::uint32_t* row = hist + t * buckets;
-          const std::size_t e = std::min(n, (t + 1) * per);
-          for (std::size_t i = t * per; i < e; ++i) {
-            const std::uint32_t k = keys[i];
-            order[start[k] + row[k]++] = static_cast<std::uint32_t>(i);
-          }
-        }
-      },
-      tbb::simple_partitioner{});
+  parallel_for_ranges(chunks, 1, [&](std::size_t r_begin, std::size_t r_end) {
+    for (std::size_t t = r_begin; t != r_end; ++t) {
+      std::uint32_t* row = hist + t * buckets;
+      const std::size_t e = std::min(n, (t + 1) * per);
+      for (std::size_t i = t * per; i < e; ++i) {
+        const std::uint32_t k = keys[i];
+        order[start[k] + row[k]++] = static_cast<std::uint32_t>(i);
+      }
+    }
+  });
 }
 
 }  // namespace neighbor::detail

@@ -5,10 +5,7 @@
 #include <cmath>
 #include <utility>
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-#include <tbb/parallel_reduce.h>
-#include <tbb/parallel_sort.h>
+#include "paintsph/core/parallel.hpp"
 
 #include "counting_sort.hpp"
 #include "paintsph/core/error.hpp"
@@ -92,27 +89,24 @@ index_stats uniform_grid::index(std::span<const vec3> points, real cell_size, co
   block_stats_.resize(blocks_of(n));
 
   // Cell of each point (each block writes its own slots; integer counts sum the same in any order).
-  tbb::parallel_for(
-      tbb::blocked_range<std::size_t>(0, blocks_of(n), 1),
-      [&](const tbb::blocked_range<std::size_t>& br) {
-        for (std::size_t b = br.begin(); b != br.end(); ++b) {
-          std::size_t outside = 0, bad = 0;
-          const std::size_t end = std::min(n, (b + 1) * block);
-          for (std::size_t i = b * block; i < end; ++i) {
-            if (!all_finite(points[i])) {
-              keys_[i] = invalid_cell;
-              ++bad;
-              continue;
-            }
-            const vec3 p = periodic_.any ? periodic_.wrap(points[i]) : points[i];
-            const ivec3 c = cell_of(p);
-            keys_[i] = static_cast<std::uint32_t>(c.z()) * dxy + static_cast<std::uint32_t>(c.y()) * dx + static_cast<std::uint32_t>(c.x());
-            outside += domain.contains(p) ? 0 : 1;
-          }
-          block_stats_[b] = {outside, bad};
+  parallel_for_ranges(blocks_of(n), 1, [&](std::size_t br_begin, std::size_t br_end) {
+    for (std::size_t b = br_begin; b != br_end; ++b) {
+      std::size_t outside = 0, bad = 0;
+      const std::size_t end = std::min(n, (b + 1) * block);
+      for (std::size_t i = b * block; i < end; ++i) {
+        if (!all_finite(points[i])) {
+          keys_[i] = invalid_cell;
+          ++bad;
+          continue;
         }
-      },
-      tbb::simple_partitioner{});
+        const vec3 p = periodic_.any ? periodic_.wrap(points[i]) : points[i];
+        const ivec3 c = cell_of(p);
+        keys_[i] = static_cast<std::uint32_t>(c.z()) * dxy + static_cast<std::uint32_t>(c.y()) * dx + static_cast<std::uint32_t>(c.x());
+        outside += domain.contains(p) ? 0 : 1;
+      }
+      block_stats_[b] = {outside, bad};
+    }
+  });
   index_stats stats;
   for (const index_stats& b : block_stats_) {
     stats.outside += b.outside;
@@ -122,28 +116,21 @@ index_stats uniform_grid::index(std::span<const vec3> points, real cell_size, co
   // Counting sort by cell (stable: points keep their input order inside a cell).
   detail::counting_sort(keys_, cells + 1, cell_start_, sorted_, hist_, sort_sums_);
   // The fullest cell bounds the candidates a list build gathers (27 cells), so it can size them up front.
-  max_cell_points_ = tbb::parallel_reduce(
-      tbb::blocked_range<std::size_t>(0, cells, 16 * block), std::uint32_t{0},
-      [&](const tbb::blocked_range<std::size_t>& r, std::uint32_t m) {
-        for (std::size_t c = r.begin(); c != r.end(); ++c) m = std::max(m, cell_start_[c + 1] - cell_start_[c]);
-        return m;
-      },
+  max_cell_points_ = parallel_reduce_each(
+      cells, std::uint32_t{0}, [&](std::size_t c) { return cell_start_[c + 1] - cell_start_[c]; },
       [](std::uint32_t a, std::uint32_t b) { return std::max(a, b); });
 
   sx_.resize(n);
   sy_.resize(n);
   sz_.resize(n);
-  tbb::parallel_for(
-      tbb::blocked_range<std::size_t>(0, n, block),
-      [&](const tbb::blocked_range<std::size_t>& r) {
-        for (std::size_t k = r.begin(); k != r.end(); ++k) {
-          const vec3 p = periodic_.any ? periodic_.wrap(points[sorted_[k]]) : points[sorted_[k]];
-          sx_[k] = p.x();
-          sy_[k] = p.y();
-          sz_[k] = p.z();
-        }
-      },
-      tbb::simple_partitioner{});
+  parallel_for_ranges(n, block, [&](std::size_t r_begin, std::size_t r_end) {
+    for (std::size_t k = r_begin; k != r_end; ++k) {
+      const vec3 p = periodic_.any ? periodic_.wrap(points[sorted_[k]]) : points[sorted_[k]];
+      sx_[k] = p.x();
+      sy_[k] = p.y();
+      sz_[k] = p.z();
+    }
+  });
   return stats;
 }
 
@@ -169,21 +156,18 @@ std::vector<std::uint32_t> uniform_grid::morton_order() const {
   std::vector<std::pair<std::uint64_t, std::uint32_t>> filled;
   for (std::size_t c = 0; c < cells; ++c)
     if (cell_start_[c + 1] > cell_start_[c]) filled.emplace_back(code(c), static_cast<std::uint32_t>(c));
-  tbb::parallel_sort(filled.begin(), filled.end());
+  std::sort(filled.begin(), filled.end());
   std::vector<std::uint32_t> at(filled.size() + 1, 0);
   for (std::size_t f = 0; f < filled.size(); ++f) {
     const std::uint32_t c = filled[f].second;
     at[f + 1] = at[f] + (cell_start_[c + 1] - cell_start_[c]);
   }
-  tbb::parallel_for(
-      tbb::blocked_range<std::size_t>(0, filled.size(), 256),
-      [&](const tbb::blocked_range<std::size_t>& r) {
-        for (std::size_t f = r.begin(); f != r.end(); ++f) {
-          const std::uint32_t c = filled[f].second;
-          std::copy(sorted_.begin() + cell_start_[c], sorted_.begin() + cell_start_[c + 1], out.begin() + at[f]);
-        }
-      },
-      tbb::simple_partitioner{});
+  parallel_for_ranges(filled.size(), 256, [&](std::size_t r_begin, std::size_t r_end) {
+    for (std::size_t f = r_begin; f != r_end; ++f) {
+      const std::uint32_t c = filled[f].second;
+      std::copy(sorted_.begin() + cell_start_[c], sorted_.begin() + cell_start_[c + 1], out.begin() + at[f]);
+    }
+  });
   // The non-finite points last, as in cell_order().
   std::copy(sorted_.begin() + cell_start_[cells], sorted_.end(), out.begin() + at.back());
   return out;
@@ -193,19 +177,13 @@ void uniform_grid::renumber(std::span<const std::uint32_t> order) {
   const std::size_t n = sorted_.size();
   PAINTSPH_ASSERT(order.size() == n);
   std::vector<std::uint32_t> inverse(n);
-  tbb::parallel_for(
-      tbb::blocked_range<std::size_t>(0, n, block),
-      [&](const tbb::blocked_range<std::size_t>& r) {
-        for (std::size_t k = r.begin(); k != r.end(); ++k) inverse[order[k]] = static_cast<std::uint32_t>(k);
-      },
-      tbb::simple_partitioner{});
+  parallel_for_ranges(n, block, [&](std::size_t r_begin, std::size_t r_end) {
+    for (std::size_t k = r_begin; k != r_end; ++k) inverse[order[k]] = static_cast<std::uint32_t>(k);
+  });
   // `order` may be cell_order() itself: it is not read after this point.
-  tbb::parallel_for(
-      tbb::blocked_range<std::size_t>(0, n, block),
-      [&](const tbb::blocked_range<std::size_t>& r) {
-        for (std::size_t k = r.begin(); k != r.end(); ++k) sorted_[k] = inverse[sorted_[k]];
-      },
-      tbb::simple_partitioner{});
+  parallel_for_ranges(n, block, [&](std::size_t r_begin, std::size_t r_end) {
+    for (std::size_t k = r_begin; k != r_end; ++k) sorted_[k] = inverse[sorted_[k]];
+  });
 }
 
 }  // namespace neighbor

@@ -12,8 +12,7 @@
 #include <cstring>
 #include <limits>
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
+#include "paintsph/core/parallel.hpp"
 
 #include "counting_sort.hpp"
 #include "paintsph/core/storage.hpp"
@@ -177,100 +176,94 @@ void uniform_grid::fill_lists(const sorted_queries& q, bool exclude_self, neighb
   const real far = real(4) * cell_;
   const auto dx = static_cast<std::size_t>(dims_.x()), dxy = dx * static_cast<std::size_t>(dims_.y());
 
-  tbb::parallel_for(
-      tbb::blocked_range<std::size_t>(0, chunks, 1),
-      [&](const tbb::blocked_range<std::size_t>& br) {
-        for (std::size_t b = br.begin(); b != br.end(); ++b) {
-          chunk_scratch& cand = chunks_[b];
-          std::size_t used = 0;
-          reserve_output(cand, chunk * 40 + pad);
-          // Room for the most candidates any run can gather, so that a run over fuller cells than the last call's
-          // (a moving wall's lattice across the cells) finds it.
-          reserve_candidates(cand, std::min<std::size_t>(27 * std::size_t{max_cell_points_}, sorted_.size()));
-          const std::size_t kb = b * chunk, ke = std::min(valid, kb + chunk);
-          std::size_t k = kb;
-          while (k < ke) {
-            // The cell whose run holds k, and the part of the run inside this chunk.
-            const auto c = static_cast<std::size_t>(std::upper_bound(q.start, q.start + cells + 1, k) - q.start) - 1;
-            const std::size_t run_b = k, run_e = std::min<std::size_t>(ke, q.start[c + 1]);
-            const ivec3 cc(static_cast<int>(c % dx), static_cast<int>((c / dx) % static_cast<std::size_t>(dims_.y())),
-                           static_cast<int>(c / dxy));
-            std::size_t total = 0;
-            std::size_t m = 0, self_base = 0;
-            if (periodic_.any) {
-              // The same gather over the wrapped runs, each moved to the image nearest to cell cc. The run of cc
-              // itself is unshifted and appears once (at least 3 cells on a periodic axis).
-              visit_rows_wrapped(cc, [&](std::uint32_t rb, std::uint32_t re, const vec3&) { total += re - rb; });
-              reserve_candidates(cand, total);
-              visit_rows_wrapped(cc, [&](std::uint32_t rb, std::uint32_t re, const vec3& shift) {
-                const std::size_t len = re - rb;
-                if (exclude_self && rb <= run_b && run_b < re) self_base = m + (run_b - rb);
-                for (std::size_t t = 0; t < len; ++t) {
-                  cand.x[m + t] = sx_[rb + t] + shift.x();
-                  cand.y[m + t] = sy_[rb + t] + shift.y();
-                  cand.z[m + t] = sz_[rb + t] + shift.z();
-                }
-                std::memcpy(cand.id.data() + m, sorted_.data() + rb, len * sizeof(std::uint32_t));
-                m += len;
-              });
-            } else {
-              visit_rows(cc, [&](std::uint32_t rb, std::uint32_t re) { total += re - rb; });
-              reserve_candidates(cand, total);
-              // Gather the 9 row ranges into one contiguous buffer (pruning it to the run's box + radius was
-              // measured slower than filtering the 30% extra candidates).
-              visit_rows(cc, [&](std::uint32_t rb, std::uint32_t re) {
-                const std::size_t len = re - rb;
-                if (exclude_self && rb <= run_b && run_b < re) self_base = m + (run_b - rb);
-                std::memcpy(cand.x.data() + m, sx_.data() + rb, len * sizeof(real));
-                std::memcpy(cand.y.data() + m, sy_.data() + rb, len * sizeof(real));
-                std::memcpy(cand.z.data() + m, sz_.data() + rb, len * sizeof(real));
-                std::memcpy(cand.id.data() + m, sorted_.data() + rb, len * sizeof(std::uint32_t));
-                m += len;
-              });
+  parallel_for_ranges(chunks, 1, [&](std::size_t br_begin, std::size_t br_end) {
+    for (std::size_t b = br_begin; b != br_end; ++b) {
+      chunk_scratch& cand = chunks_[b];
+      std::size_t used = 0;
+      reserve_output(cand, chunk * 40 + pad);
+      // Room for the most candidates any run can gather, so that a run over fuller cells than the last call's
+      // (a moving wall's lattice across the cells) finds it.
+      reserve_candidates(cand, std::min<std::size_t>(27 * std::size_t{max_cell_points_}, sorted_.size()));
+      const std::size_t kb = b * chunk, ke = std::min(valid, kb + chunk);
+      std::size_t k = kb;
+      while (k < ke) {
+        // The cell whose run holds k, and the part of the run inside this chunk.
+        const auto c = static_cast<std::size_t>(std::upper_bound(q.start, q.start + cells + 1, k) - q.start) - 1;
+        const std::size_t run_b = k, run_e = std::min<std::size_t>(ke, q.start[c + 1]);
+        const ivec3 cc(static_cast<int>(c % dx), static_cast<int>((c / dx) % static_cast<std::size_t>(dims_.y())),
+                       static_cast<int>(c / dxy));
+        std::size_t total = 0;
+        std::size_t m = 0, self_base = 0;
+        if (periodic_.any) {
+          // The same gather over the wrapped runs, each moved to the image nearest to cell cc. The run of cc
+          // itself is unshifted and appears once (at least 3 cells on a periodic axis).
+          visit_rows_wrapped(cc, [&](std::uint32_t rb, std::uint32_t re, const vec3&) { total += re - rb; });
+          reserve_candidates(cand, total);
+          visit_rows_wrapped(cc, [&](std::uint32_t rb, std::uint32_t re, const vec3& shift) {
+            const std::size_t len = re - rb;
+            if (exclude_self && rb <= run_b && run_b < re) self_base = m + (run_b - rb);
+            for (std::size_t t = 0; t < len; ++t) {
+              cand.x[m + t] = sx_[rb + t] + shift.x();
+              cand.y[m + t] = sy_[rb + t] + shift.y();
+              cand.z[m + t] = sz_[rb + t] + shift.z();
             }
-            cand.size = m;
-            for (std::size_t i = run_b; i < run_e; ++i) {
-              reserve_output(cand, used + m + pad);
-              const real px = q.x[i], py = q.y[i], pz = q.z[i];
-              std::size_t cnt;
-              if (exclude_self) {
-                // The run's own points are contiguous among the candidates from self_base: move the
-                // query's own copy out of its reach (by at least 4 cells, whatever the magnitude of px).
-                const std::size_t s = self_base + (i - run_b);
-                const real keep = cand.x[s];
-                cand.x[s] = px + (std::abs(px) + far);
-                cnt = filter(cand, px, py, pz, r2, cand.out.data() + used);
-                cand.x[s] = keep;
-              } else {
-                cnt = filter(cand, px, py, pz, r2, cand.out.data() + used);
-              }
-              out.offsets[q.id[i] + 1] = static_cast<std::uint32_t>(cnt);
-              used += cnt;
-            }
-            k = run_e;
-          }
+            std::memcpy(cand.id.data() + m, sorted_.data() + rb, len * sizeof(std::uint32_t));
+            m += len;
+          });
+        } else {
+          visit_rows(cc, [&](std::uint32_t rb, std::uint32_t re) { total += re - rb; });
+          reserve_candidates(cand, total);
+          // Gather the 9 row ranges into one contiguous buffer (pruning it to the run's box + radius was
+          // measured slower than filtering the 30% extra candidates).
+          visit_rows(cc, [&](std::uint32_t rb, std::uint32_t re) {
+            const std::size_t len = re - rb;
+            if (exclude_self && rb <= run_b && run_b < re) self_base = m + (run_b - rb);
+            std::memcpy(cand.x.data() + m, sx_.data() + rb, len * sizeof(real));
+            std::memcpy(cand.y.data() + m, sy_.data() + rb, len * sizeof(real));
+            std::memcpy(cand.z.data() + m, sz_.data() + rb, len * sizeof(real));
+            std::memcpy(cand.id.data() + m, sorted_.data() + rb, len * sizeof(std::uint32_t));
+            m += len;
+          });
         }
-      },
-      tbb::simple_partitioner{});
+        cand.size = m;
+        for (std::size_t i = run_b; i < run_e; ++i) {
+          reserve_output(cand, used + m + pad);
+          const real px = q.x[i], py = q.y[i], pz = q.z[i];
+          std::size_t cnt;
+          if (exclude_self) {
+            // The run's own points are contiguous among the candidates from self_base: move the
+            // query's own copy out of its reach (by at least 4 cells, whatever the magnitude of px).
+            const std::size_t s = self_base + (i - run_b);
+            const real keep = cand.x[s];
+            cand.x[s] = px + (std::abs(px) + far);
+            cnt = filter(cand, px, py, pz, r2, cand.out.data() + used);
+            cand.x[s] = keep;
+          } else {
+            cnt = filter(cand, px, py, pz, r2, cand.out.data() + used);
+          }
+          out.offsets[q.id[i] + 1] = static_cast<std::uint32_t>(cnt);
+          used += cnt;
+        }
+        k = run_e;
+      }
+    }
+  });
 
   for (std::size_t i = 0; i < n; ++i) out.offsets[i + 1] += out.offsets[i];
   reserve_growing(out.indices, out.offsets[n]);
   out.indices.resize(out.offsets[n]);
-  tbb::parallel_for(
-      tbb::blocked_range<std::size_t>(0, chunks, 1),
-      [&](const tbb::blocked_range<std::size_t>& br) {
-        for (std::size_t b = br.begin(); b != br.end(); ++b) {
-          const std::uint32_t* src = chunks_[b].out.data();
-          const std::size_t ke = std::min(valid, (b + 1) * chunk);
-          for (std::size_t i = b * chunk; i < ke; ++i) {
-            const std::uint32_t id = q.id[i];
-            const std::uint32_t len = out.offsets[id + 1] - out.offsets[id];
-            if (len > 0) std::memcpy(out.indices.data() + out.offsets[id], src, len * sizeof(std::uint32_t));  // data() may be null
-            src += len;
-          }
-        }
-      },
-      tbb::simple_partitioner{});
+  parallel_for_ranges(chunks, 1, [&](std::size_t br_begin, std::size_t br_end) {
+    for (std::size_t b = br_begin; b != br_end; ++b) {
+      const std::uint32_t* src = chunks_[b].out.data();
+      const std::size_t ke = std::min(valid, (b + 1) * chunk);
+      for (std::size_t i = b * chunk; i < ke; ++i) {
+        const std::uint32_t id = q.id[i];
+        const std::uint32_t len = out.offsets[id + 1] - out.offsets[id];
+        if (len > 0) std::memcpy(out.indices.data() + out.offsets[id], src, len * sizeof(std::uint32_t));  // data() may be null
+        src += len;
+      }
+    }
+  });
 }
 
 void uniform_grid::build_self_lists(neighbor_lists& out) const {
@@ -289,36 +282,30 @@ void uniform_grid::build_query_lists(std::span<const vec3> queries, neighbor_lis
   std::vector<std::uint32_t>&keys = q_keys_, &start = q_start_, &order = q_order_;
   keys.resize(n);
   const auto dx = static_cast<std::uint32_t>(dims_.x()), dxy = dx * static_cast<std::uint32_t>(dims_.y());
-  tbb::parallel_for(
-      tbb::blocked_range<std::size_t>(0, n, chunk),
-      [&](const tbb::blocked_range<std::size_t>& r) {
-        for (std::size_t i = r.begin(); i != r.end(); ++i) {
-          if (!all_finite(queries[i])) {
-            keys[i] = static_cast<std::uint32_t>(cells);
-            continue;
-          }
-          const vec3 p = periodic_.any ? periodic_.wrap(queries[i]) : queries[i];
-          const ivec3 c = cell_of(p);
-          keys[i] = static_cast<std::uint32_t>(c.z()) * dxy + static_cast<std::uint32_t>(c.y()) * dx + static_cast<std::uint32_t>(c.x());
-        }
-      },
-      tbb::simple_partitioner{});
+  parallel_for_ranges(n, chunk, [&](std::size_t r_begin, std::size_t r_end) {
+    for (std::size_t i = r_begin; i != r_end; ++i) {
+      if (!all_finite(queries[i])) {
+        keys[i] = static_cast<std::uint32_t>(cells);
+        continue;
+      }
+      const vec3 p = periodic_.any ? periodic_.wrap(queries[i]) : queries[i];
+      const ivec3 c = cell_of(p);
+      keys[i] = static_cast<std::uint32_t>(c.z()) * dxy + static_cast<std::uint32_t>(c.y()) * dx + static_cast<std::uint32_t>(c.x());
+    }
+  });
   detail::counting_sort(keys, cells + 1, start, order, q_hist_, q_sums_);
   std::vector<real>&x = qx_, &y = qy_, &z = qz_;
   x.resize(n);
   y.resize(n);
   z.resize(n);
-  tbb::parallel_for(
-      tbb::blocked_range<std::size_t>(0, n, chunk),
-      [&](const tbb::blocked_range<std::size_t>& r) {
-        for (std::size_t k = r.begin(); k != r.end(); ++k) {
-          const vec3 p = periodic_.any ? periodic_.wrap(queries[order[k]]) : queries[order[k]];
-          x[k] = p.x();
-          y[k] = p.y();
-          z[k] = p.z();
-        }
-      },
-      tbb::simple_partitioner{});
+  parallel_for_ranges(n, chunk, [&](std::size_t r_begin, std::size_t r_end) {
+    for (std::size_t k = r_begin; k != r_end; ++k) {
+      const vec3 p = periodic_.any ? periodic_.wrap(queries[order[k]]) : queries[order[k]];
+      x[k] = p.x();
+      y[k] = p.y();
+      z[k] = p.z();
+    }
+  });
   const sorted_queries q{x.data(), y.data(), z.data(), start.data(), order.data(), n};
   fill_lists(q, false, out);
 }

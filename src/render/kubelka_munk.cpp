@@ -3,8 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
+#include "paintsph/core/parallel.hpp"
 
 #include "paintsph/core/error.hpp"
 #include "paintsph/core/validate.hpp"
@@ -201,37 +200,34 @@ std::vector<real> kubelka_munk_reflectance(const km_input& in, const km_settings
     if (!std::isfinite(in.paper_map[i]))
       throw config_error(fmt::format("km_input.paper_map[{}]", i), fmt::format("{}", in.paper_map[i]), "a finite value in [0, 1]");
   std::vector<real> out(3 * n);
-  tbb::parallel_for(
-      tbb::blocked_range<std::size_t>(0, n, 1024),
-      [&](const tbb::blocked_range<std::size_t>& r) {
-        for (std::size_t p = r.begin(); p != r.end(); ++p) {
-          km_layer acc;  // the paper: R = paper reflectance, T = 0
+  parallel_for_ranges(n, 1024, [&](std::size_t r_begin, std::size_t r_end) {
+    for (std::size_t p = r_begin; p != r_end; ++p) {
+      km_layer acc;  // the paper: R = paper reflectance, T = 0
+      for (std::size_t c = 0; c < 3; ++c) {
+        real pr = settings.paper[c];
+        if (pm == n) pr *= in.paper_map[p];
+        if (pm == 3 * n) pr = in.paper_map[3 * p + c];
+        acc.R[c] = std::clamp(pr, real(0), real(1));
+        acc.T[c] = 0;
+      }
+      // Bottom layer first, each composited over what is below it.
+      for (std::size_t l = in.layers.size(); l-- > 0;) {
+        const real* a = in.layers[l].data() + p * K;
+        rgb Kx{0, 0, 0}, Sx{0, 0, 0};
+        for (std::size_t k = 0; k < K; ++k) {
+          // Negative amounts (splat ringing) and non-finite ones count as no pigment.
+          const real amount = std::isfinite(a[k]) && a[k] > real(0) ? a[k] * settings.thickness_scale : real(0);
           for (std::size_t c = 0; c < 3; ++c) {
-            real pr = settings.paper[c];
-            if (pm == n) pr *= in.paper_map[p];
-            if (pm == 3 * n) pr = in.paper_map[3 * p + c];
-            acc.R[c] = std::clamp(pr, real(0), real(1));
-            acc.T[c] = 0;
+            Kx[c] += amount * settings.pigments[k].K[c];
+            Sx[c] += amount * settings.pigments[k].S[c];
           }
-          // Bottom layer first, each composited over what is below it.
-          for (std::size_t l = in.layers.size(); l-- > 0;) {
-            const real* a = in.layers[l].data() + p * K;
-            rgb Kx{0, 0, 0}, Sx{0, 0, 0};
-            for (std::size_t k = 0; k < K; ++k) {
-              // Negative amounts (splat ringing) and non-finite ones count as no pigment.
-              const real amount = std::isfinite(a[k]) && a[k] > real(0) ? a[k] * settings.thickness_scale : real(0);
-              for (std::size_t c = 0; c < 3; ++c) {
-                Kx[c] += amount * settings.pigments[k].K[c];
-                Sx[c] += amount * settings.pigments[k].S[c];
-              }
-            }
-            // K x and S x already hold the thickness: a unit-thickness layer of the summed coefficients.
-            acc = km_composite(km_layer_of(Kx, Sx, real(1)), acc);
-          }
-          for (std::size_t c = 0; c < 3; ++c) out[3 * p + c] = acc.R[c];
         }
-      },
-      tbb::simple_partitioner{});
+        // K x and S x already hold the thickness: a unit-thickness layer of the summed coefficients.
+        acc = km_composite(km_layer_of(Kx, Sx, real(1)), acc);
+      }
+      for (std::size_t c = 0; c < 3; ++c) out[3 * p + c] = acc.R[c];
+    }
+  });
   return out;
 }
 

@@ -6,8 +6,7 @@
 #include <limits>
 #include <vector>
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
+#include "paintsph/core/parallel.hpp"
 
 #include <Eigen/Geometry>
 
@@ -223,29 +222,26 @@ triangle_mesh marching_tetrahedra(const splat::grid3& phi, real iso) {
   std::vector<std::uint8_t> mask(nx * ny * nz, 0);
   std::vector<std::uint32_t> first(nx * ny * nz, 0);
   std::vector<std::size_t> slice_count(nz + 1, 0);
-  tbb::parallel_for(
-      tbb::blocked_range<std::size_t>(0, nz, 1),
-      [&](const tbb::blocked_range<std::size_t>& r) {
-        for (std::size_t k = r.begin(); k != r.end(); ++k) {
-          std::size_t c = 0;
-          for (std::size_t j = 0; j < ny; ++j)
-            for (std::size_t i = 0; i < nx; ++i) {
-              const std::size_t v = node(i, j, k);
-              const bool a = inside(v);
-              std::uint8_t m = 0;
-              for (int code = 1; code < 8; ++code) {
-                const std::size_t oi = i + static_cast<std::size_t>(code & 1), oj = j + static_cast<std::size_t>((code >> 1) & 1),
-                                  ok = k + static_cast<std::size_t>((code >> 2) & 1);
-                if (oi >= nx || oj >= ny || ok >= nz) continue;
-                if (inside(node(oi, oj, ok)) != a) m = static_cast<std::uint8_t>(m | (1u << (code - 1)));
-              }
-              mask[v] = m;
-              c += static_cast<std::size_t>(std::popcount(m));
-            }
-          slice_count[k + 1] = c;
+  parallel_for_ranges(nz, 1, [&](std::size_t r_begin, std::size_t r_end) {
+    for (std::size_t k = r_begin; k != r_end; ++k) {
+      std::size_t c = 0;
+      for (std::size_t j = 0; j < ny; ++j)
+        for (std::size_t i = 0; i < nx; ++i) {
+          const std::size_t v = node(i, j, k);
+          const bool a = inside(v);
+          std::uint8_t m = 0;
+          for (int code = 1; code < 8; ++code) {
+            const std::size_t oi = i + static_cast<std::size_t>(code & 1), oj = j + static_cast<std::size_t>((code >> 1) & 1),
+                              ok = k + static_cast<std::size_t>((code >> 2) & 1);
+            if (oi >= nx || oj >= ny || ok >= nz) continue;
+            if (inside(node(oi, oj, ok)) != a) m = static_cast<std::uint8_t>(m | (1u << (code - 1)));
+          }
+          mask[v] = m;
+          c += static_cast<std::size_t>(std::popcount(m));
         }
-      },
-      tbb::simple_partitioner{});
+      slice_count[k + 1] = c;
+    }
+  });
   for (std::size_t k = 0; k < nz; ++k) slice_count[k + 1] += slice_count[k];
   if (slice_count[nz] >= std::size_t{0xffffffffu})
     throw config_error("marching_tetrahedra vertices", fmt::format("{}", slice_count[nz]), "fewer than 2^32 - 1 (coarsen the grid)");
@@ -254,31 +250,28 @@ triangle_mesh marching_tetrahedra(const splat::grid3& phi, real iso) {
   // Pass 2: vertex positions by linear interpolation of phi along each crossing edge.
   const real h = phi.spacing();
   const vec3 o = phi.origin();
-  tbb::parallel_for(
-      tbb::blocked_range<std::size_t>(0, nz, 1),
-      [&](const tbb::blocked_range<std::size_t>& r) {
-        for (std::size_t k = r.begin(); k != r.end(); ++k) {
-          std::size_t next = slice_count[k];
-          for (std::size_t j = 0; j < ny; ++j)
-            for (std::size_t i = 0; i < nx; ++i) {
-              const std::size_t v = node(i, j, k);
-              first[v] = static_cast<std::uint32_t>(next);
-              const std::uint8_t m = mask[v];
-              if (m == 0) continue;
-              const vec3 xa = o + h * vec3(static_cast<real>(i), static_cast<real>(j), static_cast<real>(k));
-              for (int code = 1; code < 8; ++code) {
-                if (((m >> (code - 1)) & 1) == 0) continue;
-                const vec3 off(static_cast<real>(code & 1), static_cast<real>((code >> 1) & 1), static_cast<real>((code >> 2) & 1));
-                const std::size_t w = node(i + static_cast<std::size_t>(code & 1), j + static_cast<std::size_t>((code >> 1) & 1),
-                                           k + static_cast<std::size_t>((code >> 2) & 1));
-                const real fa = f[v] - iso, fb = f[w] - iso;  // opposite sides, so fa != fb
-                const real t = std::clamp(fa / (fa - fb), real(0), real(1));
-                mesh.positions[next++] = xa + (t * h) * off;
-              }
-            }
+  parallel_for_ranges(nz, 1, [&](std::size_t r_begin, std::size_t r_end) {
+    for (std::size_t k = r_begin; k != r_end; ++k) {
+      std::size_t next = slice_count[k];
+      for (std::size_t j = 0; j < ny; ++j)
+        for (std::size_t i = 0; i < nx; ++i) {
+          const std::size_t v = node(i, j, k);
+          first[v] = static_cast<std::uint32_t>(next);
+          const std::uint8_t m = mask[v];
+          if (m == 0) continue;
+          const vec3 xa = o + h * vec3(static_cast<real>(i), static_cast<real>(j), static_cast<real>(k));
+          for (int code = 1; code < 8; ++code) {
+            if (((m >> (code - 1)) & 1) == 0) continue;
+            const vec3 off(static_cast<real>(code & 1), static_cast<real>((code >> 1) & 1), static_cast<real>((code >> 2) & 1));
+            const std::size_t w = node(i + static_cast<std::size_t>(code & 1), j + static_cast<std::size_t>((code >> 1) & 1),
+                                       k + static_cast<std::size_t>((code >> 2) & 1));
+            const real fa = f[v] - iso, fb = f[w] - iso;  // opposite sides, so fa != fb
+            const real t = std::clamp(fa / (fa - fb), real(0), real(1));
+            mesh.positions[next++] = xa + (t * h) * off;
+          }
         }
-      },
-      tbb::simple_partitioner{});
+    }
+  });
 
   // Pass 3: triangles, cell slab by cell slab, concatenated in slab order.
   const tables& tb = mt_tables();
@@ -290,35 +283,31 @@ triangle_mesh marching_tetrahedra(const splat::grid3& phi, real iso) {
     return first[v] + static_cast<std::uint32_t>(std::popcount(static_cast<unsigned>(mask[v]) & ((1u << (code - 1)) - 1u)));
   };
   std::vector<std::vector<std::array<std::uint32_t, 3>>> slabs(nz - 1);
-  tbb::parallel_for(
-      tbb::blocked_range<std::size_t>(0, nz - 1, 1),
-      [&](const tbb::blocked_range<std::size_t>& r) {
-        for (std::size_t k = r.begin(); k != r.end(); ++k) {
-          auto& tris = slabs[k];
-          for (std::size_t j = 0; j + 1 < ny; ++j)
-            for (std::size_t i = 0; i + 1 < nx; ++i) {
-              int cube = 0;
-              for (int c = 0; c < 8; ++c)
-                if (inside(node(i + static_cast<std::size_t>(c & 1), j + static_cast<std::size_t>((c >> 1) & 1),
-                                k + static_cast<std::size_t>((c >> 2) & 1))))
-                  cube |= 1 << c;
-              if (cube == 0 || cube == 255) continue;
-              for (int t = 0; t < 6; ++t) {
-                int m = 0;
-                for (int s = 0; s < 4; ++s)
-                  if ((cube >> tb.tet[t][s]) & 1) m |= 1 << s;
-                for (int q = 0; q < tb.count[t][m]; ++q) {
-                  const tet_tri& tr = tb.tri[t][m][q];
-                  std::array<std::uint32_t, 3> tri{};
-                  for (int e = 0; e < 3; ++e)
-                    tri[static_cast<std::size_t>(e)] = vertex(i, j, k, tb.tet[t][tr.e[e].a], tb.tet[t][tr.e[e].b]);
-                  tris.push_back(tri);
-                }
-              }
+  parallel_for_ranges(nz - 1, 1, [&](std::size_t r_begin, std::size_t r_end) {
+    for (std::size_t k = r_begin; k != r_end; ++k) {
+      auto& tris = slabs[k];
+      for (std::size_t j = 0; j + 1 < ny; ++j)
+        for (std::size_t i = 0; i + 1 < nx; ++i) {
+          int cube = 0;
+          for (int c = 0; c < 8; ++c)
+            if (inside(node(i + static_cast<std::size_t>(c & 1), j + static_cast<std::size_t>((c >> 1) & 1),
+                            k + static_cast<std::size_t>((c >> 2) & 1))))
+              cube |= 1 << c;
+          if (cube == 0 || cube == 255) continue;
+          for (int t = 0; t < 6; ++t) {
+            int m = 0;
+            for (int s = 0; s < 4; ++s)
+              if ((cube >> tb.tet[t][s]) & 1) m |= 1 << s;
+            for (int q = 0; q < tb.count[t][m]; ++q) {
+              const tet_tri& tr = tb.tri[t][m][q];
+              std::array<std::uint32_t, 3> tri{};
+              for (int e = 0; e < 3; ++e) tri[static_cast<std::size_t>(e)] = vertex(i, j, k, tb.tet[t][tr.e[e].a], tb.tet[t][tr.e[e].b]);
+              tris.push_back(tri);
             }
+          }
         }
-      },
-      tbb::simple_partitioner{});
+    }
+  });
   std::size_t total = 0;
   for (const auto& sl : slabs) total += sl.size();
   mesh.triangles.reserve(total);

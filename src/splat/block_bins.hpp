@@ -15,8 +15,7 @@
 #include <span>
 #include <vector>
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
+#include "paintsph/core/parallel.hpp"
 
 #include "paintsph/core/vec.hpp"
 
@@ -51,30 +50,26 @@ class block_bins {
     const auto none = static_cast<std::uint32_t>(cells);
     std::vector<std::uint32_t> cell(n);
     const real cell_size = static_cast<real>(block) * dx;
-    tbb::parallel_for(
-        tbb::blocked_range<std::size_t>(0, n, 4096),
-        [&](const tbb::blocked_range<std::size_t>& r) {
-          for (std::size_t i = r.begin(); i != r.end(); ++i) {
-            const vec3& q = local[i];
-            bool use = all_finite(q);
-            for (int a = 0; a < 3 && use; ++a) {
-              const real hi = static_cast<real>(dims[a] - 1) * dx;
-              if (q[a] < -radius || q[a] > hi + radius) use = false;
-            }
-            if (!use) {
-              cell[i] = none;
-              continue;
-            }
-            std::size_t c[3];
-            for (int a = 0; a < 3; ++a) {
-              const real t = q[a] / cell_size;
-              c[a] = t <= real(0) ? 0 : std::min(static_cast<std::size_t>(t), static_cast<std::size_t>(nb_[a] - 1));
-            }
-            cell[i] =
-                static_cast<std::uint32_t>((c[2] * static_cast<std::size_t>(nb_.y()) + c[1]) * static_cast<std::size_t>(nb_.x()) + c[0]);
-          }
-        },
-        tbb::simple_partitioner{});
+    parallel_for_ranges(n, 4096, [&](std::size_t r_begin, std::size_t r_end) {
+      for (std::size_t i = r_begin; i != r_end; ++i) {
+        const vec3& q = local[i];
+        bool use = all_finite(q);
+        for (int a = 0; a < 3 && use; ++a) {
+          const real hi = static_cast<real>(dims[a] - 1) * dx;
+          if (q[a] < -radius || q[a] > hi + radius) use = false;
+        }
+        if (!use) {
+          cell[i] = none;
+          continue;
+        }
+        std::size_t c[3];
+        for (int a = 0; a < 3; ++a) {
+          const real t = q[a] / cell_size;
+          c[a] = t <= real(0) ? 0 : std::min(static_cast<std::size_t>(t), static_cast<std::size_t>(nb_[a] - 1));
+        }
+        cell[i] = static_cast<std::uint32_t>((c[2] * static_cast<std::size_t>(nb_.y()) + c[1]) * static_cast<std::size_t>(nb_.x()) + c[0]);
+      }
+    });
     start_.assign(cells + 2, 0);
     for (std::size_t i = 0; i < n; ++i) ++start_[cell[i] + 1];
     for (std::size_t c = 1; c < start_.size(); ++c) start_[c] += start_[c - 1];
@@ -156,12 +151,9 @@ class block_bins {
 /// Runs body(block_coords) for every block in parallel over a fixed partition (one block per task).
 template <class F>
 void for_each_block(const block_bins& bins, F&& body) {
-  tbb::parallel_for(
-      tbb::blocked_range<std::size_t>(0, bins.block_count(), 1),
-      [&](const tbb::blocked_range<std::size_t>& r) {
-        for (std::size_t b = r.begin(); b != r.end(); ++b) body(bins.block_coords(b));
-      },
-      tbb::simple_partitioner{});
+  parallel_for_ranges(bins.block_count(), 1, [&](std::size_t r_begin, std::size_t r_end) {
+    for (std::size_t b = r_begin; b != r_end; ++b) body(bins.block_coords(b));
+  });
 }
 
 }  // namespace splat::detail

@@ -168,7 +168,7 @@ TEST_CASE("drop on absorbent paper leaves flatter pigment and less residue than 
   CHECK(p.max_height == Approx(p.residue_max));
 }
 
-TEST_CASE("absorption results are bitwise identical for 1 and 2 threads", "[absorption]") {
+TEST_CASE("absorption results are bitwise identical for 1 and 2 threads", "[absorption][threads]") {
   auto once = [](std::size_t threads) {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
     ps::fluid_material paint = drop_scene::watercolor();

@@ -105,7 +105,7 @@ TEST_CASE("state hash of a particle set ignores the order and sees every field",
   CHECK(hash_of(fewer) != h0);
 }
 
-TEST_CASE("state hash of a hydrostatic column is the same for 1 and 2 threads", "[state_hash]") {
+TEST_CASE("state hash of a hydrostatic column is the same for 1 and 2 threads", "[state_hash][threads]") {
   ps::scenes::hydrostatic_column scene;
   scene.spacing = real(0.02);
   auto run = [&](int threads, int frames) {

@@ -165,7 +165,7 @@ TEST_CASE("diffusion does not cross into a material with D = 0", "[diffusion]") 
   CHECK(wet_edge > real(0.05));
 }
 
-TEST_CASE("diffusion is bitwise identical for any thread count", "[diffusion]") {
+TEST_CASE("diffusion is bitwise identical for any thread count", "[diffusion][threads]") {
   auto run = [](int threads) {
     tbb::global_control gc(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
     auto cl = small_cloud(3, real(0.2));

@@ -91,7 +91,7 @@ TEST_CASE("canvas stamp: only particles near the plane stamp, at their projected
   CHECK(c.at(20, 10) == Approx(2 * 0.25 * c.texture(20, 10)).epsilon(1e-5));
 }
 
-TEST_CASE("canvas stamp: the result is identical for any thread count") {
+TEST_CASE("canvas stamp: the result is identical for any thread count", "[threads]") {
   auto s = small_canvas();
   s.width = 200;
   s.height = 150;

@@ -195,7 +195,7 @@ TEST_CASE("clavet settings: out-of-range values are rejected by build") {
   CHECK_THROWS_WITH(b.build(), Catch::Contains("clavet_impulses.sigma"));
 }
 
-TEST_CASE("clavet policies: results are bitwise identical for any thread count") {
+TEST_CASE("clavet policies: results are bitwise identical for any thread count", "[threads]") {
   const real s = real(0.01);
   auto run = [&](int threads) {
     tbb::global_control g(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));

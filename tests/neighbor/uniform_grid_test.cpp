@@ -146,7 +146,7 @@ TEST_CASE("uniform grid rejects bad settings with a clear error", "[uniform_grid
   CHECK_THROWS_WITH(g.index(pts, real(1e-5), ps::aabb{ps::vec3::Zero(), ps::vec3::Constant(100)}), Catch::Contains("uniform_grid.domain"));
 }
 
-TEST_CASE("uniform grid is bitwise identical with 1 and 2 threads", "[uniform_grid][determinism]") {
+TEST_CASE("uniform grid is bitwise identical with 1 and 2 threads", "[uniform_grid][determinism][threads]") {
   const auto pts = random_points(20000, 9);
   auto run = [&](int threads) {
     tbb::global_control c(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
@@ -320,7 +320,8 @@ TEST_CASE("uniform grid cell-order reorder plus renumber equals indexing again",
   CHECK(a.indices == b.indices);
 }
 
-TEST_CASE("uniform grid and a cubic-spline density over it are bitwise identical with 1 and 2 threads", "[uniform_grid][determinism]") {
+TEST_CASE("uniform grid and a cubic-spline density over it are bitwise identical with 1 and 2 threads",
+          "[uniform_grid][determinism][threads]") {
   // Large enough for several counting-sort chunks and many list chunks; clustered so chunks are uneven.
   auto pts = random_points(150000, 18);
   std::mt19937 rng(19);

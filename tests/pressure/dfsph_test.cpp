@@ -136,7 +136,7 @@ TEST_CASE("hydrostatic column at rest under DFSPH, 80 layers", "[.][pressure][df
   CHECK(run.e.pressure_rms <= 0.03);
 }
 
-TEST_CASE("dfsph is bitwise identical at 1 and 2 threads", "[pressure][dfsph][determinism]") {
+TEST_CASE("dfsph is bitwise identical at 1 and 2 threads", "[pressure][dfsph][determinism][threads]") {
   // A 10-layer column (1,000 particles: four parallel blocks) for 0.05 s from its cold start, with the extrapolated
   // walls of both solves: every sum runs in neighbour-list order, so the thread count must not change a bit.
   auto run = [](std::size_t threads) {

@@ -100,7 +100,7 @@ TEST_CASE("surface of jittered blobs, a thin sheet and lone particles is waterti
   }
 }
 
-TEST_CASE("surface leaves skipped (absorbed) particles out and is identical for any thread count", "[render][surface]") {
+TEST_CASE("surface leaves skipped (absorbed) particles out and is identical for any thread count", "[render][surface][threads]") {
   const real s = real(0.01);
   auto pts = lattice_ball(s, 4 * s, ps::vec3::Zero(), real(0.2), 5);
   const std::size_t first = pts.size();

@@ -19,46 +19,6 @@ using ps::vec3;
 namespace {
 constexpr double frame = 1.0 / 60;
 
-// A drop of elastic paint with two pigments falling on absorbing paper at 1 mm spacing: springs of state in the
-// absorption (fronts, deposits), the diffusion, the viscosity's warm start and the pressure's.
-template <class P>
-typename ps::simulation_builder<P>::simulation_type paint_on_paper() {
-  const real dx = real(1e-3);
-  ps::simulation_settings s;
-  s.spacing = dx;
-  s.max_dt = real(1e-3);
-  s.reorder_interval = 3;
-  ps::fluid_material m;
-  m.kinematic_viscosity = real(1e-4);
-  m.elasticity = real(0.5);
-  m.diffusivity = real(1e-7);
-  m.diffusivity_weight = real(1e-9);
-  m.concentrations = {real(0.1), real(0.05)};
-  ps::paper_material p;
-  p.capillary_radius = real(1e-6);
-  p.porosity = real(0.5);
-  p.thickness = real(0.02);
-  return ps::simulation_builder<P>{}
-      .settings(s)
-      .add_paper(p, ps::shapes::box(simulation_test::v(-7e-3, -3e-3, -7e-3), simulation_test::v(7e-3, 0, 7e-3)))
-      .add_fluid(m, ps::shapes::sphere(simulation_test::v(0, 4e-3, 0), 3 * dx), simulation_test::v(0, -0.3, 0))
-      .build();
-}
-
-// Clavet ink on a plate: the springs are the state.
-using clavet = ps::policies<ps::neighbor::uniform_grid, ps::pressure::clavet_relaxation, ps::viscosity::clavet_impulses,
-                            ps::elasticity::clavet_springs>;
-ps::simulation_builder<clavet>::simulation_type ink() {
-  ps::simulation_settings s;
-  s.spacing = real(0.01);
-  s.domain = ps::aabb{simulation_test::v(-0.2, -0.05, -0.2), simulation_test::v(0.2, 0.2, 0.2)};
-  return ps::simulation_builder<clavet>{}
-      .settings(s)
-      .add_wall(ps::shapes::box(simulation_test::v(-0.12, -0.03, -0.12), simulation_test::v(0.12, 0, 0.12)))
-      .add_fluid(ps::fluid_material{}, ps::shapes::box(simulation_test::v(-0.04, 0.02, -0.04), simulation_test::v(0.04, 0.08, 0.04)))
-      .build();
-}
-
 // N frames, save, M frames on the original; a fresh simulation restores and runs M frames: both must match.
 template <class Make>
 void check_round_trip(Make make, int n, int m) {
@@ -87,18 +47,18 @@ TEST_CASE("checkpoint: a restored simulation continues bitwise as the saved one 
     using pol =
         ps::policies<ps::neighbor::uniform_grid, ps::pressure::pcisph, ps::viscosity::implicit, ps::elasticity::von_mises,
                      ps::diffusion::curvature_fick, ps::absorption::lucas_washburn, ps::kernels::cubic_spline, ps::surface_tension::akinci>;
-    check_round_trip(paint_on_paper<pol>, 6, 6);
+    check_round_trip(simulation_test::paint_on_paper<pol>, 6, 6);
   }
   SECTION("paint on paper: dfsph (warm starts by id), Fick, Lucas-Washburn") {
     using pol = ps::policies<ps::neighbor::uniform_grid, ps::pressure::dfsph, ps::viscosity::explicit_laplacian, ps::elasticity::von_mises,
                              ps::diffusion::fick, ps::absorption::lucas_washburn>;
-    check_round_trip(paint_on_paper<pol>, 6, 6);
+    check_round_trip(simulation_test::paint_on_paper<pol>, 6, 6);
   }
-  SECTION("Clavet ink with springs") { check_round_trip(ink, 10, 10); }
+  SECTION("Clavet ink with springs") { check_round_trip(simulation_test::ink, 10, 10); }
 }
 
 TEST_CASE("checkpoint: the saved state holds what the simulation carries", "[simulation][checkpoint]") {
-  auto sim = ink();
+  auto sim = simulation_test::ink();
   for (int f = 0; f < 10; ++f) (void)sim.advance(frame);
   REQUIRE(sim.elasticity_policy().spring_count() > 0);
   const auto saved = sim.save_state();
@@ -109,7 +69,7 @@ TEST_CASE("checkpoint: the saved state holds what the simulation carries", "[sim
 }
 
 TEST_CASE("checkpoint: bad data is refused and the simulation is left as it was", "[simulation][checkpoint]") {
-  auto sim = ink();
+  auto sim = simulation_test::ink();
   for (int f = 0; f < 3; ++f) (void)sim.advance(frame);
   const auto before = sim.save_state();
   const auto hash = ps::state_hash(sim);

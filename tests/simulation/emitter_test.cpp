@@ -194,7 +194,7 @@ TEST_CASE("nozzle: bad settings throw config_error naming the field", "[emitter]
   CHECK_THROWS_AS(noz.emit(sim, real(0.05)), ps::config_error);
 }
 
-TEST_CASE("determinism: a moving nozzle gives bitwise identical results with 1 and 2 threads", "[emitter][determinism]") {
+TEST_CASE("determinism: a moving nozzle gives bitwise identical results with 1 and 2 threads", "[emitter][determinism][threads]") {
   auto run = [](int threads) {
     tbb::global_control c(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
     auto sim = make_sim();

@@ -66,7 +66,7 @@ TEST_CASE("stability: the adaptive step runs the dam break without a flag", "[st
   fmt::print("stability: adaptive dam break, 0.4 s in {} sub-steps\n", substeps);
 }
 
-TEST_CASE("determinism: 100 sub-steps are bitwise identical with 1 and 2 threads", "[determinism]") {
+TEST_CASE("determinism: 100 sub-steps are bitwise identical with 1 and 2 threads", "[determinism][threads]") {
   auto run = [](int threads) {
     tbb::global_control c(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
     ps::scenes::dam_break scene;

@@ -132,7 +132,7 @@ TEST_CASE("splatter matches a direct sum over all particles on jittered particle
   }
 }
 
-TEST_CASE("splatter output is bitwise identical for any thread count", "[splat]") {
+TEST_CASE("splatter output is bitwise identical for any thread count", "[splat][threads]") {
   const real s = real(0.01);
   auto set = lattice(24, s, real(1000), 1, real(0.4));
   std::mt19937 rng(5);

@@ -106,6 +106,12 @@ struct absorption_statistics {
   double absorbed_volume = 0;     ///< liquid volume moved into paper, m^3, total
   double residue_volume = 0;      ///< binder volume left on the surface, m^3, total
   double deposited_pigment = 0;   ///< pigment moved onto paper, kg, total over pigments
+
+  /// Lists the members for save_state() (the struct has padding, which is not saved).
+  template <class Archive>
+  void state(Archive& a) {
+    a(contacts, absorbing, covered_cells, wet_cells, wicking_cycles, absorbed, absorbed_volume, residue_volume, deposited_pigment);
+  }
 };
 
 /// The Lucas-Washburn absorption policy (see the file comment for the model).

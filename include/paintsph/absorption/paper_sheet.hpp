@@ -141,7 +141,9 @@ class paper_sheet {
  private:
   struct paper_props {
     double radius = 0, slip = 0, angle = 0, porosity = 1, thickness = 1;
+    static constexpr bool state_packed = true;  // five doubles, no padding: saved as its bytes
   };
+  static_assert(sizeof(paper_props) == 5 * sizeof(double));
   void mark(std::size_t c);
   void make_wet(std::size_t c);
 

@@ -18,6 +18,7 @@ PAINTSPH_NAMESPACE_BEGIN
 /// Symmetric 3x3 tensor stored as (xx, yy, zz, xy, xz, yz). Used for the elastic strain (dimensionless).
 struct sym3 {
   real xx = 0, yy = 0, zz = 0, xy = 0, xz = 0, yz = 0;  ///< components
+  static constexpr bool state_packed = true;            ///< six reals, no padding: saved as its bytes
 
   /// The full matrix.
   [[nodiscard]] mat3 matrix() const noexcept {
@@ -30,6 +31,8 @@ struct sym3 {
     return {m(0, 0), m(1, 1), m(2, 2), real(0.5) * (m(0, 1) + m(1, 0)), real(0.5) * (m(0, 2) + m(2, 0)), real(0.5) * (m(1, 2) + m(2, 1))};
   }
 };
+
+static_assert(sizeof(sym3) == 6 * sizeof(real));
 
 /// Stable particle identifier: survives reordering and removal, never reused within one set.
 using particle_id = std::uint32_t;

@@ -26,12 +26,20 @@
 PAINTSPH_NAMESPACE_BEGIN
 
 namespace detail {
-/// A value stored as its bytes: trivially copyable, or an Eigen fixed-size matrix of real without padding.
+/// A value stored as its bytes: a scalar or enum; a trivially copyable class whose bytes are all value bytes
+/// (unique object representations, or a class of scalars that says so with `static constexpr bool state_packed =
+/// true` beside a static_assert on its size); or an Eigen fixed-size matrix of real without padding. A class with
+/// padding lists its members in state() instead: padding bytes are indeterminate, and a saved buffer must be the
+/// same bytes for the same state (tests/simulation/checkpoint_test.cpp compares buffers).
 template <class T>
-concept state_bytes = std::is_trivially_copyable_v<T> ||(requires {
-  typename T::Scalar;
-  T::SizeAtCompileTime;
-} && sizeof(T) == static_cast<std::size_t>(T::SizeAtCompileTime) * sizeof(typename T::Scalar));
+concept state_bytes = std::is_arithmetic_v<T> || std::is_enum_v<T> ||
+                      (std::is_trivially_copyable_v<T> &&
+                       (std::has_unique_object_representations_v<T> || requires { requires T::state_packed; })) ||
+                      (requires {
+                        typename T::Scalar;
+                        T::SizeAtCompileTime;
+                      } &&
+                       sizeof(T) == static_cast<std::size_t>(T::SizeAtCompileTime) * sizeof(typename T::Scalar));
 }  // namespace detail
 
 /// Appends state to a byte buffer (see the file comment).

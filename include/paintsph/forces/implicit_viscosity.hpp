@@ -52,6 +52,12 @@ struct implicit_solve_info {
   std::size_t iterations = 0;  ///< CG iterations
   real residual = 0;           ///< final ||r|| / ||b||, dimensionless
   bool converged = true;       ///< residual <= tolerance
+
+  /// Lists the members for save_state() (the struct has padding, which is not saved).
+  template <class Archive>
+  void state(Archive& a) {
+    a(iterations, residual, converged);
+  }
 };
 
 /// Implicit (backward Euler) viscosity, unconditionally stable; max_dt() = no_dt_limit.

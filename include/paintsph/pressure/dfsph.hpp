@@ -163,6 +163,13 @@ class dfsph {
     std::size_t last_divergence_iterations = 0;  ///< of the last solve
     std::size_t last_density_iterations = 0;     ///< of the last solve
     real last_beta = 1;                          ///< weight (dt / tau)^2 of the existing density error in the last solve
+
+    /// Lists the members for save_state() (the struct has padding, which is not saved).
+    template <class Archive>
+    void state(Archive& a) {
+      a(solves, divergence_iterations, density_iterations, density_not_converged, divergence_capped, last_divergence_iterations,
+        last_density_iterations, last_beta);
+    }
   };
   /// Counts of the solves so far.
   [[nodiscard]] const statistics& stats() const noexcept { return stats_; }
