@@ -6,12 +6,11 @@
 #include <numeric>
 #include <random>
 
-#include <tbb/blocked_range.h>
 #include <tbb/global_control.h>
-#include <tbb/parallel_for.h>
 
 #include "paintsph/core/error.hpp"
 #include "paintsph/core/kernels.hpp"
+#include "paintsph/core/parallel.hpp"
 #include "paintsph/core/particle_set.hpp"
 #include "paintsph/neighbor/uniform_grid.hpp"
 
@@ -172,16 +171,11 @@ std::uint32_t cell_key(const uniform_grid& g, const ps::vec3& p) {
 std::vector<real> density(std::span<const ps::vec3> x, const neighbor_lists& l, real h) {
   const ps::kernels::cubic_spline w(h);
   std::vector<real> rho(x.size());
-  tbb::parallel_for(
-      tbb::blocked_range<std::size_t>(0, x.size(), 512),
-      [&](const tbb::blocked_range<std::size_t>& r) {
-        for (std::size_t i = r.begin(); i != r.end(); ++i) {
-          real s = w.value(0);
-          for (const std::uint32_t j : l.of(i)) s += w.value((x[i] - x[j]).norm());
-          rho[i] = s;
-        }
-      },
-      tbb::simple_partitioner{});
+  ps::parallel_for_each(x.size(), [&](std::size_t i) {
+    real s = w.value(0);
+    for (const std::uint32_t j : l.of(i)) s += w.value((x[i] - x[j]).norm());
+    rho[i] = s;
+  });
   return rho;
 }
 }  // namespace
