@@ -75,6 +75,13 @@ set_target_properties(paintsph PROPERTIES
   POSITION_INDEPENDENT_CODE ON EXPORT_NAME paintsph)
 paintsph_set_library_warnings(paintsph)
 paintsph_set_fast_math_flags(paintsph)
+# The hot loops are header templates compiled in the user's own files, so the flag they need travels with the
+# target: without -fno-math-errno, GCC keeps a scalar call path around every sqrt for errno (issue 17 measured the
+# benchmark's density loop at 6.2 ns per pair without it, at -march=native). It only drops errno writes from math
+# functions; results are unchanged.
+if(NOT MSVC)
+  target_compile_options(paintsph INTERFACE -fno-math-errno)
+endif()
 paintsph_enable_sanitizers(paintsph)
 
 if(PAINTSPH_BUILD_TESTS)

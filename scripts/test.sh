@@ -84,7 +84,20 @@ if [[ "${1:-}" != "--no-sanitize" ]]; then
     -DPAINTSPH_WERROR=ON -DPAINTSPH_TSAN=ON -DPAINTSPH_BUILD_BENCH=OFF -DPAINTSPH_BUILD_EXAMPLES=OFF >/dev/null
   cmake --build build/ci-tsan -j "$jobs"
   stage "ThreadSanitizer tests"
-  TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 ctest --test-dir build/ci-tsan --output-on-failure -j "$jobs" --timeout 1800
+  # GCC 12's TSan runtime cannot map its shadow memory on kernels with more address randomisation (vm.mmap_rnd_bits
+  # above 28); there the programs stop at start-up, and running them with ASLR off (setarch -R) is the known fix.
+  tsan_run=()
+  if ! build/ci-tsan/tests/test_core --list-test-names-only >/dev/null 2>&1; then
+    if setarch "$(uname -m)" -R build/ci-tsan/tests/test_core --list-test-names-only >/dev/null 2>&1; then
+      echo "paintsph: TSan programs need ASLR off on this kernel (vm.mmap_rnd_bits = $(cat /proc/sys/vm/mmap_rnd_bits 2>/dev/null || echo '?')): running them under setarch -R"
+      tsan_run=(setarch "$(uname -m)" -R)
+    else
+      echo "paintsph: ThreadSanitizer programs do not start on this machine, even with ASLR off:" >&2
+      build/ci-tsan/tests/test_core --list-test-names-only 2>&1 | head -n 5 >&2 || true
+      failed+=("ThreadSanitizer (the programs do not start)")
+    fi
+  fi
+  TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 "${tsan_run[@]}" ctest --test-dir build/ci-tsan --output-on-failure -j "$jobs" --timeout 1800
 fi
 stage "done"
 if [[ ${#failed[@]} -gt 0 ]]; then
