@@ -36,10 +36,24 @@ class world_base {
   virtual void restore(std::span<const std::byte> data) = 0;
 };
 
+// psph_world_def::run_tasks as a task_system.
+class host_tasks final : public ps::task_system {
+ public:
+  host_tasks(psph_run_tasks_fn* run_tasks, void* user, std::uint32_t workers) : run_(run_tasks), user_(user), workers_(workers) {}
+  [[nodiscard]] std::size_t worker_count() const noexcept override { return std::max<std::uint32_t>(workers_, 1); }
+  void run(std::size_t count, ps::task_body body, void* context) override { run_(count, body, context, user_); }
+
+ private:
+  psph_run_tasks_fn* run_;
+  void* user_;
+  std::uint32_t workers_;
+};
+
 template <class P>
 class world final : public world_base {
  public:
-  explicit world(ps::basic_simulation<P> sim) : sim_(std::move(sim)) {}
+  // `tasks` (may be null) is the host's task system the simulation was built with; the world keeps it alive.
+  world(std::unique_ptr<host_tasks> tasks, ps::basic_simulation<P> sim) : tasks_(std::move(tasks)), sim_(std::move(sim)) {}
   psph_step_result step(double frame_dt, std::uint32_t max_substeps) override {
     ps::advance_limits limits;
     limits.max_substeps = max_substeps;
@@ -63,6 +77,7 @@ class world final : public world_base {
   void restore(std::span<const std::byte> data) override { sim_.restore_state(data); }
 
  private:
+  std::unique_ptr<host_tasks> tasks_;
   ps::basic_simulation<P> sim_;
 };
 
@@ -86,6 +101,11 @@ std::unique_ptr<world_base> make_world(const psph_world_def& d) {
   m.name = "fluid";
   m.kinematic_viscosity = static_cast<real>(d.kinematic_viscosity);
   ps::simulation_builder<P> b;
+  std::unique_ptr<host_tasks> tasks;
+  if (d.run_tasks != nullptr) {
+    tasks = std::make_unique<host_tasks>(d.run_tasks, d.user_task_context, d.worker_count);
+    b.tasks(*tasks);
+  }
   const vec3 lo = v3(d.tank_lo), hi = v3(d.tank_hi);
   if (d.preset == PSPH_PRESET_WATERCOLOR) {
     m.diffusivity = real(1e-7);
@@ -109,7 +129,8 @@ std::unique_ptr<world_base> make_world(const psph_world_def& d) {
     const vec3 c = real(0.5) * (lo + hi);
     b.add_fluid(m, ps::shapes::box(c - vec3::Constant(real(0.5) * s), c + vec3::Constant(real(0.5) * s)));
   }
-  return std::make_unique<world<P>>(b.build());
+  auto sim = b.build();
+  return std::make_unique<world<P>>(std::move(tasks), std::move(sim));
 }
 
 struct slot {
@@ -158,6 +179,9 @@ psph_world_def psph_default_world_def(void) {
   d.elasticity = 0;
   d.pigment = 0.1f;
   d.max_particles = 10'000'000;
+  d.run_tasks = nullptr;
+  d.user_task_context = nullptr;
+  d.worker_count = 1;
   return d;
 }
 

@@ -31,18 +31,29 @@ typedef enum psph_preset {
 } psph_preset;
 
 /** A world definition; start from psph_default_world_def(). */
+/** One range of a parallel loop: run blocks [begin, end) of the loop behind body_context. */
+typedef void psph_task_body(void* body_context, size_t begin, size_t end);
+/** A host's task system (as Box2D's task callbacks, folded into one call): call body(body_context, b, e) over
+ * disjoint ranges that together cover [0, count) exactly once, on any threads, and return when every call has
+ * returned. user_context is psph_world_def::user_task_context. The library's results do not depend on how the
+ * ranges are split or which threads run them. */
+typedef void psph_run_tasks_fn(size_t count, psph_task_body* body, void* body_context, void* user_context);
+
 typedef struct psph_world_def {
-  psph_preset preset;        /**< the physics */
-  float spacing;             /**< particle spacing, m, in [1e-4, 1] */
-  float gravity[3];          /**< m/s^2 */
-  float tank_lo[3];          /**< inner corner of the open-top tank (or, for watercolor, of the paper sheet's top), m */
-  float tank_hi[3];          /**< the opposite inner corner, m (the tank's walls are 3 spacings thick) */
-  float fluid_lo[3];         /**< the block of fluid placed at creation, m (empty when lo == hi) */
-  float fluid_hi[3];         /**< m */
-  float kinematic_viscosity; /**< nu of the fluid, m^2/s, in [0, 1e3] */
-  float elasticity;          /**< shear modulus over density, m^2/s^2 (viscoelastic preset), in [0, 1e7] */
-  float pigment;             /**< pigment concentration of the fluid (watercolor preset), in [0, 1] */
-  uint32_t max_particles;    /**< most particles (fluid + walls) the world may hold */
+  psph_preset preset;           /**< the physics */
+  float spacing;                /**< particle spacing, m, in [1e-4, 1] */
+  float gravity[3];             /**< m/s^2 */
+  float tank_lo[3];             /**< inner corner of the open-top tank (or, for watercolor, of the paper sheet's top), m */
+  float tank_hi[3];             /**< the opposite inner corner, m (the tank's walls are 3 spacings thick) */
+  float fluid_lo[3];            /**< the block of fluid placed at creation, m (empty when lo == hi) */
+  float fluid_hi[3];            /**< m */
+  float kinematic_viscosity;    /**< nu of the fluid, m^2/s, in [0, 1e3] */
+  float elasticity;             /**< shear modulus over density, m^2/s^2 (viscoelastic preset), in [0, 1e7] */
+  float pigment;                /**< pigment concentration of the fluid (watercolor preset), in [0, 1] */
+  uint32_t max_particles;       /**< most particles (fluid + walls) the world may hold */
+  psph_run_tasks_fn* run_tasks; /**< the host's task system; NULL (the default) = the library's oneTBB pool */
+  void* user_task_context;      /**< passed to run_tasks */
+  uint32_t worker_count;        /**< threads run_tasks may use at once, the caller's included (informational; 0 reads as 1) */
 } psph_world_def;
 
 /** Flags of psph_step (bits of psph_step_result::flags). */

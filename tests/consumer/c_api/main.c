@@ -27,6 +27,18 @@ static float lowest_y(psph_world_id w) {
   return lo;
 }
 
+/* A host task system: runs the ranges on the calling thread in two halves, the second half first (any order and
+ * split must give the same result), and counts its calls. */
+static int task_runs = 0;
+static void run_tasks(size_t count, psph_task_body* body, void* body_context, void* user_context) {
+  size_t half = count / 2;
+  ++*(int*)user_context;
+  if (half < count) body(body_context, half, count);
+  if (half > 0) body(body_context, 0, half);
+}
+
+static void positions(psph_world_id w, float* out, size_t n) { CHECK(psph_get_positions(w, out, n) == n); }
+
 int main(void) {
   psph_world_def def = psph_default_world_def();
   psph_preset presets[4] = {PSPH_PRESET_FLUID, PSPH_PRESET_VISCOELASTIC, PSPH_PRESET_WATERCOLOR, PSPH_PRESET_INK};
@@ -98,6 +110,39 @@ int main(void) {
     CHECK(other.index == w.index && other.generation != w.generation);
     CHECK(!psph_world_is_valid(w));
     psph_destroy_world(other);
+  }
+  /* A host task system gives the same particles as the default one. */
+  {
+    psph_world_id a, b;
+    size_t n, i;
+    float *xa, *xb;
+    int same = 1;
+    def = psph_default_world_def();
+    def.spacing = 0.01f;
+    a = psph_create_world(&def);
+    def.run_tasks = run_tasks;
+    def.user_task_context = &task_runs;
+    def.worker_count = 2;
+    b = psph_create_world(&def);
+    CHECK(psph_world_is_valid(a) && psph_world_is_valid(b));
+    for (i = 0; i < 3; ++i) {
+      psph_step(a, 1.0 / 60, 0);
+      psph_step(b, 1.0 / 60, 0);
+    }
+    CHECK(task_runs > 0);
+    n = psph_particle_count(a);
+    CHECK(n == psph_particle_count(b));
+    xa = malloc(3 * n * sizeof(float));
+    xb = malloc(3 * n * sizeof(float));
+    positions(a, xa, n);
+    positions(b, xb, n);
+    for (i = 0; i < 3 * n; ++i)
+      if (xa[i] != xb[i]) same = 0;
+    CHECK(same);
+    free(xa);
+    free(xb);
+    psph_destroy_world(a);
+    psph_destroy_world(b);
   }
   /* Bad definitions. */
   def = psph_default_world_def();
