@@ -199,10 +199,11 @@ class simulation_builder {
         throw config_error(fmt::format("settings.domain ({} axis)", "xyz"[a]),
                            fmt::format("[{}, {}] m, an extent of {} m", s.domain.lo[a], s.domain.hi[a], s.domain.hi[a] - s.domain.lo[a]),
                            fmt::format("hi - lo >= the spacing {} m on every axis", s.spacing));
-    if (neighbor::uniform_grid::cells_needed(s.domain, s.support()) > neighbor::max_cells)
-      throw config_error("settings.domain",
-                         fmt::format("extent ({}, {}, {}) m", s.domain.size().x(), s.domain.size().y(), s.domain.size().z()),
-                         fmt::format("at most {} grid cells of the support {} m", neighbor::max_cells, s.support()));
+    if constexpr (requires { P::neighbor_type::cells_needed(s.domain, s.support()); })
+      if (P::neighbor_type::cells_needed(s.domain, s.support()) > neighbor::max_cells)
+        throw config_error("settings.domain",
+                           fmt::format("extent ({}, {}, {}) m", s.domain.size().x(), s.domain.size().y(), s.domain.size().z()),
+                           fmt::format("at most {} grid cells of the support {} m", neighbor::max_cells, s.support()));
 
     // On periodic axes the sampled shapes are wrapped into the domain (a shape may straddle a periodic face).
     const auto wrap = neighbor::periodic_box::make(s.domain, s.periodic);
@@ -293,8 +294,11 @@ class simulation_builder {
   static void compute_boundary_volumes(boundary_set& b, const Kernel& kernel, real spacing, const aabb& domain,
                                        const neighbor::periodic_box& periodic) {
     if (b.size() == 0) return;
-    neighbor::uniform_grid g;
-    g.index(b.positions, kernel.support(), domain, periodic.axes);
+    typename P::neighbor_type g;  // the bundle's own search (periodic axes need one that supports them)
+    if constexpr (requires { g.index(b.positions, kernel.support(), domain, periodic.axes); })
+      g.index(b.positions, kernel.support(), domain, periodic.axes);
+    else
+      g.index(b.positions, kernel.support(), domain);
     neighbor::neighbor_lists l;
     g.build_self_lists(l);
     // Akinci's psi = 1 / sum_k W_bk, capped at the volume of a full lattice neighbourhood. Akinci's

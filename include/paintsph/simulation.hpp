@@ -45,6 +45,32 @@ struct policies {
   using kernel_type = Kernel;          ///< smoothing kernel
   /// surface tension (cohesion, curvature, adhesion)
   using surface_tension_type = SurfaceTension;
+
+  /// This bundle with the neighbour search replaced (the other slots kept), e.g.
+  /// `policies<>::with_pressure<pressure::dfsph>::with_absorption<absorption::lucas_washburn>`.
+  template <class T>
+  using with_neighbor = policies<T, Pressure, Viscosity, Elasticity, Diffusion, Absorption, Kernel, SurfaceTension>;
+  /// This bundle with the pressure solver replaced.
+  template <class T>
+  using with_pressure = policies<Neighbor, T, Viscosity, Elasticity, Diffusion, Absorption, Kernel, SurfaceTension>;
+  /// This bundle with the viscosity replaced.
+  template <class T>
+  using with_viscosity = policies<Neighbor, Pressure, T, Elasticity, Diffusion, Absorption, Kernel, SurfaceTension>;
+  /// This bundle with the elasticity replaced.
+  template <class T>
+  using with_elasticity = policies<Neighbor, Pressure, Viscosity, T, Diffusion, Absorption, Kernel, SurfaceTension>;
+  /// This bundle with the diffusion replaced.
+  template <class T>
+  using with_diffusion = policies<Neighbor, Pressure, Viscosity, Elasticity, T, Absorption, Kernel, SurfaceTension>;
+  /// This bundle with the absorption replaced.
+  template <class T>
+  using with_absorption = policies<Neighbor, Pressure, Viscosity, Elasticity, Diffusion, T, Kernel, SurfaceTension>;
+  /// This bundle with the kernel replaced.
+  template <class T>
+  using with_kernel = policies<Neighbor, Pressure, Viscosity, Elasticity, Diffusion, Absorption, T, SurfaceTension>;
+  /// This bundle with the surface tension replaced.
+  template <class T>
+  using with_surface_tension = policies<Neighbor, Pressure, Viscosity, Elasticity, Diffusion, Absorption, Kernel, T>;
 };
 
 /// Scene-wide settings (units in each comment). The builder fills and validates them.
@@ -424,9 +450,13 @@ class basic_simulation {
 
   void update_neighbors() {
     auto& grid = grid_;
-    if (settings_.reorder_interval > 0 && (steps_ % settings_.reorder_interval) == 0 && fluid_.size() > 0) {
-      index_points(grid, fluid_.positions());
-      fluid_.reorder(grid.cell_order(), reorder_scratch_);
+    // A neighbour search without cell_order() leaves the particles in their order (settings.reorder_interval has
+    // no effect).
+    if constexpr (neighbor::orders_cells<typename P::neighbor_type>) {
+      if (settings_.reorder_interval > 0 && (steps_ % settings_.reorder_interval) == 0 && fluid_.size() > 0) {
+        index_points(grid, fluid_.positions());
+        fluid_.reorder(grid.cell_order(), reorder_scratch_);
+      }
     }
     const auto stats = index_points(grid, fluid_.positions());
     outside_ = stats.outside;

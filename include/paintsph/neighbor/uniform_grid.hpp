@@ -157,16 +157,26 @@ class uniform_grid {
   mutable std::vector<real> qx_, qy_, qz_;
 };
 
-/// The neighbour-search policy slot.
+/// The neighbour-search policy slot: index(points, h, domain) indexes a point set and counts the points outside the
+/// domain or not finite; build_self_lists(lists) then gives each indexed point the others within h (itself left
+/// out), build_query_lists(queries, lists) each query point the indexed points within h. Optional: cell_order()
+/// (orders_cells) and index(points, h, domain, periodic_axes) for periodic axes.
 template <class N>
-concept neighbor_search = requires(N n, const N cn, std::span<const vec3> x, real h, const aabb& d, neighbor_lists& l) {
+concept neighbor_search = std::default_initializable<N> && std::copyable<N> &&
+    requires(N n, const N cn, std::span<const vec3> x, real h, const aabb& d, neighbor_lists& l) {
   { n.index(x, h, d) } -> std::same_as<index_stats>;
   cn.build_self_lists(l);
   cn.build_query_lists(x, l);
+};
+
+/// A neighbour search that can also give the indexed points in cell order (the simulation then sorts its particles
+/// into that order every settings.reorder_interval sub-steps, for memory locality).
+template <class N>
+concept orders_cells = neighbor_search<N> && requires(const N cn) {
   { cn.cell_order() } -> std::convertible_to<std::span<const std::uint32_t>>;
 };
 
-static_assert(neighbor_search<uniform_grid>);
+static_assert(orders_cells<uniform_grid>);
 
 // ---- implementation of the templates ----
 
