@@ -41,6 +41,7 @@
 #include "paintsph/io/vtk.hpp"
 #include "paintsph/neighbor/uniform_grid.hpp"
 #include "paintsph/policies.hpp"
+#include "paintsph/policy_list.hpp"
 #include "paintsph/pressure/clavet_relaxation.hpp"
 #include "paintsph/pressure/dfsph.hpp"
 #include "paintsph/pressure/none.hpp"
