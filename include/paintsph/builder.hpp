@@ -243,6 +243,7 @@ class simulation_builder {
     sim.absorption_ = absorption_;
     sim.surface_tension_ = surface_tension_;
     sim.set_task_system(tasks_);
+    sim.add_policy_fields();
     sim.refresh();
     return sim;
   }

@@ -12,6 +12,7 @@
 #include <utility>
 
 #include "paintsph/config.hpp"
+#include "paintsph/core/particle_set.hpp"
 #include "paintsph/policies.hpp"
 
 PAINTSPH_NAMESPACE_BEGIN
@@ -68,6 +69,11 @@ class policy_list {
     return dt;
   }
 
+  /// Lets each part add its per-particle fields (the parts that have an add_fields() member).
+  void add_fields(particle_set& fluid) {
+    std::apply([&](auto&... p) { (add_fields_one(p, fluid), ...); }, parts_);
+  }
+
   /// Saves or restores each part's state (the parts that have a state() member).
   template <class Archive>
   void state(Archive& a) {
@@ -91,6 +97,10 @@ class policy_list {
       return p.max_dt(ctx);
     else
       return no_dt_limit;
+  }
+  template <class P>
+  static void add_fields_one(P& p, particle_set& fluid) {
+    if constexpr (requires { p.add_fields(fluid); }) p.add_fields(fluid);
   }
   template <class P, class Archive>
   static void state_one(P& p, Archive& a) {

@@ -528,6 +528,20 @@ class basic_simulation {
     one(surface_tension_);
   }
 
+  // Lets each policy add its per-particle fields (a member add_fields(particle_set&), optional); the builder calls
+  // it once, after copying the policies in.
+  void add_policy_fields() {
+    const auto one = [&](auto& policy) {
+      if constexpr (requires { policy.add_fields(fluid_); }) policy.add_fields(fluid_);
+    };
+    one(pressure_);
+    one(viscosity_);
+    one(elasticity_);
+    one(diffusion_);
+    one(absorption_);
+    one(surface_tension_);
+  }
+
   // Wall-clock seconds since `start`.
   static double seconds_since(std::chrono::steady_clock::time_point start) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -2,6 +2,10 @@
 
 #include <algorithm>
 
+#include <fmt/format.h>
+
+#include "paintsph/core/error.hpp"
+
 PAINTSPH_NAMESPACE_BEGIN
 
 std::size_t particle_set::add(const vec3& position, real mass, std::uint16_t material) {
@@ -29,6 +33,13 @@ void particle_set::reorder(std::span<const std::uint32_t> order) {
 void particle_set::reorder(std::span<const std::uint32_t> order, particle_set& scratch) {
   PAINTSPH_ASSERT(order.size() == size());
   PAINTSPH_ASSERT(&scratch != this);
+  // The scratch set gets the same added fields (their values are overwritten below).
+  if (scratch.added_.size() != added_.size()) scratch.added_.resize(added_.size());
+  for (std::size_t e = 0; e < added_.size(); ++e) {
+    scratch.added_[e].name = added_[e].name;
+    scratch.added_[e].components = added_[e].components;
+  }
+  scratch.pigments_ = pigments_;
   fields_of(
       pigments_,
       [order](std::string_view, std::size_t stride, auto& v, auto& out) {
@@ -60,6 +71,40 @@ std::size_t particle_set::remove_if(std::span<const std::uint8_t> remove) {
     removed = n - w;
   });
   return removed;
+}
+
+std::size_t particle_set::add_field(std::string_view name, std::size_t components) {
+  const std::string label = fmt::format("\"{}\" with {} components", name, components);
+  if (name.empty() || components < 1 || components > 64)
+    throw config_error("particle_set.add_field", label, "a non-empty name and 1 to 64 components");
+  bool builtin = false;
+  for_each_field([&](std::string_view n, auto&, std::size_t) { builtin = builtin || n == name; });
+  const std::size_t existing = find_field(name);
+  if (existing != no_field) {
+    if (added_[existing].components == components) return existing;
+    throw config_error("particle_set.add_field", label,
+                       fmt::format("{} components, as the field was added with", added_[existing].components));
+  }
+  if (builtin) throw config_error("particle_set.add_field", label, "a name that is not a built-in field");
+  added_.push_back({std::string(name), components, std::vector<real>(size() * components, real(0))});
+  return added_.size() - 1;
+}
+
+std::size_t particle_set::find_field(std::string_view name) const noexcept {
+  for (std::size_t e = 0; e < added_.size(); ++e)
+    if (added_[e].name == name) return e;
+  return no_field;
+}
+
+std::string particle_set::added_names() const {
+  std::string s;
+  for (const added_field& f : added_) s += fmt::format("{}:{};", f.name, f.components);
+  return s;
+}
+
+void particle_set::throw_fields_mismatch(const std::string& saved) const {
+  throw config_error("checkpoint.particle_fields", saved.empty() ? "none" : saved,
+                     fmt::format("the fields this simulation's policies add: {}", added_names().empty() ? "none" : added_names()));
 }
 
 bool particle_set::consistent() const noexcept {

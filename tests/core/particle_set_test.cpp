@@ -126,3 +126,55 @@ TEST_CASE("particle_set finds every id in O(1) through reorder, removal, appendi
   const ps::particle_set copy = s;
   check_table(copy);
 }
+
+TEST_CASE("particle_set: an added field follows its particles through adding, reordering, removal and copies",
+          "[particle_set][fields]") {
+  ps::particle_set s(0);
+  for (int i = 0; i < 10; ++i) s.add(ps::vec3(static_cast<real>(i), 0, 0), 1, 0);
+  const std::size_t tag = s.add_field("test.tag", 2);
+  CHECK(s.add_field("test.tag", 2) == tag);  // adding again gives the same field
+  CHECK(s.find_field("test.tag") == tag);
+  CHECK(s.find_field("test.other") == ps::particle_set::no_field);
+  CHECK(s.added_field_count() == 1);
+  REQUIRE(s.field(tag).size() == 20);
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    CHECK(s.field(tag)[2 * i] == 0);  // zero when added
+    s.field(tag)[2 * i] = static_cast<real>(s.ids()[i]);
+    s.field(tag)[2 * i + 1] = -static_cast<real>(s.ids()[i]);
+  }
+  auto follows = [&](const ps::particle_set& p) {
+    REQUIRE(p.field(tag).size() == 2 * p.size());
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (p.ids()[i] >= 10) continue;  // added after the values were set
+      CHECK(p.field(tag)[2 * i] == static_cast<real>(p.ids()[i]));
+      CHECK(p.field(tag)[2 * i + 1] == -static_cast<real>(p.ids()[i]));
+    }
+  };
+  std::vector<std::uint32_t> order(s.size());
+  std::iota(order.rbegin(), order.rend(), 0u);
+  ps::particle_set scratch(0);
+  s.reorder(order, scratch);
+  follows(s);
+  std::vector<std::uint8_t> remove(s.size(), 0);
+  remove[3] = remove[7] = 1;
+  s.remove_if(remove);
+  follows(s);
+  const std::size_t fresh = s.add(ps::vec3::Zero(), 1, 0);
+  CHECK(s.field(tag)[2 * fresh] == 0);
+  CHECK(s.field(tag)[2 * fresh + 1] == 0);
+  const ps::particle_set copy = s;
+  follows(copy);
+  CHECK(copy.consistent());
+}
+
+TEST_CASE("particle_set: add_field refuses built-in names, other sizes and bad counts", "[particle_set][fields]") {
+  ps::particle_set s(1);
+  s.add(ps::vec3::Zero(), 1, 0);
+  CHECK_THROWS_WITH(s.add_field("velocity", 3), Catch::Contains("particle_set.add_field") && Catch::Contains("built-in"));
+  CHECK_THROWS_WITH(s.add_field("", 1), Catch::Contains("non-empty"));
+  CHECK_THROWS_WITH(s.add_field("x", 0), Catch::Contains("1 to 64"));
+  CHECK_THROWS_WITH(s.add_field("x", 65), Catch::Contains("1 to 64"));
+  (void)s.add_field("x", 3);
+  CHECK_THROWS_WITH(s.add_field("x", 1), Catch::Contains("3 components"));
+  CHECK(s.added_field_count() == 1);
+}

@@ -5,10 +5,13 @@
 /// Every field is listed once, in for_each_field(). Reordering (cell or Morton sort), removal and
 /// appending go through that list, so a field added there can never be forgotten by any of them.
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <span>
+#include <string>
 #include <string_view>
+#include <tuple>
 #include <vector>
 
 #include "paintsph/core/vec.hpp"
@@ -121,11 +124,34 @@ class particle_set {
   [[nodiscard]] std::span<real> absorbed_volumes() noexcept { return absorbed_; }
   [[nodiscard]] std::span<const real> absorbed_volumes() const noexcept { return absorbed_; }  ///< read-only view
 
+  /// Adds a per-particle field of `components` reals per particle (a policy's own state: a warm start, a
+  /// compensation term), zero for every particle; it is reordered, removed, emitted, checkpointed and hashed with
+  /// the built-in fields. Returns its handle for field(). Adding a name that exists with the same number of
+  /// components returns the existing handle (a policy may add its fields again); throws config_error
+  /// ("particle_set.add_field") for a built-in name, an existing name with another count, an empty name or a
+  /// count outside [1, 64].
+  std::size_t add_field(std::string_view name, std::size_t components = 1);
+  /// Handle of the added field `name`, or no_field.
+  [[nodiscard]] std::size_t find_field(std::string_view name) const noexcept;
+  /// Number of added fields (handles are 0 .. added_field_count() - 1).
+  [[nodiscard]] std::size_t added_field_count() const noexcept { return added_.size(); }
+  /// Values of an added field: size() * components reals, particle-major (handle from add_field()).
+  [[nodiscard]] std::span<real> field(std::size_t handle) noexcept { return added_[handle].values; }
+  /// Read-only view of an added field.
+  [[nodiscard]] std::span<const real> field(std::size_t handle) const noexcept { return added_[handle].values; }
+  /// What find_field() returns for a name that was not added.
+  static constexpr std::size_t no_field = static_cast<std::size_t>(-1);
+
   /// Lists the set's state for state_writer and state_reader (core/state_archive.hpp): the pigment count, the id
-  /// counter and table, and every registered field.
+  /// counter and table, the added fields' names and sizes, and every field. A set restored from data with other
+  /// added fields than its own throws config_error ("checkpoint.particle_fields").
   template <class Archive>
   void state(Archive& a) {
     a(pigments_, next_id_, index_);
+    const std::string own = added_names();
+    std::vector<char> names(own.begin(), own.end());
+    a(names);
+    if (!std::equal(names.begin(), names.end(), own.begin(), own.end())) throw_fields_mismatch(std::string(names.begin(), names.end()));
     fields_of(
         pigments_, [&](std::string_view, std::size_t, auto& v) { a(v); }, *this);
   }
@@ -156,7 +182,20 @@ class particle_set {
     f(std::string_view("strain"), std::size_t{1}, s.strain_...);
     f(std::string_view("penetration"), std::size_t{1}, s.penetration_...);
     f(std::string_view("absorbed_volume"), std::size_t{1}, s.absorbed_...);
+    const auto& first = std::get<0>(std::tie(s...));  // every set in `s` holds the same added fields
+    for (std::size_t e = 0; e < first.added_.size(); ++e)
+      f(std::string_view(first.added_[e].name), first.added_[e].components, s.added_[e].values...);
   }
+
+  // A field a policy added: name, components per particle, values.
+  struct added_field {
+    std::string name;
+    std::size_t components = 1;
+    std::vector<real> values;
+  };
+  // "name:components;..." of the added fields, as saved in a checkpoint.
+  [[nodiscard]] std::string added_names() const;
+  [[noreturn]] void throw_fields_mismatch(const std::string& saved) const;
 
   static constexpr std::uint32_t absent = UINT32_MAX;  // index_ of an id that is not present
   std::size_t pigments_ = 0;
@@ -169,6 +208,7 @@ class particle_set {
   std::vector<real> concentration_;
   std::vector<sym3> strain_;
   std::vector<real> penetration_, absorbed_;
+  std::vector<added_field> added_;
 };
 
 PAINTSPH_NAMESPACE_END

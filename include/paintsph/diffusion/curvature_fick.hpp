@@ -98,16 +98,24 @@ class curvature_fick {
     kappa_.resize(c.size());
     std::span<real> src = c, dst = scratch_;
     const real g0 = settings.gradient_floor / h;
+    const std::span<real> remainder = remainder_field_ < f.added_field_count() ? f.field(remainder_field_) : std::span<real>{};
     for (std::size_t s = 0; s < n; ++s) {
       dispatch(k, [&]<std::size_t KC>() {
         curvature_pass<KC>(x, nl, src, k, g0, ctx.periodic);
-        update_pass<KC>(nl, src, dst, k, d_max, dts);
+        update_pass<KC>(nl, src, dst, k, d_max, dts, remainder);
       });
       std::swap(src, dst);
     }
     if (src.data() != c.data()) std::copy(src.begin(), src.end(), c.begin());
     last_subcycles_ = n;
     total_subcycles_ += n;
+  }
+
+  /// In float builds, adds the particle field "diffusion.remainder" (one real per pigment) that carries each
+  /// update's rounding error to the next (add_carried); double builds need none. The builder calls it.
+  void add_fields(particle_set& f) {
+    if constexpr (!is_double_precision)
+      if (f.pigment_count() > 0) remainder_field_ = f.add_field("diffusion.remainder", f.pigment_count());
   }
 
   /// no_dt_limit when sub-cycling, else dt_factor h^2 / max_diffusivity, s.
@@ -209,7 +217,8 @@ class curvature_fick {
   // dst = src + dt sum_j b_ij D_ij (src_i - src_j), D_ij = clamp(omega_ij (kappa_i + kappa_j)/2, 0, d_max).
   template <std::size_t KC>
   void update_pass(const neighbor::neighbor_lists& nl, std::span<const real> src, std::span<real> dst, std::size_t k_count, real d_max,
-                   real dt) const {
+                   real dt, std::span<real> remainder) const {
+    real* const rem = remainder.empty() ? nullptr : remainder.data();
     parallel_for_each(nl.queries(), [&](std::size_t i) {
       const std::uint32_t p0 = nl.offsets[i], p1 = nl.offsets[i + 1];
       if constexpr (KC > 0) {
@@ -226,7 +235,7 @@ class curvature_fick {
             acc[q] += b * d * (ci[q] - cj[q]);
           }
         }
-        for (std::size_t q = 0; q < KC; ++q) dst[i * KC + q] = flush_tiny(ci[q] + dt * acc[q]);
+        for (std::size_t q = 0; q < KC; ++q) dst[i * KC + q] = add_carried(ci[q], dt * acc[q], rem ? rem + i * KC + q : nullptr);
       } else {
         for (std::size_t q = 0; q < k_count; ++q) {
           const std::size_t iq = i * k_count + q;
@@ -236,7 +245,7 @@ class curvature_fick {
             const real d = std::clamp(real(0.5) * pair_omega_[p] * (kappa_[iq] + kappa_[jq]), real(0), d_max);
             acc += coef_[p] * d * (src[iq] - src[jq]);
           }
-          dst[iq] = flush_tiny(src[iq] + dt * acc);
+          dst[iq] = add_carried(src[iq], dt * acc, rem ? rem + iq : nullptr);
         }
       }
     });
@@ -246,6 +255,7 @@ class curvature_fick {
   std::vector<real> coef_, grad_, omega_, pair_omega_, scratch_, kappa_;
   std::size_t last_subcycles_ = 0, total_subcycles_ = 0;
   real last_limit_ = 0;
+  std::size_t remainder_field_ = particle_set::no_field;  // add_fields()
 };
 
 static_assert(step_policy<curvature_fick>);

@@ -64,7 +64,14 @@ class fick {
     real limit = settings.dt_factor * h * h / d_max;
     if (row > real(0)) limit = std::min(limit, real(0.5) / row);
     last_limit_ = limit;
-    run_subcycles(f.concentrations(), nl, k, ctx.dt, limit);
+    run_subcycles(f.concentrations(), carried_remainder(f), nl, k, ctx.dt, limit);
+  }
+
+  /// In float builds, adds the particle field "diffusion.remainder" (one real per pigment) that carries each
+  /// update's rounding error to the next (add_carried); double builds need none. The builder calls it.
+  void add_fields(particle_set& f) {
+    if constexpr (!is_double_precision)
+      if (f.pigment_count() > 0) remainder_field_ = f.add_field("diffusion.remainder", f.pigment_count());
   }
 
   /// no_dt_limit when sub-cycling, else dt_factor h^2 / D_max, s.
@@ -99,13 +106,17 @@ class fick {
     return d;
   }
 
-  void run_subcycles(std::span<real> c, const neighbor::neighbor_lists& nl, std::size_t k, real dt, real limit) {
+  std::span<real> carried_remainder(particle_set& f) const {
+    return remainder_field_ < f.added_field_count() ? f.field(remainder_field_) : std::span<real>{};
+  }
+
+  void run_subcycles(std::span<real> c, std::span<real> remainder, const neighbor::neighbor_lists& nl, std::size_t k, real dt, real limit) {
     const std::size_t n = subcycle_count(dt, limit);
     const real dts = dt / static_cast<real>(n);
     scratch_.resize(c.size());
     std::span<real> src = c, dst = scratch_;
     for (std::size_t s = 0; s < n; ++s) {
-      euler_step(nl, coef_, src, dst, k, dts);
+      euler_step(nl, coef_, src, dst, k, dts, remainder);
       std::swap(src, dst);
     }
     if (src.data() != c.data()) std::copy(src.begin(), src.end(), c.begin());
@@ -117,6 +128,7 @@ class fick {
   std::vector<real> diffusivity_, coef_, scratch_;
   std::size_t last_subcycles_ = 0, total_subcycles_ = 0;
   real last_limit_ = 0;
+  std::size_t remainder_field_ = particle_set::no_field;  // add_fields()
 };
 
 static_assert(step_policy<fick>);

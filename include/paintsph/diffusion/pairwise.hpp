@@ -146,13 +146,28 @@ inline constexpr real flush_threshold = real(1e-30);
 /// c, or 0 when |c| < flush_threshold.
 [[nodiscard]] inline real flush_tiny(real c) noexcept { return std::abs(c) < flush_threshold ? real(0) : c; }
 
+/// c + delta, flushed (flush_tiny). With a remainder (float builds: the particle field "diffusion.remainder"), the
+/// rounding error is carried instead of lost: delta + *remainder is added and *remainder keeps what the rounded
+/// sum dropped (exact when |c| >= |delta + r|, Fast2Sum). In float, a particle at c = 0.25 cannot take a change
+/// below half an ulp (1.5e-8) while its near-empty neighbour receives it in full, so over 1e5 sub-steps the
+/// rounding created 2.2e-5 of the pigment (docs/validation.md, "Soak and stress"); with the remainder, the pigment
+/// plus the remainders follows the exact update and the rounding no longer accumulates.
+[[nodiscard]] inline real add_carried(real c, real delta, real* remainder) noexcept {
+  if (remainder == nullptr) return flush_tiny(c + delta);
+  const real b = delta + *remainder;
+  const real sum = flush_tiny(c + b);
+  *remainder = b - (sum - c);
+  return sum;
+}
+
 namespace detail {
 
 /// One explicit Euler step dst_i = src_i + dt sum_j a_ij (src_i - src_j) for K pigments (particle-major).
 /// KC is K known at compile time (the hot small cases) or 0 for a run-time K.
 template <std::size_t KC>
 void euler_step_k(const neighbor::neighbor_lists& nl, std::span<const real> a, std::span<const real> src, std::span<real> dst,
-                  std::size_t k_count, real dt) {
+                  std::size_t k_count, real dt, std::span<real> remainder) {
+  real* const rem = remainder.empty() ? nullptr : remainder.data();
   const std::size_t n = nl.queries();
   parallel_for_each(n, [&](std::size_t i) {
     const std::uint32_t p0 = nl.offsets[i], p1 = nl.offsets[i + 1];
@@ -164,13 +179,13 @@ void euler_step_k(const neighbor::neighbor_lists& nl, std::span<const real> a, s
         const real* cj = src.data() + std::size_t{nl.indices[p]} * KC;
         for (std::size_t k = 0; k < KC; ++k) acc[k] += w * (ci[k] - cj[k]);
       }
-      for (std::size_t k = 0; k < KC; ++k) dst[i * KC + k] = flush_tiny(ci[k] + dt * acc[k]);
+      for (std::size_t k = 0; k < KC; ++k) dst[i * KC + k] = add_carried(ci[k], dt * acc[k], rem ? rem + i * KC + k : nullptr);
     } else {
       for (std::size_t k = 0; k < k_count; ++k) {
         const real ci = src[i * k_count + k];
         real acc = 0;
         for (std::uint32_t p = p0; p < p1; ++p) acc += a[p] * (ci - src[std::size_t{nl.indices[p]} * k_count + k]);
-        dst[i * k_count + k] = flush_tiny(ci + dt * acc);
+        dst[i * k_count + k] = add_carried(ci, dt * acc, rem ? rem + i * k_count + k : nullptr);
       }
     }
   });
@@ -179,27 +194,28 @@ void euler_step_k(const neighbor::neighbor_lists& nl, std::span<const real> a, s
 }  // namespace detail
 
 /// One explicit Euler step of dc_i/dt = sum_j a_ij (c_i - c_j) for every pigment, with a_ij = b_ij D_ij (1/s)
-/// per entry of nl; reads src, writes dst (both size n * k_count, particle-major; they must not alias).
+/// per entry of nl; reads src, writes dst (both size n * k_count, particle-major; they must not alias). A non-empty
+/// `remainder` (n * k_count) carries each entry's rounding error to the next step (add_carried).
 inline void euler_step(const neighbor::neighbor_lists& nl, std::span<const real> a, std::span<const real> src, std::span<real> dst,
-                       std::size_t k_count, real dt) {
+                       std::size_t k_count, real dt, std::span<real> remainder = {}) {
   switch (k_count) {
     case 1:
-      detail::euler_step_k<1>(nl, a, src, dst, 1, dt);
+      detail::euler_step_k<1>(nl, a, src, dst, 1, dt, remainder);
       break;
     case 2:
-      detail::euler_step_k<2>(nl, a, src, dst, 2, dt);
+      detail::euler_step_k<2>(nl, a, src, dst, 2, dt, remainder);
       break;
     case 3:
-      detail::euler_step_k<3>(nl, a, src, dst, 3, dt);
+      detail::euler_step_k<3>(nl, a, src, dst, 3, dt, remainder);
       break;
     case 4:
-      detail::euler_step_k<4>(nl, a, src, dst, 4, dt);
+      detail::euler_step_k<4>(nl, a, src, dst, 4, dt, remainder);
       break;
     case 8:
-      detail::euler_step_k<8>(nl, a, src, dst, 8, dt);
+      detail::euler_step_k<8>(nl, a, src, dst, 8, dt, remainder);
       break;
     default:
-      detail::euler_step_k<0>(nl, a, src, dst, k_count, dt);
+      detail::euler_step_k<0>(nl, a, src, dst, k_count, dt, remainder);
       break;
   }
 }
