@@ -25,24 +25,15 @@
 // (particles: fluid particles at the end of the run; precision: float or double, the library build's;
 // hash: ps::state_hash of the final state, see include/paintsph/core/state_hash.hpp).
 
-#include <paintsph/core/state_hash.hpp>
 #include <paintsph/paintsph.hpp>
-#include <paintsph/scenes/flower.hpp>
-#include <paintsph/scenes/logo.hpp>
-#include <paintsph/scenes/pollock.hpp>
-#include <paintsph/scenes/scenes.hpp>
-#include <paintsph/scenes/viscoelastic_blobs.hpp>
 
 #include <tbb/global_control.h>
 
 #include <algorithm>
-#include <array>
 #include <chrono>
-#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
-#include <filesystem>
 #include <fstream>
 #include <optional>
 #include <sstream>
@@ -53,15 +44,13 @@
 
 #include <fmt/format.h>
 
+#include "../common/scene_catalog.hpp"
 #include "../common/thread_counts.hpp"
 
 namespace ps = paintsph;
-using ps::real;
-using ps::vec3;
 
 namespace {
 
-constexpr real frame_dt = real(1) / 60;  // one step, s
 constexpr std::string_view precision_name = ps::is_double_precision ? "double" : "float";
 
 #ifdef PAINTSPH_SCENE_HASHES
@@ -69,16 +58,6 @@ constexpr const char* default_hash_file = PAINTSPH_SCENE_HASHES;
 #else
 constexpr const char* default_hash_file = "bench/scenes/scene_hashes.txt";
 #endif
-#ifndef PAINTSPH_SOURCE_ROOT
-#define PAINTSPH_SOURCE_ROOT "."
-#endif
-
-// The source tree, whose examples/ hold the flower and logo masks: $PAINTSPH_SOURCE_DIR if set (as for the
-// tests), else the tree this program was configured from.
-std::filesystem::path source_root() {
-  const char* env = std::getenv("PAINTSPH_SOURCE_DIR");
-  return env != nullptr && *env != 0 ? std::filesystem::path(env) : std::filesystem::path(PAINTSPH_SOURCE_ROOT);
-}
 
 // What one run measured.
 struct run_result {
@@ -95,242 +74,27 @@ bool verbose = false;  // --verbose: one line per step on stderr
 
 double seconds_since(clock_type::time_point t0) { return std::chrono::duration<double>(clock_type::now() - t0).count(); }
 
-// Advances `steps` frames, calling before(sim, step) ahead of each advance and after(sim) behind it (both
-// timed: they are part of what the scene does per frame).
-template <class Sim, class Before, class After>
-void drive(Sim& sim, std::size_t steps, run_result& r, Before&& before, After&& after) {
+// Builds the scene and advances `steps` frames (each with the scene's own per-frame work, timed with it:
+// emitting paint, releasing letters, stamping ink), then hashes the final state.
+run_result run_scene(const paintsph_bench::scene_entry& e, std::size_t steps) {
+  const std::unique_ptr<paintsph_bench::scene_run> run = e.make();
+  run_result r;
   const auto t0 = clock_type::now();
   for (std::size_t s = 0; s < steps; ++s) {
-    before(sim, s);
-    const ps::step_report rep = sim.advance(frame_dt);
+    const ps::step_report rep = run->frame(s);
     r.substeps += rep.substeps;
     if (rep.non_finite_state) ++r.non_finite;
-    after(sim);
     if (verbose)
-      fmt::print(stderr, "  step {:4}  t = {:.4f} s  {:4} sub-steps  dt {:.2e} .. {:.2e} s  {:6} particles{}{}{}{}\n", s + 1,
-                 static_cast<double>(sim.time()), rep.substeps, static_cast<double>(rep.dt_min), static_cast<double>(rep.dt_max),
-                 sim.particles().size(), rep.pressure_not_converged ? "  pressure_not_converged" : "",
-                 rep.particles_left_domain ? "  particles_left_domain" : "", rep.dt_at_minimum ? "  dt_at_minimum" : "",
-                 rep.non_finite_state ? "  non_finite_state" : "");
+      fmt::print(stderr, "  step {:4}  t = {:.4f} s  {:4} sub-steps  dt {:.2e} .. {:.2e} s  {:6} particles{}{}{}{}\n", s + 1, run->time(),
+                 rep.substeps, static_cast<double>(rep.dt_min), static_cast<double>(rep.dt_max), run->fluid_particles(),
+                 rep.pressure_not_converged ? "  pressure_not_converged" : "", rep.particles_left_domain ? "  particles_left_domain" : "",
+                 rep.dt_at_minimum ? "  dt_at_minimum" : "", rep.non_finite_state ? "  non_finite_state" : "");
   }
   r.wall_s = seconds_since(t0);
-  r.particles = sim.particles().size();
-}
-
-// Builds `scene` (scene.configure) with policies P and runs it for `steps` steps, calling before(sim, step)
-// ahead of each one (a scene's per-frame work, timed with it: emitting paint, releasing letters).
-template <class P, class Scene, class Before>
-run_result run_scene(Scene& scene, std::size_t steps, Before&& before) {
-  ps::simulation_builder<P> b;
-  scene.configure(b);
-  auto sim = b.build();
-  run_result r;
-  drive(sim, steps, r, before, [](auto&) {});
-  r.hash = ps::state_hash(sim);
+  r.particles = run->fluid_particles();
+  r.hash = run->hash();
   return r;
 }
-template <class P, class Scene>
-run_result run_scene(Scene& scene, std::size_t steps) {
-  return run_scene<P>(scene, steps, [](auto&, std::size_t) {});
-}
-
-// A validated scene of scenes.hpp at its default 1 cm spacing with the default policies (PCISPH, explicit
-// viscosity): hydrostatic = scenes::hydrostatic_column (2,000 water particles settling from the lattice),
-// dam_break = scenes::dam_break (2,000 particles, a = 0.1 m).
-template <class Scene>
-run_result run_default_scene(std::size_t steps) {
-  Scene scene;
-  return run_scene<ps::policies<>>(scene, steps);
-}
-
-// ink: the Clavet ink system of examples/ink_painting and bench/scenes/ink_bench.cpp. A 40 x 40 sheet of ink,
-// two layers at 1 mm (3,200 particles), on a wall plate under the tilted-canvas gravity; double density
-// relaxation and viscosity impulses. Every step stamps the particles onto an ink::canvas (hashed too),
-// removes ink that ran off the plate, and from step 10 to 25 a scripted drag pulls a patch across.
-run_result run_ink(std::size_t steps) {
-  using pol = ps::policies<ps::neighbor::uniform_grid, ps::pressure::clavet_relaxation, ps::viscosity::clavet_impulses>;
-  const real s = real(1e-3);
-  const std::size_t side = 40;
-  std::vector<vec3> pts;
-  for (std::size_t l = 0; l < 2; ++l)
-    for (std::size_t z = 0; z < side; ++z)
-      for (std::size_t x = 0; x < side; ++x)
-        pts.emplace_back((static_cast<real>(x) + real(0.5)) * s, (static_cast<real>(l) + real(0.5)) * s,
-                         (static_cast<real>(z) + real(0.5)) * s);
-  const real w = static_cast<real>(side) * s, margin = 5 * s;
-  const vec3 lo(-margin, -3 * s, -margin), hi(w + margin, 0, w + margin);
-  ps::simulation_settings st;
-  st.spacing = s;
-  st.gravity = vec3(0, -2, real(0.8));
-  st.domain = ps::aabb{lo - vec3::Constant(4 * s), hi + vec3(4 * s, 20 * s, 4 * s)};
-  st.max_dt = real(1) / 240;
-  auto sim = ps::simulation_builder<pol>{}
-                 .settings(st)
-                 .add_wall(ps::shapes::box(lo, hi))
-                 .add_fluid(ps::fluid_material{}, ps::shapes::points(std::move(pts), "ink sheet"))
-                 .pressure({.stiffness = 10, .near_stiffness = 5})
-                 .viscosity({.sigma = 50, .beta = real(0.5), .wall_drag = 60})
-                 .build();
-  ps::ink::canvas_settings cs;
-  cs.pixel_size = s / 2;
-  cs.origin = vec3(lo.x(), 0, lo.z());
-  cs.width = static_cast<std::size_t>(std::lround((hi.x() - lo.x()) / cs.pixel_size));
-  cs.height = static_cast<std::size_t>(std::lround((hi.z() - lo.z()) / cs.pixel_size));
-  cs.stamp_distance = real(2.5) * s;
-  cs.dab_radius = real(1.5) * s;
-  cs.ink_per_dab = real(0.008);
-  cs.texture_scale = 3 * s;
-  ps::ink::canvas paper(cs);
-  const vec3 grab_at(real(0.02), s, real(0.02)), drag_to(real(0.012), s, real(0.03));
-  ps::drag_handle handle;
-  run_result r;
-  drive(
-      sim, steps, r,
-      [&](auto& sm, std::size_t step) {
-        if (step == 10) handle = ps::grab(sm.particles(), grab_at, real(0.004));
-        if (step >= 10 && step < 25) {
-          const real u = static_cast<real>(step - 9) / 15;
-          (void)ps::drag(sm.particles(), handle, grab_at + u * (drag_to - grab_at), real(30), frame_dt);
-        }
-      },
-      [&](auto& sm) {
-        auto& p = sm.particles();
-        std::vector<std::uint8_t> fallen(p.size(), 0);
-        bool any = false;
-        for (std::size_t i = 0; i < p.size(); ++i)
-          if (p.positions()[i].y() < -3 * s) {
-            fallen[i] = 1;
-            any = true;
-          }
-        if (any) p.remove_if(fallen);
-        (void)paper.stamp(p.positions());
-      });
-  ps::fnv1a_64 h;
-  ps::hash_simulation(h, sim);
-  h.text("ink canvas");
-  ps::hash_append(h, std::span<const float>(paper.ink()));
-  r.hash = h.value();
-  return r;
-}
-
-// viscoelastic: scenes::viscoelastic_blobs, the paper's Figure 5 (examples/viscoelastic_comparison) at 6 mm: a
-// Pollock-binder blob (mu_v = 80, mu_e = 1000, von Mises), a viscous-only blob and a thin one fall into a tray;
-// PCISPH, implicit viscosity, elasticity::von_mises (about 800 particles).
-run_result run_viscoelastic(std::size_t steps) {
-  ps::scenes::viscoelastic_blobs scene;
-  scene.spacing = real(0.006);
-  return run_scene<ps::scenes::viscoelastic_blobs_policies>(scene, steps);
-}
-
-// drop_on_paper: diffusion and absorption (after examples/drop_on_paper). A blue and a yellow watercolour
-// drop (r = 4 mm at 1 mm, about 530 particles) fall side by side onto absorbent paper with a grain texture,
-// run together, mix by Fick diffusion (D raised to 1e-6 m^2/s so the mixing shows within the run) and
-// soak in (Lucas-Washburn, pigment left on the paper map).
-run_result run_drop_on_paper(std::size_t steps) {
-  using pol = ps::policies<ps::neighbor::uniform_grid, ps::pressure::pcisph, ps::viscosity::explicit_laplacian, ps::elasticity::none,
-                           ps::diffusion::fick, ps::absorption::lucas_washburn>;
-  const real s = real(1e-3), r0 = real(0.004), half = real(0.02);
-  ps::fluid_material blue;
-  blue.name = "blue watercolour";
-  blue.kinematic_viscosity = real(1e-4);
-  blue.diffusivity = real(1e-6);
-  blue.absorbable_fraction = real(0.95);
-  blue.concentrations = {real(0.2), real(0)};
-  ps::fluid_material yellow = blue;
-  yellow.name = "yellow watercolour";
-  yellow.concentrations = {real(0), real(0.2)};
-  ps::paper_material paper;
-  paper.capillary_radius = real(2e-7);
-  paper.porosity = real(0.5);
-  paper.thickness = real(0.003);  // its pores hold 1.5 mm of liquid: the middle of the stain saturates
-  paper.absorbency_columns = 8;
-  paper.absorbency_cell = real(1.5e-3);
-  for (std::uint32_t k = 0; k < 64; ++k) {  // a fixed grain in [0.4, 1.6] (integer hash, the same everywhere)
-    std::uint32_t x = k * 2654435761U;
-    x ^= x >> 15;
-    paper.absorbency.push_back(real(0.4) + real(1.2) * static_cast<real>(x % 1024U) / real(1023));
-  }
-  ps::simulation_settings st;
-  st.spacing = s;
-  st.max_dt = real(1e-3);
-  st.domain = ps::aabb{vec3(-2 * half, -real(0.01), -2 * half), vec3(2 * half, real(0.03), 2 * half)};
-  auto sim = ps::simulation_builder<pol>{}
-                 .settings(st)
-                 .add_paper(paper, ps::shapes::box(vec3(-half, -3 * s, -half), vec3(half, 0, half)))
-                 .add_fluid(blue, ps::shapes::sphere(vec3(-r0, r0 + real(0.002), 0), r0), vec3(0, real(-0.1), 0))
-                 .add_fluid(yellow, ps::shapes::sphere(vec3(r0 + s, r0 + real(0.002), 0), r0), vec3(0, real(-0.1), 0))
-                 .build();
-  run_result r;
-  drive(
-      sim, steps, r, [](auto&, std::size_t) {},
-      [&](auto& sm) {  // liquid that ran off the sheet and fell below it is gone (as in the ink scene)
-        auto& p = sm.particles();
-        std::vector<std::uint8_t> fallen(p.size(), 0);
-        bool any = false;
-        for (std::size_t i = 0; i < p.size(); ++i)
-          if (p.positions()[i].y() < -3 * s) {
-            fallen[i] = 1;
-            any = true;
-          }
-        if (any) p.remove_if(fallen);
-      });
-  r.hash = ps::state_hash(sim);
-  return r;
-}
-
-// pollock: scenes::pollock (Figure 6) on the canvas of tests/scenes/pollock_test.cpp at 2.5 mm: three moving nozzles pour
-// and drip acrylic onto a canvas (implicit viscosity, von Mises, curvature Fick); scene.emit() adds the
-// paint before every step.
-run_result run_pollock(std::size_t steps) {
-  ps::scenes::pollock scene;  // the scene's own 2.5 mm spacing
-  scene.canvas_width = real(0.1);
-  scene.canvas_depth = real(0.08);
-  scene.nozzle_height = real(0.04);
-  scene.sweep = real(0.6);
-  scene.path_frequency = real(8);
-  return run_scene<ps::scenes::pollock_policies>(scene, steps, [&](auto& sm, std::size_t) { (void)scene.emit(sm, frame_dt); });
-}
-
-// flower: scenes::flower (Figure 7) at the size of tests/scenes/flower_test.cpp: the shipped mask seeded as
-// a wash and watercolour binder on absorbent paper, 0.5 mm (curvature Fick, Lucas-Washburn).
-run_result run_flower(std::size_t steps) {
-  ps::scenes::flower scene;
-  scene.mask = source_root() / "examples/flower/flower_mask.png";
-  scene.spacing = real(5e-4);
-  scene.size = real(0.02);
-  scene.margin = real(0.002);
-  return run_scene<ps::scenes::flower::policies_type>(scene, steps);
-}
-
-// logo: scenes::logo_into_solvent (Figure 8) at the size of tests/scenes/logo_test.cpp: the PSPH letters
-// fall one after another (every 0.05 s) into solvent over absorbent paper, 1.6 mm; scene.release() adds
-// the letters before each step.
-run_result run_logo(std::size_t steps) {
-  ps::scenes::logo_into_solvent scene;
-  scene.mask = source_root() / "examples/logo_into_solvent/logo.png";
-  scene.spacing = real(1.6e-3);
-  scene.release_interval = real(0.05);
-  return run_scene<ps::scenes::logo_policies>(scene, steps, [&](auto& sm, std::size_t) { (void)scene.release(sm); });
-}
-
-struct scene_entry {
-  std::string_view name;
-  std::size_t steps;  // default (the committed hashes are for it)
-  std::string_view about;
-  run_result (*run)(std::size_t steps);
-};
-
-const std::array<scene_entry, 8> all_scenes{{
-    {"hydrostatic", 10, "water column settling in a tank, 1 cm, PCISPH (scenes::hydrostatic_column)",
-     run_default_scene<ps::scenes::hydrostatic_column>},
-    {"dam_break", 10, "Martin & Moyce dam break, a = 0.1 m at 1 cm, PCISPH (scenes::dam_break)", run_default_scene<ps::scenes::dam_break>},
-    {"ink", 30, "Clavet ink sheet on a tilted canvas with stamping and a drag, 1 mm", run_ink},
-    {"viscoelastic", 15, "Figure 5 blobs: Pollock binder, viscous, thin; implicit viscosity + von Mises, 6 mm", run_viscoelastic},
-    {"drop_on_paper", 30, "two watercolour drops on paper: Fick diffusion + Lucas-Washburn absorption, 1 mm", run_drop_on_paper},
-    {"pollock", 20, "Figure 6: three nozzles pour and drip acrylic onto canvas, 2.5 mm (scenes::pollock)", run_pollock},
-    {"flower", 10, "Figure 7: watercolour flower from its mask on absorbent paper, 0.5 mm (scenes::flower)", run_flower},
-    {"logo", 10, "Figure 8: PSPH letters fall into solvent over paper, 1.6 mm (scenes::logo_into_solvent)", run_logo},
-}};
 
 // --- the hash file: lines "scene precision steps 0xhash", '#' starts a comment ---------------------------
 struct hash_line {
@@ -430,11 +194,12 @@ int main(int argc, char** argv) try {
     }
   }
   if (list) {
-    for (const scene_entry& e : all_scenes) fmt::print("{:<14} {:>4} steps  {}\n", e.name, e.steps, e.about);
+    for (const paintsph_bench::scene_entry& e : paintsph_bench::all_scenes())
+      fmt::print("{:<14} {:>4} steps  {}\n", e.name, e.steps, e.about);
     return 0;
   }
-  std::vector<const scene_entry*> selected;
-  for (const scene_entry& e : all_scenes)
+  std::vector<const paintsph_bench::scene_entry*> selected;
+  for (const paintsph_bench::scene_entry& e : paintsph_bench::all_scenes())
     if (scene_arg == "all" || scene_arg == e.name) selected.push_back(&e);
   if (selected.empty()) {
     fmt::print(stderr, "scene_runner: unknown scene '{}' (see --list)\n", scene_arg);
@@ -456,12 +221,12 @@ int main(int argc, char** argv) try {
   int status = 0;
   fmt::print("scene,precision,threads,steps,particles,wall_s,steps_per_second,substeps,hash\n");
   std::fflush(stdout);
-  for (const scene_entry* e : selected) {
+  for (const paintsph_bench::scene_entry* e : selected) {
     const std::size_t steps = steps_arg.value_or(e->steps);
     std::vector<std::uint64_t> hashes;
     for (const std::size_t t : threads) {
       const tbb::global_control gc(tbb::global_control::max_allowed_parallelism, t);
-      const run_result r = e->run(steps);
+      const run_result r = run_scene(*e, steps);
       hashes.push_back(r.hash);
       fmt::print("{},{},{},{},{},{:.3f},{:.2f},{},{:#018x}\n", e->name, precision_name, t, steps, r.particles, r.wall_s,
                  static_cast<double>(steps) / std::max(r.wall_s, 1e-9), r.substeps, r.hash);
