@@ -129,10 +129,14 @@ class scene_run {
   virtual void track_conservation() = 0;
   /// The ledger (empty unless track_conservation() was called).
   [[nodiscard]] const scene_ledger& ledger() const noexcept { return ledger_; }
+  /// Sets the length of each frame's advance(), s (default frame_dt). For scenes without per-frame work only: the
+  /// hooks of the others (emit, drag) assume frame_dt.
+  void frame_length(double seconds) noexcept { frame_length_ = seconds; }
 
  protected:
-  scene_ledger ledger_;    ///< kept by the frames while tracking
-  bool tracking_ = false;  ///< track_conservation() was called
+  double frame_length_ = frame_dt;  ///< what frame() advances, s
+  scene_ledger ledger_;             ///< kept by the frames while tracking
+  bool tracking_ = false;           ///< track_conservation() was called
 };
 
 /// A scene_run of simulation type Sim whose per-frame work is `Hooks`: before(sim, index, removed_or_added
@@ -148,7 +152,7 @@ class basic_scene_run final : public scene_run {
     hooks_.before(sim_, index, ledger);
     const bool watch = tracking_ && sim_.settings().remove_outside;
     if (watch) remember();
-    const paintsph::step_report r = sim_.advance(frame_dt);
+    const paintsph::step_report r = sim_.advance(frame_length_);
     if (watch && r.removed_outside > 0) account_removed(r);
     hooks_.after(sim_, ledger);
     return r;
