@@ -34,6 +34,8 @@
 
 #include <fmt/format.h>
 
+#include "../common/dam_break_case.hpp"
+
 namespace ps = paintsph;
 using ps::real;
 
@@ -90,16 +92,9 @@ std::string flag_names(const ps::step_report& a, const ps::step_report& b) {
 template <class P>
 void run(const std::string& solver, double param, std::size_t target, std::size_t threads, const options& o,
          const typename P::pressure_type::settings_type& ps_settings) {
-  ps::scenes::dam_break scene;
-  const double volume = static_cast<double>(scene.a * 2 * scene.a * scene.depth);
-  scene.spacing = static_cast<real>(std::cbrt(volume / static_cast<double>(target)));
-  ps::simulation_builder<P> b;
   ps::simulation_settings settings;
   settings.force_factor = static_cast<real>(o.force_factor);
-  b.settings(settings);
-  scene.configure(b);
-  b.pressure(ps_settings);
-  auto sim = b.build();
+  auto sim = paintsph_bench::build_dam_break<P>(target, settings, ps_settings);
   tbb::global_control gc(tbb::global_control::max_allowed_parallelism, threads);
   const auto w = sim.advance(static_cast<real>(o.warmup));
   const auto t0 = std::chrono::steady_clock::now();
