@@ -44,6 +44,7 @@
 #include <ctime>
 #include <exception>
 #include <fstream>
+#include <limits>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -162,6 +163,8 @@ struct soak_result {
   drift end;    // at the end
   double rss_warm = 0, rss_end = 0, rss_max_after_warm = 0, peak = 0;
   double cpu_ms_per_substep = 0, wall_s = 0;
+  std::size_t pressure_iterations = 0;                 // summed over sub-steps
+  double dt_min = std::numeric_limits<double>::max();  // smallest sub-step, s
   std::array<flag_count, 7> flags = fresh_flags();
   bool cut_short = false;  // stopped at --budget-seconds
   std::size_t ambiguous_frames = 0;
@@ -185,15 +188,19 @@ soak_result soak(std::string_view name, paintsph_bench::scene_run& run, std::siz
   const double cpu0 = cpu_s();
   const auto wall0 = std::chrono::steady_clock::now();
   double cpu_mark = cpu0;
-  std::size_t sub_mark = 0, next_report = every;
+  std::size_t sub_mark = 0, next_report = every, iterations_mark = 0;
+  double dt_min_since = std::numeric_limits<double>::max();  // smallest sub-step since the last row, s
   fmt::print("{}: {} fluid + {} boundary particles, {} sub-steps, {} thread(s)\n", name, m0.fluid, m0.boundary, target, o.threads);
-  fmt::print("  {:>9} {:>9} {:>8} {:>12} {:>10} {:>10} {:>10} {:>9} {:>9} {:>8}  flags\n", "sub-steps", "sim_s", "fluid", "energy_J",
-             "liquid", "pigment", "pig_bnd", "rss_MB", "peak_MB", "cpu_ms");
+  fmt::print("  {:>9} {:>9} {:>8} {:>12} {:>10} {:>10} {:>10} {:>9} {:>9} {:>8} {:>6} {:>9}  flags\n", "sub-steps", "sim_s", "fluid",
+             "energy_J", "liquid", "pigment", "pig_bnd", "rss_MB", "peak_MB", "cpu_ms", "iters", "dt_min");
   std::fflush(stdout);
   paintsph_bench::scene_measure m = m0;
   while (r.substeps < target) {
     const ps::step_report rep = run.frame(r.frames++);
     r.substeps += rep.substeps;
+    r.pressure_iterations += rep.pressure_iterations;
+    if (rep.substeps > 0) dt_min_since = std::min(dt_min_since, static_cast<double>(rep.dt_min));
+    r.dt_min = std::min(r.dt_min, dt_min_since);
     count_flags(rep, r.flags);
     m = run.measure();
     const drift d = drift_of(m, run.ledger());
@@ -212,13 +219,16 @@ soak_result soak(std::string_view name, paintsph_bench::scene_run& run, std::siz
     const bool over_budget = o.budget_seconds > 0 && cpu_s() - cpu0 >= o.budget_seconds;
     if (r.substeps >= next_report || r.substeps >= target || over_budget) {
       const double cpu = cpu_s();
-      fmt::print("  {:>9} {:>9.3f} {:>8} {:>12.5e} {:>10} {:>10} {:>10} {:>9.1f} {:>9.1f} {:>8.3f}  {}\n", r.substeps, run.time(), m.fluid,
-                 m.kinetic + m.potential, sci(d.liquid), d.has_pigment ? sci(d.pigment) : "-", d.has_pigment ? sci(d.boundary) : "-", rss,
-                 peak_rss_mb(), 1e3 * (cpu - cpu_mark) / static_cast<double>(std::max<std::size_t>(r.substeps - sub_mark, 1)),
-                 flag_names(r.flags));
+      const double n = static_cast<double>(std::max<std::size_t>(r.substeps - sub_mark, 1));
+      fmt::print("  {:>9} {:>9.3f} {:>8} {:>12.5e} {:>10} {:>10} {:>10} {:>9.1f} {:>9.1f} {:>8.3f} {:>6.2f} {:>9.2e}  {}\n", r.substeps,
+                 run.time(), m.fluid, m.kinetic + m.potential, sci(d.liquid), d.has_pigment ? sci(d.pigment) : "-",
+                 d.has_pigment ? sci(d.boundary) : "-", rss, peak_rss_mb(), 1e3 * (cpu - cpu_mark) / n,
+                 static_cast<double>(r.pressure_iterations - iterations_mark) / n, dt_min_since, flag_names(r.flags));
       std::fflush(stdout);
       cpu_mark = cpu;
       sub_mark = r.substeps;
+      iterations_mark = r.pressure_iterations;
+      dt_min_since = std::numeric_limits<double>::max();
       while (next_report <= r.substeps) next_report += every;
     }
     if (over_budget) {
@@ -262,6 +272,9 @@ soak_result soak(std::string_view name, paintsph_bench::scene_run& run, std::siz
 
   fmt::print("{}: {} sub-steps in {} frames, {:.3f} simulated s, {:.1f} s wall, {:.3f} CPU ms per sub-step\n", name, r.substeps, r.frames,
              r.simulated, r.wall_s, r.cpu_ms_per_substep);
+  fmt::print("  pressure iterations per sub-step {:.2f}, sub-steps from {:.3e} s, mean {:.3e} s\n",
+             static_cast<double>(r.pressure_iterations) / static_cast<double>(std::max<std::size_t>(r.substeps, 1)), r.dt_min,
+             r.simulated / static_cast<double>(std::max<std::size_t>(r.substeps, 1)));
   fmt::print("  fluid particles {} -> {} (after warm-up {}), boundary {}\n", r.fluid0, r.fluid_end, r.fluid_warm, r.boundary);
   fmt::print("  energy (kinetic + potential) {:.6e} J -> {:.6e} J (kinetic at the end {:.3e} J)\n", r.energy0, r.energy_end, r.kinetic_end);
   fmt::print("  drift, largest over frames: liquid {}, pigment (map) {}, pigment (boundary) {}; at the end: {}, {}, {}\n",
