@@ -39,7 +39,7 @@ while [[ $# -gt 0 ]]; do
     --dam-break-substeps) dam_substeps=$2; shift 2 ;;
     --build-dir) build_dir=$2; shift 2 ;;
     --log) log=$2; shift 2 ;;
-    -h | --help) sed -n '2,21p' "$0"; exit 0 ;;
+    -h | --help) sed -n '2,20p' "$0"; exit 0 ;;
     *) echo "paintsph: unknown option $1 (see scripts/soak.sh --help)" >&2; exit 2 ;;
   esac
 done

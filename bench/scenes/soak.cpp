@@ -26,10 +26,10 @@
 // A scene fails (exit status 1, the reason printed) when a frame raised a fault flag (step_report::any_flag():
 // pressure_not_converged, non_finite_state, particles_left_domain, dt_at_minimum, frame_incomplete,
 // invalid_frame_dt; frame_carried is counted but is not a fault), when a drift reached --drift-limit, or when the
-// RSS at the end exceeds the RSS after the warm-up by more than --rss-tolerance while the particle count did not
-// grow as much (a scene that keeps emitting, as pollock does, grows legitimately: its memory per added particle is
-// printed instead). The peak RSS and the RSS are the whole process's, so run one scene per process for clean
-// memory figures (scripts/soak.sh does).
+// largest RSS after the warm-up exceeds the RSS read at the end of the warm-up by more than --rss-tolerance while
+// the fluid particle count did not grow as much (a scene that keeps emitting, as pollock does, grows legitimately: its memory per added
+// particle is printed instead). The peak RSS and the RSS are the whole process's, so run one scene per process for clean memory figures
+// (scripts/soak.sh does).
 #include <sys/resource.h>
 #include <unistd.h>
 
