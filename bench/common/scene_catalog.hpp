@@ -139,8 +139,9 @@ class scene_run {
   bool tracking_ = false;           ///< track_conservation() was called
 };
 
-/// A scene_run of simulation type Sim whose per-frame work is `Hooks`: before(sim, index, removed_or_added
-/// ledger or nullptr), after(sim, ledger or nullptr) and hash(sim).
+/// A scene_run of simulation type Sim whose per-frame work is `Hooks`: before(sim, frame index, ledger or nullptr)
+/// ahead of each advance, after(sim, ledger or nullptr) behind it (the ledger is given while tracking, for the hooks
+/// to record what they add or remove), and hash(sim).
 template <class Sim, class Hooks>
 class basic_scene_run final : public scene_run {
  public:
