@@ -328,6 +328,18 @@ std::unique_ptr<scene_run> make_default_scene() {
   return make_configured<paintsph::policies<>>(scene);
 }
 
+/// dam_break: as make_default_scene, with settings.remove_outside: a particle that splashes over the far wall
+/// leaves the domain and would fall forever, flagging every later frame (measured in the soak: from t = 1.35 s).
+inline std::unique_ptr<scene_run> make_dam_break() {
+  paintsph::scenes::dam_break scene;
+  paintsph::simulation_settings st;
+  st.remove_outside = true;
+  paintsph::simulation_builder<> b;
+  b.settings(st);
+  scene.configure(b);  // sets the spacing, keeps the rest
+  return make_run(b.build(), no_hooks{});
+}
+
 /// ink: the Clavet ink system of examples/ink_painting and bench/scenes/ink_bench.cpp. A 40 x 40 sheet of ink, two
 /// layers at 1 mm (3,200 particles), on a wall plate under the tilted-canvas gravity; double density relaxation and
 /// viscosity impulses. Every frame stamps the particles onto an ink::canvas (hashed too), removes ink that ran off
@@ -352,6 +364,7 @@ inline std::unique_ptr<scene_run> make_ink() {
   st.gravity = vec3(0, -2, real(0.8));
   st.domain = ps::aabb{lo - vec3::Constant(4 * s), hi + vec3(4 * s, 20 * s, 4 * s)};
   st.max_dt = real(1) / 240;
+  st.remove_outside = true;  // ink running off the downhill face mid-frame (the frame hook removes the rest)
   auto sim = ps::simulation_builder<pol>{}
                  .settings(st)
                  .add_wall(ps::shapes::box(lo, hi))
@@ -484,7 +497,7 @@ inline const std::array<scene_entry, 8>& all_scenes() {
   static const std::array<scene_entry, 8> scenes{{
       {"hydrostatic", 10, "water column settling in a tank, 1 cm, PCISPH (scenes::hydrostatic_column)",
        make_default_scene<sc::hydrostatic_column>},
-      {"dam_break", 10, "Martin & Moyce dam break, a = 0.1 m at 1 cm, PCISPH (scenes::dam_break)", make_default_scene<sc::dam_break>},
+      {"dam_break", 10, "Martin & Moyce dam break, a = 0.1 m at 1 cm, PCISPH (scenes::dam_break)", make_dam_break},
       {"ink", 30, "Clavet ink sheet on a tilted canvas with stamping and a drag, 1 mm", make_ink},
       {"viscoelastic", 15, "Figure 5 blobs: Pollock binder, viscous, thin; implicit viscosity + von Mises, 6 mm", make_viscoelastic},
       {"drop_on_paper", 30, "two watercolour drops on paper: Fick diffusion + Lucas-Washburn absorption, 1 mm", make_drop_on_paper},

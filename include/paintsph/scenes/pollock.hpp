@@ -156,6 +156,9 @@ struct pollock {
     simulation_settings s;
     s.spacing = spacing;
     s.domain = domain();
+    // Paint that runs over the canvas edge drips off and would fall forever, flagging every frame and shrinking
+    // the sub-step (measured in the soak from t = 1.68 s): it is removed once it leaves the domain.
+    s.remove_outside = true;
     b.settings(s);
     const real depth = static_cast<real>(canvas_layers) * spacing;
     b.add_paper(canvas(), shapes::box(vec3(-real(0.5) * canvas_width, -depth, -real(0.5) * canvas_depth),
