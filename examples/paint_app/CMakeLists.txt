@@ -48,7 +48,7 @@ paintsph_configure_program(paint_app)
 # its screenshot. Exit code 77 (no X server can be started) is reported as skipped.
 if(PAINTSPH_BUILD_TESTS)
   add_executable(check_screenshot check_screenshot.cpp)
-  target_link_libraries(check_screenshot PRIVATE paintsph::paintsph)
+  target_link_libraries(check_screenshot PRIVATE paint_session)
   paintsph_configure_program(check_screenshot)
   add_test(NAME "paint_app: strokes under Xvfb"
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_xvfb_test.sh $<TARGET_FILE:paint_app> $<TARGET_FILE:check_screenshot>

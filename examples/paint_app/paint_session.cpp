@@ -191,7 +191,7 @@ struct paint_session::impl {
   ps::drag_handle handle;
   vec3 cursor = vec3::Zero();
   ps::image picture;
-  std::vector<real> layer;
+  std::vector<real> layer, blurred;
 
   explicit impl(const session_settings& s) : st(s), sim(make_sim(paint_kind::ink, s)), km(km_of(s)), brush(s.brush_radius) {
     std::visit([&](const auto& sm) { view = ps::scenes::view_of_paper(sm, static_cast<real>(st.pixel)); }, sim);
@@ -354,6 +354,19 @@ const ps::image& paint_session::render(bool particles) {
         const auto v = live.values();
         m.layer.resize(m.dried.size());
         for (std::size_t q = 0; q < m.layer.size(); ++q) m.layer[q] = m.dried[q] + v[q];
+        // A [1 2 1] / 4 filter along both axes: particles one spacing (two pixels) apart deposit into the paper map
+        // cell by cell, and this removes that lattice's checkerboard while keeping the pigment per stroke.
+        const std::size_t w = width(), h = height();
+        m.blurred.resize(m.layer.size());
+        for (int pass = 0; pass < 2; ++pass) {
+          const std::size_t step = pass == 0 ? pigment_count : w * pigment_count, n = pass == 0 ? w : h;
+          for (std::size_t q = 0; q < m.layer.size(); ++q) {
+            const std::size_t i = pass == 0 ? (q / pigment_count) % w : q / (w * pigment_count);
+            const real c = m.layer[q], a = i > 0 ? m.layer[q - step] : c, b = i + 1 < n ? m.layer[q + step] : c;
+            m.blurred[q] = real(0.25) * (a + b) + real(0.5) * c;
+          }
+          std::swap(m.layer, m.blurred);
+        }
         ps::render::km_input in;
         in.width = width();
         in.height = height();
