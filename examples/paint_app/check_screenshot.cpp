@@ -3,7 +3,7 @@
 //
 //   check_screenshot SHOT.png EXPECT_FILE [--scale S]
 //
-// The canvas is the top-left session width x height pixels times --scale (3, the app's default) of the screenshot;
+// The canvas is the top-left session width x height pixels times --scale (4, the app's default) of the screenshot;
 // the paper colour is the session's (paint_session::paper_colour()). A stroke segment passes when at least 90% of
 // its 25 samples are of the class (its ends may be soft); a paper segment when all are paper (each channel within 6).
 #include <cmath>
@@ -35,7 +35,7 @@ int main(int argc, char** argv) try {
     fmt::print(stderr, "usage: check_screenshot SHOT.png EXPECT_FILE [--scale S]\n");
     return 2;
   }
-  const int scale = argc == 5 ? std::atoi(argv[4]) : 3;
+  const int scale = argc == 5 ? std::atoi(argv[4]) : 4;
   if (scale < 1 || scale > 8) {
     fmt::print(stderr, "check_screenshot: --scale needs a whole number in [1, 8], got '{}'\n", argv[4]);
     return 2;

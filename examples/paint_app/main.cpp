@@ -47,7 +47,7 @@ constexpr int panel_width = 280;  // window pixels right of the canvas
 struct options {
   std::filesystem::path script, screenshot, out = ".";
   long frames = 0;  // 0 = until the window closes
-  int scale = 3;
+  int scale = 4;
   double budget = 0.025;
   bool budget_given = false;
   int threads = 0;

@@ -80,7 +80,10 @@ any_sim make_sim(paint_kind k, const session_settings& st) {
   switch (k) {
     case paint_kind::ink: {
       // The seed program's ink (examples/ink_painting): Clavet relaxation and impulses, a draggy canvas.
-      ss.max_dt = real(1) / 240;
+      // Three fixed sub-steps per 1/60 s frame: Clavet's relaxation is position based and holds a 20k-particle block
+      // together there (at 1/120 s a third of it flew off the canvas within a second), where the adaptive limits
+      // took 15 sub-steps per frame.
+      ss.fixed_dt = real(1) / 180;
       ps::simulation_builder<ink_policies> b;
       b.settings(ss)
           .add_wall(plate(st))

@@ -60,7 +60,7 @@ struct session_settings {
   double canvas_width = 0.24;          ///< canvas extent along u (world x), m, in [0.02, 2]
   double canvas_height = 0.16;         ///< canvas extent along v (world z), m, in [0.02, 2]
   double spacing = 1.5e-3;             ///< particle spacing, m, in [5e-4, 0.01]
-  double pixel = 0.75e-3;              ///< edge of one image pixel (one paper map cell), m, in [spacing / 4, spacing * 2]
+  double pixel = 1.0e-3;               ///< edge of one image pixel (one paper map cell), m, in [spacing / 4, spacing * 2]
   double brush_radius = 4e-3;          ///< radius of the brush's nozzle, m, in [spacing, 0.05]
   double flow_speed = 0.1;             ///< exit speed of paint from the brush, m/s, in [0.01, 2]; rate = pi r^2 flow_speed
   double concentration = 0.1;          ///< pigment mass fraction of the paints, in (0, 1]
