@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages paintsph needs to build, test and run its demo, when they are missing.
-# Run as root (or as a user who can sudo). Usage: scripts/install_deps.sh [--plots] [--fuzz]
+# Run as root (or as a user who can sudo). Usage: scripts/install_deps.sh [--plots] [--fuzz] [--app]
 #   --plots  also install python3-matplotlib, used by the sweep charts
 #   --fuzz   also install clang 16 and its libFuzzer runtime, used by scripts/fuzz.sh (and so by scripts/test.sh)
+#   --app    also install GLFW, OpenGL, Dear ImGui, Xvfb and Mesa's software OpenGL: examples/paint_app and its headless
+#            test under Xvfb (scripts/test.sh asks for them)
 set -euo pipefail
 
 # git: scripts/test.sh checks the formatting of the files git tracks.
@@ -12,7 +14,9 @@ for arg in "$@"; do
   case "$arg" in
     --plots) packages+=(python3 python3-matplotlib) ;;
     --fuzz) packages+=(clang-16 libclang-rt-16-dev) ;;
-    *) echo "paintsph: unknown option $arg (use --plots or --fuzz)" >&2; exit 2 ;;
+    # xauth: xvfb-run needs it; libgl1-mesa-dri: Mesa's llvmpipe, the software OpenGL the test uses under Xvfb.
+    --app) packages+=(libglfw3-dev libgl-dev libimgui-dev xvfb xauth libgl1-mesa-dri) ;;
+    *) echo "paintsph: unknown option $arg (use --plots, --fuzz or --app)" >&2; exit 2 ;;
   esac
 done
 

@@ -7,7 +7,8 @@
 # Usage: scripts/test.sh [--no-sanitize]
 set -euo pipefail
 cd "$(dirname "$0")/.."
-scripts/install_deps.sh
+# --app: GLFW, OpenGL, Dear ImGui, Xvfb and Mesa for examples/paint_app and its headless window test.
+scripts/install_deps.sh --app
 jobs=$(nproc)
 start=$SECONDS
 # CPU seconds (user + sys) used by finished child processes, from bash's `times`; with the wall time it shows
@@ -60,6 +61,12 @@ stage "Release build (warnings are errors)"
 cmake -S . -B build/ci-release -G Ninja -DCMAKE_BUILD_TYPE=Release -DPAINTSPH_WERROR=ON >/dev/null
 cmake --build build/ci-release -j "$jobs"
 stage "Release tests"
+# The paint app's window test needs an X server; without one it reports itself skipped (ctest SKIP_RETURN_CODE).
+if command -v xvfb-run >/dev/null 2>&1 && xvfb-run -a true >/dev/null 2>&1; then
+  echo "paint_app: the window test runs under Xvfb with Mesa's software OpenGL"
+else
+  echo "paintsph: no X server can be started here (xvfb-run); the paint_app window test will be reported as skipped" >&2
+fi
 ctest --test-dir build/ci-release --output-on-failure -j "$jobs" --timeout 900
 
 stage "fuzz targets (clang, 4 s each)"
