@@ -3,13 +3,16 @@
 // are simulated in full (no frame budget) and rendered to RGBA (Kubelka-Munk), as the app does every frame.
 //
 //   paint_bench [--paint ink|watercolor|acrylic] [--particles N] [--frames N] [--threads N]
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <ctime>
 #include <memory>
 #include <numbers>
 #include <string>
 #include <string_view>
+#include <thread>
 
 #include <fmt/format.h>
 #include <oneapi/tbb/global_control.h>
@@ -80,6 +83,7 @@ int main(int argc, char** argv) try {
   std::size_t substeps = 0, n_sum = 0;
   paintsph::stage_times times;
   const auto t0 = std::chrono::steady_clock::now();
+  const std::clock_t c0 = std::clock();
   for (long f = 0; f < frames; ++f) {
     const double phi = 2 * std::numbers::pi * static_cast<double>(f) / 120.0;
     session.move(0.5 + 0.3 * side * std::cos(phi), 0.5 + 0.3 * side * std::sin(phi));
@@ -99,6 +103,9 @@ int main(int argc, char** argv) try {
     n_sum += session.particle_count();
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  // Processor time of this process (all its threads): on a machine shared with other work the wall time shows the
+  // share we got, the processor time what the frames cost.
+  const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
   const auto fr = static_cast<double>(frames);
   fmt::print(
       "paint_bench: {} with {} threads: {:.1f} frames/s of 1/60 s ({:.1f} ms per frame: simulation {:.1f} ms, render {:.1f} ms), "
@@ -110,6 +117,10 @@ int main(int argc, char** argv) try {
       "absorption + removal {:.1f}, integration {:.1f}\n",
       1e3 * times.neighbors / fr, 1e3 * times.density / fr, 1e3 * times.pressure / fr, 1e3 * times.viscosity / fr,
       1e3 * times.diffusion / fr, 1e3 * times.absorption / fr, 1e3 * times.integrate / fr);
+  const double workers =
+      static_cast<double>(threads > 0 ? static_cast<unsigned>(threads) : std::max(1u, std::thread::hardware_concurrency()));
+  fmt::print("  processor time {:.1f} ms per frame: {:.1f} frames/s if each of the {} threads had a core to itself\n", 1e3 * cpu / fr,
+             fr / cpu * workers, workers);
   return 0;
 } catch (const std::exception& e) {
   fmt::print(stderr, "paint_bench: {}\n", e.what());
