@@ -80,7 +80,7 @@ int main(int argc, char** argv) try {
   session.press_paint(0.5 + 0.3 * side, 0.5);
   session.set_pigment(1);
   double sim = 0, render = 0;
-  std::size_t substeps = 0, n_sum = 0;
+  std::size_t substeps = 0, n_sum = 0, flagged = 0;
   paintsph::stage_times times;
   const auto t0 = std::chrono::steady_clock::now();
   const std::clock_t c0 = std::clock();
@@ -90,6 +90,7 @@ int main(int argc, char** argv) try {
     const paint_app::frame_report r = session.step(1.0 / 60);
     sim += r.seconds;
     substeps += r.step.substeps;
+    flagged += r.step.pressure_not_converged || r.step.non_finite_state || r.step.dt_at_minimum ? 1 : 0;
     times.neighbors += r.step.times.neighbors;
     times.density += r.step.times.density;
     times.pressure += r.step.times.pressure;
@@ -119,8 +120,10 @@ int main(int argc, char** argv) try {
       1e3 * times.diffusion / fr, 1e3 * times.absorption / fr, 1e3 * times.integrate / fr);
   const double workers =
       static_cast<double>(threads > 0 ? static_cast<unsigned>(threads) : std::max(1u, std::thread::hardware_concurrency()));
-  fmt::print("  processor time {:.1f} ms per frame: {:.1f} frames/s if each of the {} threads had a core to itself\n", 1e3 * cpu / fr,
-             fr / cpu * workers, workers);
+  fmt::print(
+      "  processor time {:.1f} ms per frame: {:.1f} frames/s if each of the {} threads had a core to itself; {} frames flagged (pressure "
+      "not converged, non-finite or dt at minimum)\n",
+      1e3 * cpu / fr, fr / cpu * workers, workers, flagged);
   return 0;
 } catch (const std::exception& e) {
   fmt::print(stderr, "paint_bench: {}\n", e.what());

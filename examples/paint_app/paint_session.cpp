@@ -106,9 +106,17 @@ any_sim make_sim(paint_kind k, const session_settings& st) {
       ps::absorption::lucas_washburn::settings_type a;
       a.map_cell = static_cast<real>(st.pixel);
       b.settings(ss).add_paper(paper, plate(st)).absorption(a);
+      // Sub-steps twice the library's default limits (PCISPH's gravity limit 0.1 sqrt(h/g) = 1.7 ms and the force
+      // limit 0.2 sqrt(h/|a|)): the paint is a film two particles thick, far from the deep columns that made 0.05 the
+      // default, and paint_bench's 20k-particle frames ran unflagged at them (10 sub-steps per frame instead of 20).
+      ps::pressure::pcisph::settings_type pc;
+      pc.gravity_dt_factor = real(0.1);
+      b.pressure(pc);
+      ss.force_factor = real(0.2);
+      b.settings(ss);
       ps::fluid_material w;
       w.name = "watercolor";
-      w.kinematic_viscosity = real(1e-4);  // 100 x water's (gum arabic): at 1e-6 a thin film runs off the canvas before it soaks in
+      w.kinematic_viscosity = real(3e-5);  // 30 x water's (gum arabic): at 1e-6 a thin film ran off the canvas before it soaked in
       w.dynamic_viscosity = real(1e-3);
       w.diffusivity = real(2e-6);
       w.absorbable_fraction = 1;
