@@ -123,13 +123,21 @@ any_sim make_sim(paint_kind k, const session_settings& st) {
       return any_sim(std::in_place_index<1>, finish(b, st, w));
     }
     case paint_kind::acrylic: {
-      // Thick acrylic: the paper's Pollock binder (Table 1: mu_v = 80 Pa s, mu_e = 1000 Pa) with ten times less
-      // viscosity, so that a stroke settles into ridges within a second instead of standing still.
+      // Thick acrylic: the paper's Pollock binder (Table 1: mu_v = 80 Pa s, mu_e = 1000 Pa) made 40 times less viscous
+      // (2 Pa s) and 10 times less elastic (100 Pa): a stroke settles within a second instead of standing still, and
+      // the elastic wave limit h / sqrt(mu_e) no longer takes 25 sub-steps per frame (0.7 s per frame at 4k particles).
       ps::simulation_builder<acrylic_policies> b;
       b.settings(ss).add_wall(plate(st));
       ps::fluid_material m = ps::elasticity::pollock_binder();
       m.name = "acrylic";
-      m.kinematic_viscosity = real(0.008);
+      m.kinematic_viscosity = real(0.002);
+      m.elasticity = real(0.1);
+      // The watercolor's sub-step limits (see there): 10 sub-steps per frame instead of 25, no flagged frame.
+      ps::pressure::pcisph::settings_type pc;
+      pc.gravity_dt_factor = real(0.1);
+      b.pressure(pc);
+      ss.force_factor = real(0.2);
+      b.settings(ss);
       return any_sim(std::in_place_index<2>, finish(b, st, m));
     }
   }
