@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -61,7 +62,7 @@ struct options {
   std::exit(error.empty() ? 0 : 2);
 }
 
-double number(std::string_view flag, const std::string& v, double lo, double hi) {
+double number(std::string_view flag, const std::string& v, double lo, double hi, bool whole = false) {
   std::size_t used = 0;
   double x = 0;
   try {
@@ -69,7 +70,8 @@ double number(std::string_view flag, const std::string& v, double lo, double hi)
   } catch (const std::exception&) {
     used = 0;
   }
-  if (used != v.size() || !(x >= lo && x <= hi)) usage(fmt::format("{} needs a number in [{}, {}], got '{}'", flag, lo, hi, v));
+  if (used != v.size() || !(x >= lo && x <= hi) || (whole && x != std::floor(x)))
+    usage(fmt::format("{} needs a {} in [{}, {}], got '{}'", flag, whole ? "whole number" : "number", lo, hi, v));
   return x;
 }
 
@@ -87,14 +89,14 @@ options parse(int argc, char** argv) {
     } else if (f == "--out") {
       o.out = v;
     } else if (f == "--frames") {
-      o.frames = static_cast<long>(number(f, v, 1, 1e7));
+      o.frames = static_cast<long>(number(f, v, 1, 1e7, true));
     } else if (f == "--scale") {
-      o.scale = static_cast<int>(number(f, v, 1, 8));
+      o.scale = static_cast<int>(number(f, v, 1, 8, true));
     } else if (f == "--budget") {
       o.budget = number(f, v, 0, 1);
       o.budget_given = true;
     } else if (f == "--threads") {
-      o.threads = static_cast<int>(number(f, v, 1, 1024));
+      o.threads = static_cast<int>(number(f, v, 1, 1024, true));
     } else {
       usage(fmt::format("unknown option '{}'", f));
     }
