@@ -57,6 +57,38 @@ TEST_CASE("checkpoint: a restored simulation continues bitwise as the saved one 
   SECTION("Clavet ink with springs") { check_round_trip(simulation_test::ink, 10, 10); }
 }
 
+TEST_CASE(
+    "checkpoint: a state from before the first frame restores into a stepped simulation, and a mid-run state "
+    "into one that never stepped",
+    "[simulation][checkpoint]") {
+  // The paper map is built on the first sub-step: its geometry is part of the state (before, a start state
+  // restored into a stepped simulation kept the stepped map's geometry, and a mid-run state restored into a fresh
+  // simulation left lucas_washburn's per-cell scratch unsized).
+  using pol = ps::policies<ps::neighbor::uniform_grid, ps::pressure::pcisph, ps::viscosity::explicit_laplacian, ps::elasticity::none,
+                           ps::diffusion::fick, ps::absorption::lucas_washburn>;
+  auto a = simulation_test::paint_on_paper<pol>();
+  const auto start = a.save_state();
+  const auto start_hash = ps::state_hash(a);
+  for (int f = 0; f < 3; ++f) (void)a.advance(frame);
+  a.restore_state(start);
+  CHECK(ps::state_hash(a) == start_hash);
+  CHECK(a.save_state() == start);
+  auto fresh = simulation_test::paint_on_paper<pol>();
+  for (int f = 0; f < 3; ++f) {
+    (void)a.advance(frame);
+    (void)fresh.advance(frame);
+  }
+  CHECK(ps::state_hash(a) == ps::state_hash(fresh));
+  CHECK(a.save_state() == fresh.save_state());
+  const auto mid = a.save_state();
+  for (int f = 0; f < 2; ++f) (void)a.advance(frame);
+  auto never_stepped = simulation_test::paint_on_paper<pol>();
+  never_stepped.restore_state(mid);
+  for (int f = 0; f < 2; ++f) (void)never_stepped.advance(frame);
+  CHECK(ps::state_hash(never_stepped) == ps::state_hash(a));
+  CHECK(never_stepped.save_state() == a.save_state());
+}
+
 TEST_CASE("checkpoint: the saved state holds what the simulation carries", "[simulation][checkpoint]") {
   auto sim = simulation_test::ink();
   for (int f = 0; f < 10; ++f) (void)sim.advance(frame);

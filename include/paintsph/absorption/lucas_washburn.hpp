@@ -185,6 +185,8 @@ class lucas_washburn {
       offer_.assign(cover_.size(), 0.0);
     }
     const paper_map& map = sheet_.map();
+    // Scratch per cell; a sheet restored by restore_state() into a simulation that never stepped has none yet.
+    if (cover_.size() != map.cell_count()) cover_.assign(map.cell_count(), cell_sum{});
     const double dt = static_cast<double>(ctx.dt);
 
     const auto x = f.positions();

@@ -39,6 +39,12 @@ struct paper_map_spec {
   /// The spec whose cells cover [lo, hi] in x and z (lo.y() ignored), m; surface at surface_y. Throws config_error
   /// for a cell outside [1e-7, 1] m, a non-finite corner, or more than 16384 cells on an axis.
   [[nodiscard]] static paper_map_spec covering(const vec3& lo, const vec3& hi, real cell, real surface_y);
+
+  /// Lists the members for save_state() (the struct has padding, which is not saved).
+  template <class Archive>
+  void state(Archive& a) {
+    a(origin, cell, columns, rows, surface_y);
+  }
 };
 
 /// Pigment, residue and wetness over a sheet. See the file comment for the layout and units.
@@ -112,7 +118,7 @@ class paper_map {
   /// (core/state_archive.hpp).
   template <class Archive>
   void state(Archive& a) {
-    a(pigments_, pigment_, pigment_exact_, residue_, wetness_, wetness_exact_);
+    a(spec_, pigments_, pigment_, pigment_exact_, residue_, wetness_, wetness_exact_);
   }
 
  private:
