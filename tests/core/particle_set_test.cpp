@@ -127,8 +127,7 @@ TEST_CASE("particle_set finds every id in O(1) through reorder, removal, appendi
   check_table(copy);
 }
 
-TEST_CASE("particle_set: an added field follows its particles through adding, reordering, removal and copies",
-          "[particle_set][fields]") {
+TEST_CASE("particle_set: an added field follows its particles through adding, reordering, removal and copies", "[particle_set][fields]") {
   ps::particle_set s(0);
   for (int i = 0; i < 10; ++i) s.add(ps::vec3(static_cast<real>(i), 0, 0), 1, 0);
   const std::size_t tag = s.add_field("test.tag", 2);
