@@ -1,8 +1,9 @@
 // Pigment is conserved by the diffusion update over long runs in the float build (issue 19, items 4 and 5): a
-// tray of paint, half of it pigmented at c = 0.25, diffusing for 10,000 sub-steps under fick and curvature_fick.
+// tray of paint, half of it pigmented at c = 0.25, diffusing for 20,000 sub-steps under fick and curvature_fick.
 // Without the carried rounding remainder ("diffusion.remainder") the float update created pigment: 2.2e-5 of it
 // over 1e5 sub-steps in the Pollock scene (docs/validation.md, "Soak and stress"), and in this test 1.5e-5 (fick)
-// and 6.4e-6 (curvature_fick) over 20,000 sub-steps; with it, 6.3e-10 and 1.8e-9.
+// and 6.4e-6 (curvature_fick) over 20,000 sub-steps; with it, 6.3e-10 and 1.8e-9. (Over 10,000 sub-steps the plain
+// update drifted 2.0e-6 and 4.0e-7, so a shorter run would not tell curvature_fick's fix from no fix.)
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -47,10 +48,10 @@ double drift_after(std::size_t substeps) {
 }
 }  // namespace
 
-TEST_CASE("diffusion: pigment is conserved to 1e-6 over 10,000 float sub-steps", "[diffusion][drift]") {
-  const double fick = drift_after<ps::diffusion::fick>(10000);
-  const double curvature = drift_after<ps::diffusion::curvature_fick>(10000);
-  std::printf("pigment drift over 10,000 sub-steps: fick %.2e, curvature_fick %.2e\n", fick, curvature);
+TEST_CASE("diffusion: pigment is conserved to 1e-6 over 20,000 float sub-steps", "[diffusion][drift]") {
+  const double fick = drift_after<ps::diffusion::fick>(20000);
+  const double curvature = drift_after<ps::diffusion::curvature_fick>(20000);
+  std::printf("pigment drift over 20,000 sub-steps: fick %.2e, curvature_fick %.2e\n", fick, curvature);
   CHECK(std::abs(fick) < 1e-6);
   CHECK(std::abs(curvature) < 1e-6);
 }
