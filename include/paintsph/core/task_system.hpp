@@ -32,8 +32,9 @@ class task_system {
   /// Calls body(context, b, e) for disjoint ranges [b, e) that together cover [0, count) exactly once, on any
   /// threads (the calling one included) and in any order, and returns when every call has returned. A range may
   /// be as small as one block; count >= 1. The calls of one run() may proceed at the same time: they write
-  /// disjoint data. Called from one thread at a time per simulation; a body never calls run() (nested loops
-  /// inside a block run serially).
+  /// disjoint data. A simulation calls run() from the thread that steps it, so simulations sharing a task system
+  /// and stepped on different threads call it concurrently; a body never calls run() (a loop inside a block runs
+  /// serially).
   virtual void run(std::size_t count, task_body body, void* context) = 0;
 
  protected:
