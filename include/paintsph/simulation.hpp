@@ -514,32 +514,31 @@ class basic_simulation {
     a(time_, carried_, steps_, outside_, force_a2_, fluid_, boundary_);
     policy_state(a);
   }
+  // Calls f(policy) for each slot's policy object, in slot order.
+  template <class F>
+  void for_each_policy(F&& f) {
+    f(pressure_);
+    f(viscosity_);
+    f(elasticity_);
+    f(diffusion_);
+    f(absorption_);
+    f(surface_tension_);
+  }
+
   // The policies' part of it (also the NaN roll-back's).
   template <class Archive>
   void policy_state(Archive& a) {
-    const auto one = [&](auto& policy) {
+    for_each_policy([&](auto& policy) {
       if constexpr (requires { policy.state(a); }) policy.state(a);
-    };
-    one(pressure_);
-    one(viscosity_);
-    one(elasticity_);
-    one(diffusion_);
-    one(absorption_);
-    one(surface_tension_);
+    });
   }
 
   // Lets each policy add its per-particle fields (a member add_fields(particle_set&), optional); the builder calls
   // it once, after copying the policies in.
   void add_policy_fields() {
-    const auto one = [&](auto& policy) {
+    for_each_policy([&](auto& policy) {
       if constexpr (requires { policy.add_fields(fluid_); }) policy.add_fields(fluid_);
-    };
-    one(pressure_);
-    one(viscosity_);
-    one(elasticity_);
-    one(diffusion_);
-    one(absorption_);
-    one(surface_tension_);
+    });
   }
 
   // Wall-clock seconds since `start`.

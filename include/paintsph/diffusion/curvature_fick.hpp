@@ -98,7 +98,7 @@ class curvature_fick {
     kappa_.resize(c.size());
     std::span<real> src = c, dst = scratch_;
     const real g0 = settings.gradient_floor / h;
-    const std::span<real> remainder = remainder_field_ < f.added_field_count() ? f.field(remainder_field_) : std::span<real>{};
+    const std::span<real> remainder = remainder_values(f, remainder_field_);
     for (std::size_t s = 0; s < n; ++s) {
       dispatch(k, [&]<std::size_t KC>() {
         curvature_pass<KC>(x, nl, src, k, g0, ctx.periodic);
@@ -113,10 +113,7 @@ class curvature_fick {
 
   /// In float builds, adds the particle field "diffusion.remainder" (one real per pigment) that carries each
   /// update's rounding error to the next (add_carried); double builds need none. The builder calls it.
-  void add_fields(particle_set& f) {
-    if constexpr (!is_double_precision)
-      if (f.pigment_count() > 0) remainder_field_ = f.add_field("diffusion.remainder", f.pigment_count());
-  }
+  void add_fields(particle_set& f) { remainder_field_ = add_remainder_field(f); }
 
   /// no_dt_limit when sub-cycling, else dt_factor h^2 / max_diffusivity, s.
   template <class Ctx>

@@ -64,15 +64,12 @@ class fick {
     real limit = settings.dt_factor * h * h / d_max;
     if (row > real(0)) limit = std::min(limit, real(0.5) / row);
     last_limit_ = limit;
-    run_subcycles(f.concentrations(), carried_remainder(f), nl, k, ctx.dt, limit);
+    run_subcycles(f.concentrations(), remainder_values(f, remainder_field_), nl, k, ctx.dt, limit);
   }
 
   /// In float builds, adds the particle field "diffusion.remainder" (one real per pigment) that carries each
   /// update's rounding error to the next (add_carried); double builds need none. The builder calls it.
-  void add_fields(particle_set& f) {
-    if constexpr (!is_double_precision)
-      if (f.pigment_count() > 0) remainder_field_ = f.add_field("diffusion.remainder", f.pigment_count());
-  }
+  void add_fields(particle_set& f) { remainder_field_ = add_remainder_field(f); }
 
   /// no_dt_limit when sub-cycling, else dt_factor h^2 / D_max, s.
   template <class Ctx>
@@ -104,10 +101,6 @@ class fick {
     real d = 0;
     for (const auto& m : ctx.materials) d = std::max(d, m.diffusivity);
     return d;
-  }
-
-  std::span<real> carried_remainder(particle_set& f) const {
-    return remainder_field_ < f.added_field_count() ? f.field(remainder_field_) : std::span<real>{};
   }
 
   void run_subcycles(std::span<real> c, std::span<real> remainder, const neighbor::neighbor_lists& nl, std::size_t k, real dt, real limit) {

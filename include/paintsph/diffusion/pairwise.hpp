@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "paintsph/core/parallel.hpp"
+#include "paintsph/core/particle_set.hpp"
 #include "paintsph/core/vec.hpp"
 #include "paintsph/neighbor/uniform_grid.hpp"
 
@@ -158,6 +159,20 @@ inline constexpr real flush_threshold = real(1e-30);
   const real sum = flush_tiny(c + b);
   *remainder = b - (sum - c);
   return sum;
+}
+
+/// Adds the particle field "diffusion.remainder" (one real per pigment) that add_carried() keeps, in float builds
+/// with pigments; returns its handle, or particle_set::no_field (double builds need none: their drift was 1e-14).
+inline std::size_t add_remainder_field(particle_set& f) {
+  if constexpr (is_double_precision)
+    return particle_set::no_field;
+  else
+    return f.pigment_count() > 0 ? f.add_field("diffusion.remainder", f.pigment_count()) : particle_set::no_field;
+}
+
+/// The remainders of add_remainder_field()'s handle, or an empty span for no_field (the update then rounds).
+[[nodiscard]] inline std::span<real> remainder_values(particle_set& f, std::size_t handle) {
+  return handle < f.added_field_count() ? f.field(handle) : std::span<real>{};
 }
 
 namespace detail {
