@@ -93,9 +93,12 @@ if [[ "${1:-}" != "--no-sanitize" ]]; then
   stage "ThreadSanitizer tests"
   # GCC 12's TSan runtime cannot map its shadow memory on kernels with more address randomisation (vm.mmap_rnd_bits
   # above 28); there the programs stop at start-up, and running them with ASLR off (setarch -R) is the known fix.
+  # A program that starts lists its test names. (Catch2 2.x exits with the number of tests listed, so the exit code
+  # says nothing; the output is checked instead.)
+  tsan_starts() { local out; out=$("$@" build/ci-tsan/tests/test_core --list-test-names-only 2>&1 || true); [[ $out == *fnv1a_64* ]]; }
   tsan_run=()
-  if ! build/ci-tsan/tests/test_core --list-test-names-only >/dev/null 2>&1; then
-    if setarch "$(uname -m)" -R build/ci-tsan/tests/test_core --list-test-names-only >/dev/null 2>&1; then
+  if ! tsan_starts; then
+    if tsan_starts setarch "$(uname -m)" -R; then
       echo "paintsph: TSan programs need ASLR off on this kernel (vm.mmap_rnd_bits = $(cat /proc/sys/vm/mmap_rnd_bits 2>/dev/null || echo '?')): running them under setarch -R"
       tsan_run=(setarch "$(uname -m)" -R)
     else
