@@ -11,9 +11,9 @@
 // into the fluid and took out of it, summed in double: the initial contents and every emitted or released batch
 // (added), and every particle the scene removed or the simulation removed for leaving the domain
 // (settings.remove_outside; removed). What the simulation holds (measure(): fluid + paper map) plus `removed`
-// must then equal `added`; the difference is the library's conservation drift. Tracking costs an O(N) pass per
-// frame for scenes with remove_outside (the ids and contents before each advance), nothing otherwise; the
-// speed runs of scene_runner leave it off.
+// must then equal `added`; the difference is the library's conservation drift. What remove_outside took comes from
+// the simulation's own tally (basic_simulation::removed_outside(), summed as each particle goes), so tracking costs
+// nothing per frame; the speed runs of scene_runner leave it off anyway.
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -55,11 +55,6 @@ inline std::filesystem::path source_root() {
 struct scene_ledger {
   paintsph::scenes::painting_totals added;    ///< the contents at track_conservation() plus every emitted or released batch
   paintsph::scenes::painting_totals removed;  ///< particles the scene removed (fallen off its sheet) or remove_outside removed
-  /// Frames in which remove_outside removed particles while absorption also removed some: the removed ones
-  /// were counted as removed_outside although some may have been absorbed (their content is then in the paper
-  /// as well, and the drift of that frame is overstated). 0 for every shipped scene (viscoelastic, the only one
-  /// with remove_outside, has no absorption).
-  std::size_t ambiguous_frames = 0;
 };
 
 /// The whole state's contents and energy, in double.
@@ -151,10 +146,8 @@ class basic_scene_run final : public scene_run {
   paintsph::step_report frame(std::size_t index) override {
     scene_ledger* ledger = tracking_ ? &ledger_ : nullptr;
     hooks_.before(sim_, index, ledger);
-    const bool watch = tracking_ && sim_.settings().remove_outside;
-    if (watch) remember();
     const paintsph::step_report r = sim_.advance(frame_length_);
-    if (watch && r.removed_outside > 0) account_removed(r);
+    if (tracking_ && r.removed_outside > 0) account_removed();
     hooks_.after(sim_, ledger);
     return r;
   }
@@ -192,43 +185,26 @@ class basic_scene_run final : public scene_run {
     ledger_ = {};
     ledger_.added = paintsph::scenes::measure_totals(sim_);
     ledger_.removed.pigment.assign(ledger_.added.pigment.size(), 0.0);
+    seen_ = sim_.removed_outside();
     tracking_ = true;
   }
 
  private:
-  // The ids and contents of the fluid before an advance, to find what remove_outside took (by id).
-  void remember() {
-    const auto& f = sim_.particles();
-    before_ids_.assign(f.ids().begin(), f.ids().end());
-    before_.clear();
-    const std::size_t k = f.pigment_count();
-    before_.reserve(f.size() * (k + 2));
-    for (std::size_t i = 0; i < f.size(); ++i) {
-      const double m = static_cast<double>(f.masses()[i]);
-      before_.push_back(m);
-      before_.push_back(m / static_cast<double>(sim_.materials()[f.materials()[i]].rest_density));
-      for (std::size_t q = 0; q < k; ++q) before_.push_back(m * static_cast<double>(f.concentration(i)[q]));
-    }
-  }
-  void account_removed(const paintsph::step_report& r) {
-    const auto& f = sim_.particles();
-    const std::size_t k = f.pigment_count(), stride = k + 2;
+  // Adds what remove_outside took in the last frame (the simulation's own tally, at the moment of removal).
+  void account_removed() {
+    const paintsph::removed_contents& now = sim_.removed_outside();
     auto& t = ledger_.removed;
-    if (t.pigment.size() < k) t.pigment.resize(k, 0.0);
-    if (r.absorbed > 0) ++ledger_.ambiguous_frames;
-    for (std::size_t i = 0; i < before_ids_.size(); ++i) {
-      if (f.find(before_ids_[i]) < f.size()) continue;
-      const double* c = before_.data() + i * stride;
-      t.liquid_mass += c[0];
-      t.liquid_volume += c[1];
-      for (std::size_t q = 0; q < k; ++q) t.pigment[q] += c[2 + q];
-    }
+    if (t.pigment.size() < now.pigment.size()) t.pigment.resize(now.pigment.size(), 0.0);
+    t.liquid_mass += now.mass - seen_.mass;
+    t.liquid_volume += now.volume - seen_.volume;
+    for (std::size_t q = 0; q < now.pigment.size(); ++q)
+      t.pigment[q] += now.pigment[q] - (q < seen_.pigment.size() ? seen_.pigment[q] : 0.0);
+    seen_ = now;
   }
 
   Sim sim_;
   Hooks hooks_;
-  std::vector<paintsph::particle_id> before_ids_;
-  std::vector<double> before_;  // per particle: mass, volume, K pigment masses
+  paintsph::removed_contents seen_;  // sim_.removed_outside() at the last account_removed() or track_conservation()
 };
 
 /// Hooks of a scene without per-frame work: the plain state hash.
@@ -440,8 +416,8 @@ inline std::unique_ptr<scene_run> make_drop_on_paper() {
 
 /// pollock: scenes::pollock (Figure 6) on the canvas of tests/scenes/pollock_test.cpp at 2.5 mm: three moving
 /// nozzles pour and drip acrylic onto a canvas (implicit viscosity, von Mises, curvature Fick); scene.emit() adds
-/// the paint before every frame. The nozzles never stop: the particle count grows by about 2,000 per simulated
-/// second.
+/// the paint before every frame. They pour for 2 s (about 2,000 particles per simulated second; scene_runner's
+/// 20 frames are all pouring), then the painting settles for as long as the run goes.
 inline std::unique_ptr<scene_run> make_pollock() {
   namespace ps = paintsph;
   using ps::real;
@@ -451,6 +427,7 @@ inline std::unique_ptr<scene_run> make_pollock() {
   scene.nozzle_height = real(0.04);
   scene.sweep = real(0.6);
   scene.path_frequency = real(8);
+  scene.pour_duration = real(2);
   ps::simulation_builder<ps::scenes::pollock_policies> b;
   scene.configure(b);
   auto sim = b.build();

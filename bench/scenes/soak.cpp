@@ -167,7 +167,6 @@ struct soak_result {
   double dt_min = std::numeric_limits<double>::max();  // smallest sub-step, s
   std::array<flag_count, 7> flags = fresh_flags();
   bool cut_short = false;  // stopped at --budget-seconds
-  std::size_t ambiguous_frames = 0;
   std::vector<std::string> failures;
 };
 
@@ -248,7 +247,6 @@ soak_result soak(std::string_view name, paintsph_bench::scene_run& run, std::siz
     r.rss_warm = r.rss_max_after_warm = r.rss_end;
     r.fluid_warm = r.fluid_end;
   }
-  r.ambiguous_frames = run.ledger().ambiguous_frames;
 
   // The verdict.
   for (const flag_count& c : r.flags)
@@ -267,8 +265,6 @@ soak_result soak(std::string_view name, paintsph_bench::scene_run& run, std::siz
                                      r.rss_warm, r.rss_max_after_warm, r.fluid_warm, r.fluid_end));
   if (r.cut_short)
     r.failures.push_back(fmt::format("cut short at --budget-seconds {} after {} of {} sub-steps", o.budget_seconds, r.substeps, target));
-  if (r.ambiguous_frames > 0)
-    r.failures.push_back(fmt::format("{} frames removed particles both outside and by absorption", r.ambiguous_frames));
 
   fmt::print("{}: {} sub-steps in {} frames, {:.3f} simulated s, {:.1f} s wall, {:.3f} CPU ms per sub-step\n", name, r.substeps, r.frames,
              r.simulated, r.wall_s, r.cpu_ms_per_substep);

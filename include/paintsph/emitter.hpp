@@ -17,7 +17,13 @@
 ///     at that speed, and at that speed consecutive layers are at least one spacing apart;
 ///   - a layer is placed only when its centre is at least one spacing from the previous layer's centre (the
 ///     one emitted before it, tracked by particle id through reorders). When the previous layer is held back
-///     (the stream piles up at the exit) the layer waits: its particles stay owed and are emitted later.
+///     (the stream piles up at the exit) the layer waits: its particles stay owed and are emitted later, one
+///     spacing behind each other, as many in one call as cross the exit during its dt (so a held stream
+///     catches up at speed / spacing layers per second);
+///   - a layer also waits while any fluid particle is closer than 0.9 spacings to one of its points (another
+///     nozzle's stream crossing this one, paint piled up to the exit): a particle placed on top of liquid makes
+///     a compression no pressure solve removes within its iteration cap (two of the Pollock scene's nozzles
+///     passing 9 mm apart compressed a particle by 7%, and PCISPH stopped at its cap of 100 iterations).
 /// Over any time T the emitted volume is rate T minus what is still owed, which is under one layer unless
 /// layers had to wait. After emitting, the nozzle moves by velocity * dt (set velocity, or call aim()
 /// every frame to follow a path).
@@ -161,10 +167,34 @@ class nozzle {
     points_.clear();
     std::size_t layers = 0;
     const real min_gap = real(0.999) * s;
+    // A layer waits while liquid is closer than `clearance` to one of its points. It is below min_gap so that the
+    // stream's own previous layer, one spacing downstream and slightly displaced by the flow, does not hold it.
+    const real clearance = real(0.9) * s;
+    // The fluid near where this call's layers can go (between the exit and speed dt upstream of it), in index order.
+    near_.clear();
+    if (rate_p > 0) {
+      const vec3 mid = settings.position - real(0.5) * speed * dt * d;
+      const real reach = real(0.5) * speed * dt + settings.radius + s;
+      for (const vec3& x : p.positions())
+        if ((x - mid).squaredNorm() < reach * reach) near_.push_back(x);
+    }
+    const auto occupied = [&](const vec3& centre) {
+      for (const vec3& q : disc_)
+        for (const vec3& x : near_)
+          if ((centre + q - x).squaredNorm() < clearance * clearance) return true;
+      return false;
+    };
+    double tau_prev = 0;
     while (rate_p > 0 && n * static_cast<double>(layers + 1) <= owed_now * (1 + 1e-12)) {
-      const double tau = std::max(0.0, (n * static_cast<double>(layers + 1) - before) / rate_p);
+      double tau = std::max(0.0, (n * static_cast<double>(layers + 1) - before) / rate_p);
+      // Layers owed from earlier calls (they had to wait) go one spacing behind each other, as many as reach
+      // the exit during dt, so that a stream held back catches up instead of falling behind for good.
+      if (layers > 0) tau = std::max(tau, tau_prev + ds / static_cast<double>(speed));
+      if (tau > static_cast<double>(dt) * (1 + 1e-9)) break;
+      tau_prev = tau;
       const vec3 centre = settings.position - speed * static_cast<real>(tau) * d;
       if (have_prev && (centre - prev).norm() < min_gap) break;  // the stream is held back: wait
+      if (occupied(centre)) break;                               // liquid at the exit: wait
       for (const vec3& q : disc_) points_.push_back(centre + q);
       prev = centre;
       have_prev = true;
@@ -201,7 +231,7 @@ class nozzle {
   [[nodiscard]] double elapsed() const noexcept { return elapsed_; }
 
  private:
-  std::vector<vec3> disc_, points_;
+  std::vector<vec3> disc_, points_, near_;
   real disc_spacing_ = 0, disc_radius_ = 0;
   vec3 disc_direction_ = vec3::Zero();
   double owed_ = 0, requested_volume_ = 0, elapsed_ = 0;

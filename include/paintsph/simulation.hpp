@@ -221,6 +221,7 @@ class basic_simulation {
     // 2-core Xeon (tests/allocation "[rollback_cost]"), of which copying positions and velocities alone is 0.6 us.
     snapshot_ = fluid_;
     snapshot_boundary_ = boundary_;
+    snapshot_removed_ = removed_;
     snapshot_policies_.clear();
     state_writer policy_writer(snapshot_policies_);
     policy_state(policy_writer);
@@ -252,6 +253,7 @@ class basic_simulation {
       if (!state_finite()) {
         fluid_ = snapshot_;
         boundary_ = snapshot_boundary_;
+        removed_ = snapshot_removed_;
         state_reader policy_reader(snapshot_policies_);
         policy_state(policy_reader);
         carried_ = carried;
@@ -274,6 +276,9 @@ class basic_simulation {
   /// Time carried into the next advance() call because it was shorter than the shortest sub-step allowed, s
   /// (the particles show the state at time() - carried_time()).
   [[nodiscard]] double carried_time() const noexcept { return carried_; }
+  /// What settings.remove_outside has removed since the simulation was built: particles, mass, volume and
+  /// pigment (step_report::removed_outside counts one call's particles).
+  [[nodiscard]] const removed_contents& removed_outside() const noexcept { return removed_; }
   /// Fluid particles (read every frame, zero copy; spans valid until the next advance()).
   [[nodiscard]] const particle_set& particles() const noexcept { return fluid_; }
   /// Fluid particles, writable between advance() calls (e.g. to set velocities).
@@ -355,7 +360,8 @@ class basic_simulation {
   }
 
   /// Format of save_state(); restore_state() refuses data of another format.
-  static constexpr std::uint32_t state_format = 2;  // 2: classes with padding are saved member by member
+  // 2: classes with padding are saved member by member; 3: removed_outside()
+  static constexpr std::uint32_t state_format = 3;
 
   /// Appends the state to `out` (a kept buffer's capacity is reused): the fluid and boundary particles (every
   /// field), the clock, the carried time, the sub-step counter, and the state every policy carries from one
@@ -511,7 +517,7 @@ class basic_simulation {
   // The state save_state() writes and restore_state() reads (core/state_archive.hpp), header excluded.
   template <class Archive>
   void state(Archive& a) {
-    a(time_, carried_, steps_, outside_, force_a2_, fluid_, boundary_);
+    a(time_, carried_, steps_, outside_, force_a2_, fluid_, boundary_, removed_);
     policy_state(a);
   }
   // Calls f(policy) for each slot's policy object, in slot order.
@@ -627,7 +633,21 @@ class basic_simulation {
           return remove_[i] != 0;
         },
         [](bool a, bool b) { return a || b; });
-    if (any) r.removed_outside += fluid_.remove_if(remove_);
+    if (!any) return;
+    const std::size_t k = fluid_.pigment_count();
+    if (removed_.pigment.size() < k) removed_.pigment.resize(k, 0.0);
+    const auto m = fluid_.masses();
+    const auto mat = fluid_.materials();
+    for (std::size_t i = 0; i < x.size(); ++i) {  // in index order: the same sums for any thread count
+      if (remove_[i] == 0) continue;
+      const double mi = static_cast<double>(m[i]);
+      ++removed_.particles;
+      removed_.mass += mi;
+      removed_.volume += mi / static_cast<double>(materials_[mat[i]].rest_density);
+      const auto c = fluid_.concentration(i);
+      for (std::size_t q = 0; q < k; ++q) removed_.pigment[q] += mi * static_cast<double>(c[q]);
+    }
+    r.removed_outside += fluid_.remove_if(remove_);
   }
 
   // Whether the neighbour policy can search periodic axes.
@@ -663,7 +683,8 @@ class basic_simulation {
   particle_set fluid_, snapshot_;
   particle_set reorder_scratch_;  // the arrays fluid_.reorder() permutes into (swapped in; kept between calls)
   boundary_set boundary_, snapshot_boundary_;
-  std::vector<std::byte> snapshot_policies_;  // the policies' state at the start of advance() (the NaN roll-back)
+  removed_contents removed_, snapshot_removed_;  // what remove_outside took (removed_outside())
+  std::vector<std::byte> snapshot_policies_;     // the policies' state at the start of advance() (the NaN roll-back)
   kernel_type kernel_;
   typename P::neighbor_type grid_, boundary_grid_;
   std::vector<vec3> indexed_boundary_;  // boundary positions when boundary_grid_ was built

@@ -4,6 +4,7 @@
 
 #include <cstddef>
 #include <limits>
+#include <vector>
 
 #include "paintsph/config.hpp"
 
@@ -68,6 +69,22 @@ struct step_report {
   /// True when any flag is set.
   [[nodiscard]] bool any_flag() const noexcept {
     return pressure_not_converged || non_finite_state || particles_left_domain || dt_at_minimum || frame_incomplete || invalid_frame_dt;
+  }
+};
+
+/// What settings.remove_outside has taken out of a simulation since it was built (basic_simulation::
+/// removed_outside()): sums over the particles at the moment they were removed, in double, so that what the
+/// simulation holds plus this is what went in. Saved and restored with the state, and rolled back with it.
+struct removed_contents {
+  std::size_t particles = 0;    ///< particles removed
+  double mass = 0;              ///< their mass, kg
+  double volume = 0;            ///< their rest volume (mass / their material's rest density), m^3
+  std::vector<double> pigment;  ///< their pigment mass m c_k per pigment k, kg
+
+  /// The members, for the state archive (core/state_archive.hpp).
+  template <class Archive>
+  void state(Archive& a) {
+    a(particles, mass, volume, pigment);
   }
 };
 

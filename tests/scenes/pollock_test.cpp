@@ -87,3 +87,28 @@ TEST_CASE("pollock", "[scenes][pollock]") {
   CHECK(dark < img.pixels().size() / 2);
   CHECK(max_height > 2 * scene.spacing);  // thick paint stands on the canvas
 }
+
+TEST_CASE("pollock: the nozzles close at pour_duration", "[scenes][pollock]") {
+  ps::scenes::pollock scene;
+  scene.spacing = real(0.004);
+  scene.canvas_width = real(0.1);
+  scene.canvas_depth = real(0.08);
+  scene.nozzle_height = real(0.04);
+  scene.nozzle_radius = real(0.006);
+  scene.pour_duration = real(0.1);
+  CHECK(scene.nozzle_rate(0, real(0.05)) > 0);
+  CHECK(scene.nozzle_rate(0, real(0.1)) == 0);
+  ps::simulation_builder<ps::scenes::pollock_policies> b;
+  auto sim = scene.configure(b).build();
+  const real frame = real(1.0 / 30);
+  std::size_t before = 0, after = 0;
+  for (int f = 0; f < 6; ++f) {
+    const std::size_t added = scene.emit(sim, frame);
+    (sim.time() < 0.1 ? before : after) += added;
+    (void)sim.advance(frame);
+  }
+  CHECK(before > 0);
+  CHECK(after == 0);
+  scene.pour_duration = real(-1);
+  CHECK_THROWS_WITH(scene.validate(), Catch::Contains("pollock.pour_duration"));
+}

@@ -219,3 +219,44 @@ TEST_CASE("determinism: a moving nozzle gives bitwise identical results with 1 a
   CHECK(std::get<1>(one) == std::get<1>(two));
   CHECK(std::get<2>(one) == std::get<2>(two));
 }
+
+TEST_CASE("nozzle: a layer waits while another stream is at the exit, and the stream catches up afterwards", "[emitter]") {
+  auto sim = make_sim();
+  // A pours in place; B (the same disc and rate) sweeps through A's position from 12 cm away to 12 cm past it. At
+  // 5e-4 m^3/s a nozzle owes 24 layers per second and can emit 50 (exit speed / spacing), so a held stream
+  // catches up at 26 layers per second.
+  ps::nozzle_settings sa = pour();
+  sa.rate = real(5e-4);
+  ps::nozzle a(sa);
+  ps::nozzle_settings sb = sa;
+  sb.position = vec3(-real(0.12), real(0.25), 0);
+  ps::nozzle b(sb);
+  const std::size_t n_disc = b.disc(spacing).size();
+  const real frame = real(1.0 / 60);
+  const int frames = 40;
+  real min_gap = std::numeric_limits<real>::max();
+  double most_owed = 0;
+  for (int f = 0; f < frames; ++f) {
+    const std::size_t before = sim.particles().size();
+    (void)a.emit(sim, frame);
+    const real along = std::min(real(1), static_cast<real>(f + 1) / real(20));  // over A at frame 10, then 12 cm past it
+    b.aim(vec3(-real(0.12) + real(0.24) * along, real(0.25), 0), frame);
+    (void)b.emit(sim, frame);
+    most_owed = std::max(most_owed, b.owed());
+    const auto x = sim.particles().positions();
+    for (std::size_t i = before; i < x.size(); ++i)
+      for (std::size_t j = 0; j < i; ++j) min_gap = std::min(min_gap, (x[i] - x[j]).norm());
+    const auto rep = sim.advance(frame);
+    REQUIRE_FALSE(rep.non_finite_state);
+  }
+  // B had to wait while the streams overlapped (more than a layer owed), no new particle was put within 0.9
+  // spacings of liquid, and by the end B has emitted what it was asked for, within one layer.
+  INFO("most owed by B " << most_owed << " particles, " << n_disc << " per layer");
+  CHECK(most_owed > static_cast<double>(n_disc));
+  CHECK(min_gap >= real(0.9) * spacing * real(0.999));
+  const double cell = static_cast<double>(spacing) * static_cast<double>(spacing) * static_cast<double>(spacing);
+  const double asked = static_cast<double>(sb.rate) * frames * static_cast<double>(frame);
+  CHECK(std::abs(static_cast<double>(b.emitted()) * cell - asked) <= static_cast<double>(n_disc) * cell);
+  CHECK(b.owed() < static_cast<double>(n_disc));
+  CHECK(a.owed() < static_cast<double>(n_disc));
+}

@@ -50,17 +50,20 @@ using pollock_simulation = basic_simulation<pollock_policies>;
 
 /// Acrylic pour-and-drip painting (see the file comment). Defaults are the example's small size.
 struct pollock {
-  real spacing = real(0.0025);              ///< particle spacing, m, in [2e-4, 0.02]
-  real canvas_width = real(0.16);           ///< canvas extent along x, m, in [10, 1000] spacings
-  real canvas_depth = real(0.12);           ///< canvas extent along z, m, in [10, 1000] spacings
-  int canvas_layers = 2;                    ///< canvas thickness in particle layers, in [2, 6]
-  real nozzle_height = real(0.05);          ///< nozzle exits above the canvas surface, m, in [5 spacings, 1]
-  real nozzle_radius = real(0.00375);       ///< exit disc radius, m, in [0.5 spacing, 0.05]
-  real exit_speed = real(0.4);              ///< speed of the paint leaving a nozzle, m/s, in [0.01, 5]
-  real pour_rate = real(1.8e-5);            ///< volume rate of one nozzle while pouring, m^3/s, in [0, 1e-3]
-  real drip_fraction = real(0.2);           ///< rate while dripping, as a fraction of pour_rate, in [0, 1]
-  real period = real(1);                    ///< pour-then-drip cycle, s, in [0.05, 100]
-  real pour_share = real(0.65);             ///< pouring part of each cycle, in [0, 1]
+  real spacing = real(0.0025);         ///< particle spacing, m, in [2e-4, 0.02]
+  real canvas_width = real(0.16);      ///< canvas extent along x, m, in [10, 1000] spacings
+  real canvas_depth = real(0.12);      ///< canvas extent along z, m, in [10, 1000] spacings
+  int canvas_layers = 2;               ///< canvas thickness in particle layers, in [2, 6]
+  real nozzle_height = real(0.05);     ///< nozzle exits above the canvas surface, m, in [5 spacings, 1]
+  real nozzle_radius = real(0.00375);  ///< exit disc radius, m, in [0.5 spacing, 0.05]
+  real exit_speed = real(0.4);         ///< speed of the paint leaving a nozzle, m/s, in [0.01, 5]
+  real pour_rate = real(1.8e-5);       ///< volume rate of one nozzle while pouring, m^3/s, in [0, 1e-3]
+  real drip_fraction = real(0.2);      ///< rate while dripping, as a fraction of pour_rate, in [0, 1]
+  real period = real(1);               ///< pour-then-drip cycle, s, in [0.05, 100]
+  real pour_share = real(0.65);        ///< pouring part of each cycle, in [0, 1]
+  /// The nozzles close at this time, s, in [0, 1e6], and the painting settles; 0 (the default) pours as long as
+  /// the run goes.
+  real pour_duration = 0;
   real sweep = real(0.6);                   ///< path amplitude as a fraction of the canvas half-extent, in [0, 0.9]
   real path_frequency = real(6);            ///< angular frequency of the nozzle paths, rad/s, in [0, 100]
   real pigment_concentration = real(0.25);  ///< pigment mass fraction of each colour's paint, in (0, 1]
@@ -83,6 +86,7 @@ struct pollock {
     validate::in_range("pollock.drip_fraction", drip_fraction, real(0), real(1));
     validate::in_range("pollock.period", period, real(0.05), real(100));
     validate::in_range("pollock.pour_share", pour_share, real(0), real(1));
+    validate::in_range("pollock.pour_duration", pour_duration, real(0), real(1e6));
     validate::in_range("pollock.sweep", sweep, real(0), real(0.9));
     validate::in_range("pollock.path_frequency", path_frequency, real(0), real(100));
     validate::in_range("pollock.pigment_concentration", pigment_concentration, real(1e-6), real(1));
@@ -120,8 +124,9 @@ struct pollock {
   }
 
   /// Volume rate of nozzle k at time t, m^3/s: pour_rate for the first pour_share of each period (shifted by
-  /// k / colours of a period between nozzles), drip_fraction of it for the rest.
+  /// k / colours of a period between nozzles), drip_fraction of it for the rest; 0 from pour_duration on (when set).
   [[nodiscard]] real nozzle_rate(std::size_t k, real t) const {
+    if (pour_duration > 0 && t >= pour_duration) return 0;
     const real shift = period * static_cast<real>(k) / static_cast<real>(colours.size());
     const real phase = std::fmod(t + shift, period) / period;
     return phase < pour_share ? pour_rate : drip_fraction * pour_rate;
