@@ -69,6 +69,11 @@ foreach(_dir IN LISTS _test_dirs)
   set(_spec)
   if(PAINTSPH_TSAN)
     set(_spec TEST_SPEC "[threads]")
+  elseif(PAINTSPH_SANITIZE)
+    # The [long] cases (physics validations and a drift check of thousands of sub-steps each: 36-171 s apiece
+    # under ASan, where measured) run in the Release pass only; the sanitizer pass runs every other case, and
+    # those cover the same code.
+    set(_spec TEST_SPEC "~[long]")
   endif()
   catch_discover_tests(${_exe} TEST_PREFIX "${_dir}: " DISCOVERY_TIMEOUT 60 ${_spec}
     PROPERTIES ENVIRONMENT "PAINTSPH_SOURCE_DIR=${PROJECT_SOURCE_DIR}" COST ${_cost})

@@ -48,7 +48,7 @@ double drift_after(std::size_t substeps) {
 }
 }  // namespace
 
-TEST_CASE("diffusion: pigment is conserved to 1e-6 over 20,000 float sub-steps", "[diffusion][drift]") {
+TEST_CASE("diffusion: pigment is conserved to 1e-6 over 20,000 float sub-steps", "[diffusion][drift][long]") {
   const double fick = drift_after<ps::diffusion::fick>(20000);
   const double curvature = drift_after<ps::diffusion::curvature_fick>(20000);
   std::printf("pigment drift over 20,000 sub-steps: fick %.2e, curvature_fick %.2e\n", fick, curvature);

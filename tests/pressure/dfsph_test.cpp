@@ -107,7 +107,7 @@ TEST_CASE("dfsph settings validate", "[pressure][dfsph]") {
   CHECK_THROWS_AS(s.validate(), ps::config_error);
 }
 
-TEST_CASE("hydrostatic column at rest under DFSPH, 20 layers", "[pressure][dfsph][hydrostatic]") {
+TEST_CASE("hydrostatic column at rest under DFSPH, 20 layers", "[pressure][dfsph][hydrostatic][long]") {
   const column_run run = run_column(real(0.2), real(0.1));
   // What the method meets here, with extrapolated walls (the default), against issue 15's targets (no flagged
   // frame, max compression <= 1%, time-averaged pressure RMS <= 3% and <= 5% per sub-step). Measured: 2 frames

@@ -214,7 +214,7 @@ puddle_run soak_puddle(int layers, int columns, real dx, ps::absorption::lucas_w
 
 }  // namespace
 
-TEST_CASE("puddle soak time follows Washburn's law and scales as N^2", "[absorption]") {
+TEST_CASE("puddle soak time follows Washburn's law and scales as N^2", "[absorption][long]") {
   // Soak-in time of a standing puddle of depth H (volume per area; absorbable share f = 1) on a sheet of
   // porosity phi whose front follows l^2 = l0^2 + k t: the paper has drawn the share q of the puddle when
   // phi l = q H, at t_q = ((q H / phi)^2 - l0^2) / k. Asserted: t_50 and t_90 of the volume the paper drew

@@ -74,7 +74,7 @@ column_errors settle(Sim& sim, const ps::scenes::hydrostatic_column& scene, int 
 }
 }  // namespace
 
-TEST_CASE("hydrostatic column (PCISPH)", "[validation][pcisph]") {
+TEST_CASE("hydrostatic column (PCISPH)", "[validation][pcisph][long]") {
   ps::scenes::hydrostatic_column scene;
   ps::simulation_builder<> b;
   ps::simulation_settings settings;
@@ -108,7 +108,7 @@ TEST_CASE("hydrostatic column (PCISPH)", "[validation][pcisph]") {
 
 // Item 4 of issue 15: water as a user builds it (water's viscosity, no numerical viscosity, the default settings and
 // PCISPH defaults: eta = 1% mean and 1% max compression, equal sub-steps at the gravity limit), 20 layers, 3 s.
-TEST_CASE("hydrostatic column at the library defaults (PCISPH)", "[validation][pcisph]") {
+TEST_CASE("hydrostatic column at the library defaults (PCISPH)", "[validation][pcisph][long]") {
   ps::scenes::hydrostatic_column scene;
   scene.viscosity = real(1e-6);
   ps::simulation_builder<> b;
@@ -132,7 +132,7 @@ TEST_CASE("hydrostatic column at the library defaults (PCISPH)", "[validation][p
   CHECK(e.kinetic_end < 0.01);
 }
 
-TEST_CASE("hydrostatic column holds under WCSPH", "[validation][wcsph]") {
+TEST_CASE("hydrostatic column holds under WCSPH", "[validation][wcsph][long]") {
   ps::scenes::hydrostatic_column scene;
   ps::simulation_builder<ps::policies<ps::neighbor::uniform_grid, ps::pressure::wcsph>> b;
   scene.configure(b);

@@ -178,20 +178,20 @@ void run_couette(const char* name, real dt, double tol_early, double tol_late, c
 
 }  // namespace
 
-TEST_CASE("Poiseuille flow with explicit viscosity", "[validation][viscosity]") {
+TEST_CASE("Poiseuille flow with explicit viscosity", "[validation][viscosity][long]") {
   run_poiseuille<ps::viscosity::explicit_laplacian>("explicit", explicit_limit(), 0.02, 0.05);
 }
 
-TEST_CASE("Poiseuille flow with implicit viscosity", "[validation][viscosity]") {
+TEST_CASE("Poiseuille flow with implicit viscosity", "[validation][viscosity][long]") {
   run_poiseuille<ps::viscosity::implicit>("implicit", real(2e-4), 0.02, 0.05);
   run_poiseuille<ps::viscosity::implicit>("implicit", real(4e-3), 0.06, 0.05);
 }
 
-TEST_CASE("Couette flow with explicit viscosity", "[validation][viscosity]") {
+TEST_CASE("Couette flow with explicit viscosity", "[validation][viscosity][long]") {
   run_couette<ps::viscosity::explicit_laplacian>("explicit", explicit_limit(), 0.02, 0.02);
 }
 
-TEST_CASE("Couette flow with implicit viscosity", "[validation][viscosity]") {
+TEST_CASE("Couette flow with implicit viscosity", "[validation][viscosity][long]") {
   run_couette<ps::viscosity::implicit>("implicit", real(2e-4), 0.02, 0.02);
   run_couette<ps::viscosity::implicit>("implicit", real(4e-3), 0.06, 0.02);
 }
