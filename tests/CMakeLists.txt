@@ -73,7 +73,7 @@ foreach(_dir IN LISTS _test_dirs)
     # The [long] cases (physics validations and a drift check of thousands of sub-steps each: 36-171 s apiece
     # under ASan, where measured) run in the Release pass only; the sanitizer pass runs every other case, and
     # those cover the same code.
-    set(_spec TEST_SPEC "~[long]")
+    set(_spec TEST_SPEC "~[long]~[.]")  # ~[.]: an explicit spec would otherwise take in the hidden cases
   endif()
   catch_discover_tests(${_exe} TEST_PREFIX "${_dir}: " DISCOVERY_TIMEOUT 60 ${_spec}
     PROPERTIES ENVIRONMENT "PAINTSPH_SOURCE_DIR=${PROJECT_SOURCE_DIR}" COST ${_cost})
