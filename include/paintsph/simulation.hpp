@@ -174,6 +174,8 @@ class basic_simulation {
         boundary_(std::move(boundary)),
         kernel_(s.support()) {
     periodic_ = neighbor::periodic_box::make(settings_.domain, settings_.periodic);
+    removed_.pigment.assign(fluid_.pigment_count(), 0.0);  // sized once: removing and rolling back then allocate nothing
+    snapshot_removed_ = removed_;
     if (periodic_.any && !periodic_search)
       throw config_error("settings.periodic", "a periodic axis",
                          "no periodic axis with a neighbour policy without index(x, h, domain, periodic)");
