@@ -8,6 +8,8 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <istream>
+#include <ostream>
 #include <span>
 #include <string_view>
 #include <type_traits>
@@ -381,6 +383,43 @@ class basic_simulation {
     std::vector<std::byte> out;
     save_state(out);
     return out;
+  }
+  /// Writes the state to a binary stream: its length in bytes (8 bytes, little-endian on the usual platforms: the
+  /// machine's std::uint64_t) and then the bytes of save_state(), so that a checkpoint can sit among other data
+  /// in a file. Throws config_error ("checkpoint.stream") when the stream fails.
+  void save_state(std::ostream& out) const {
+    std::vector<std::byte> bytes;
+    save_state(bytes);
+    const std::uint64_t n = bytes.size();
+    out.write(reinterpret_cast<const char*>(&n), sizeof n);
+    out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+    if (!out)
+      throw config_error("checkpoint.stream", fmt::format("a stream that failed while writing {} bytes", n + sizeof n),
+                         "a writable stream");
+  }
+  /// Reads one checkpoint written by save_state(std::ostream&) (its length, then its bytes; the stream is left
+  /// just after it) and restores it as restore_state(bytes) does. Throws config_error ("checkpoint.stream" for a
+  /// stream that ends early or fails, the errors of restore_state() otherwise) and then leaves this simulation
+  /// exactly as it was.
+  void restore_state(std::istream& in) {
+    std::uint64_t n = 0;
+    in.read(reinterpret_cast<char*>(&n), sizeof n);
+    if (!in) throw config_error("checkpoint.stream", "a stream without a checkpoint length", "the output of save_state(std::ostream&)");
+    // Read in pieces, so that a corrupt length fails at the end of the stream instead of asking for its size at once.
+    std::vector<std::byte> bytes;
+    constexpr std::uint64_t piece = std::uint64_t{1} << 20;
+    while (bytes.size() < n) {
+      const std::size_t at = bytes.size();
+      const auto more = static_cast<std::size_t>(std::min<std::uint64_t>(piece, n - at));
+      bytes.resize(at + more);
+      in.read(reinterpret_cast<char*>(bytes.data() + at), static_cast<std::streamsize>(more));
+      if (!in)
+        throw config_error(
+            "checkpoint.stream",
+            fmt::format("a stream that ended after {} of the {} bytes of its checkpoint", at + static_cast<std::size_t>(in.gcount()), n),
+            "the output of save_state(std::ostream&)");
+    }
+    restore_state(std::span<const std::byte>(bytes));
   }
   /// Restores a state saved by save_state() of a simulation built the same way (same policies, precision and
   /// numbers of materials and papers): after it, advance() continues bitwise as the saved simulation did. Throws

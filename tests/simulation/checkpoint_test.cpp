@@ -5,6 +5,8 @@
 #include <catch2/catch.hpp>
 
 #include <cstddef>
+#include <sstream>
+#include <string>
 #include <vector>
 
 #include <paintsph/paintsph.hpp>
@@ -146,4 +148,38 @@ TEST_CASE("checkpoint: bad data is refused and the simulation is left as it was"
     CHECK_THROWS_WITH(sim.restore_state(corrupt), Catch::Contains("checkpoint"));
     unchanged();
   }
+}
+
+TEST_CASE("checkpoint: streams hold checkpoints among other data, and a cut stream is refused", "[simulation][checkpoint]") {
+  auto a = simulation_test::ink();
+  for (int f = 0; f < 3; ++f) (void)a.advance(frame);
+  const auto first = a.save_state();
+  std::stringstream file(std::ios::in | std::ios::out | std::ios::binary);
+  file << "header";
+  a.save_state(file);
+  for (int f = 0; f < 3; ++f) (void)a.advance(frame);
+  const auto second = a.save_state();
+  a.save_state(file);
+  file << "trailer";
+
+  auto b = simulation_test::ink();
+  std::string word(6, ' ');
+  file.read(word.data(), 6);
+  REQUIRE(word == "header");
+  b.restore_state(file);
+  CHECK(b.save_state() == first);
+  b.restore_state(file);
+  CHECK(b.save_state() == second);
+  word.assign(7, ' ');
+  file.read(word.data(), 7);
+  CHECK(word == "trailer");
+
+  // The same bytes cut short: refused, and b keeps the second state.
+  const std::string whole = file.str();
+  std::stringstream cut_second(whole.substr(6 + 8 + first.size(), 8 + second.size() / 2), std::ios::in | std::ios::binary);
+  CHECK_THROWS_WITH(b.restore_state(cut_second), Catch::Contains("checkpoint.stream") && Catch::Contains("ended after"));
+  CHECK(b.save_state() == second);
+  std::stringstream empty(std::ios::in | std::ios::binary);
+  CHECK_THROWS_WITH(b.restore_state(empty), Catch::Contains("checkpoint.stream"));
+  CHECK(b.save_state() == second);
 }
