@@ -6,12 +6,17 @@
 ///
 /// build() throws config_error naming the field, the value and the valid range for any bad input:
 /// NaN or out-of-range settings and materials, shapes thinner than the spacing, shapes that produce no
-/// particles, fluid outside the domain, or more concentrations than pigments.
+/// particles, fluid outside the domain, or more concentrations than pigments. try_build() returns the same
+/// error as a value, for programs built without exceptions.
 
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "paintsph/core/error.hpp"
 #include "paintsph/core/shapes.hpp"
+#include "paintsph/core/validate.hpp"
 #include "paintsph/simulation.hpp"
 
 PAINTSPH_NAMESPACE_BEGIN
@@ -26,6 +31,15 @@ void validate_settings(const T& s) {
   if constexpr (has_validate<T>) s.validate();
 }
 }  // namespace detail
+
+/// What simulation_builder::try_build() returns: the simulation, or the first error build() would have thrown.
+template <class Sim>
+struct build_result {
+  std::optional<Sim> simulation;      ///< the simulation, when everything was valid
+  std::optional<config_error> error;  ///< otherwise the first invalid input: error->field(), error->what()
+  /// True when the build succeeded.
+  explicit operator bool() const noexcept { return simulation.has_value(); }
+};
 
 /// Builder of basic_simulation<P>.
 template <class P = policies<>>
@@ -134,76 +148,122 @@ class simulation_builder {
     return *this;
   }
 
-  /// Validates everything and builds the simulation. Throws config_error.
+  /// Validates everything and builds the simulation. Throws config_error (PAINTSPH_THROW: in a translation unit
+  /// built without exceptions it goes to the error handler and aborts; try_build() returns it instead).
   [[nodiscard]] simulation_type build() const {
+    build_result<simulation_type> r = try_build();
+    if (!r) PAINTSPH_THROW* r.error;
+    return std::move(*r.simulation);
+  }
+
+  /// Validates everything and builds the simulation, or returns the first error build() would throw (the same
+  /// field, value and range) without raising it: for programs built with -fno-exceptions. The builder is not
+  /// changed either way. A failed allocation is not caught.
+  [[nodiscard]] build_result<simulation_type> try_build() const {
+    build_result<simulation_type> r;
+#if PAINTSPH_EXCEPTIONS
+    try {  // where exceptions are on, also what a user policy's validate() throws
+      r.simulation = make(r.error);
+    } catch (const config_error& e) {
+      r.error = e;
+    }
+#else
+    r.simulation = make(r.error);
+#endif
+    return r;
+  }
+
+ private:
+  // Makes the simulation, or records the first error in `err` and returns nothing. While it validates, the
+  // validate() functions record into `err` and go on (detail::error_capture(); they only read), and each stage
+  // stops once an error is recorded; it builds only from valid input, with the capture off.
+  std::optional<simulation_type> make(std::optional<config_error>& err) const {
     const task_scope scope(tasks_);
+    const auto fail = [&](config_error e) -> std::optional<simulation_type> {
+      if (!err) err.emplace(std::move(e));
+      return std::nullopt;
+    };
     simulation_settings s = settings_;
-    s.validate();
-    detail::validate_settings(pressure_.settings);
-    detail::validate_settings(viscosity_.settings);
-    detail::validate_settings(elasticity_.settings);
-    detail::validate_settings(diffusion_.settings);
-    detail::validate_settings(absorption_.settings);
-    detail::validate_settings(surface_tension_.settings);
-    validate::in_range("builder.jitter", jitter_, real(0), real(0.49));
-    if (fluids_.empty()) throw config_error("builder.fluids", "none", "at least one add_fluid() call");
-
     std::size_t k = pigments_;
-    if (!pigments_set_)
-      for (const auto& f : fluids_) k = std::max(k, f.material.concentrations.size());
-    validate::in_range("builder.pigments", k, std::size_t{0}, std::size_t{64});
-
     std::vector<fluid_material> materials;
-    for (std::size_t i = 0; i < fluids_.size(); ++i) {
-      const std::string where = "fluid[" + std::to_string(i) + "]";
-      fluids_[i].material.validate(where);
-      validate::finite(where + ".velocity", fluids_[i].velocity);
-      if (fluids_[i].material.concentrations.size() > k)
-        throw config_error(where + ".concentrations", fmt::format("{} values", fluids_[i].material.concentrations.size()),
-                           fmt::format("at most pigments = {} values", k));
-      materials.push_back(fluids_[i].material);
-    }
-    if (materials.size() > 65535) throw config_error("builder.fluids", std::to_string(materials.size()), "at most 65535 materials");
     std::vector<paper_material> papers;
-    for (std::size_t i = 0; i < papers_.size(); ++i) {
-      papers_[i].material.validate("paper[" + std::to_string(i) + "]");
-      papers.push_back(papers_[i].material);
-    }
+    std::vector<std::vector<vec3>> fluid_pts(fluids_.size()), wall_pts(walls_.size()), paper_pts(papers_.size());
+    {
+      capture_errors capture(err);
+      s.validate();
+      detail::validate_settings(pressure_.settings);
+      detail::validate_settings(viscosity_.settings);
+      detail::validate_settings(elasticity_.settings);
+      detail::validate_settings(diffusion_.settings);
+      detail::validate_settings(absorption_.settings);
+      detail::validate_settings(surface_tension_.settings);
+      validate::in_range("builder.jitter", jitter_, real(0), real(0.49));
+      if (err) return std::nullopt;
+      if (fluids_.empty()) return fail(config_error("builder.fluids", "none", "at least one add_fluid() call"));
+      if (!simulation_type::periodic_search && (s.periodic[0] || s.periodic[1] || s.periodic[2]))
+        return fail(config_error("settings.periodic", "a periodic axis",
+                                 "no periodic axis with a neighbour policy without index(x, h, domain, periodic)"));
 
-    // Sample every shape (counting against settings.max_particles before and after each).
-    std::size_t total = 0;
-    std::vector<std::vector<vec3>> fluid_pts(fluids_.size());
-    aabb all = fluids_.front().region.bounds;
-    for (std::size_t i = 0; i < fluids_.size(); ++i) {
-      fluid_pts[i] =
-          sample_checked("fluid[" + std::to_string(i) + "]", fluids_[i].region, s, jitter_, seed_ + static_cast<std::uint32_t>(i), total);
-      all = all.merged(fluids_[i].region.bounds);
-    }
-    std::vector<std::vector<vec3>> wall_pts(walls_.size()), paper_pts(papers_.size());
-    for (std::size_t i = 0; i < walls_.size(); ++i) {
-      wall_pts[i] = sample_checked("wall[" + std::to_string(i) + "]", walls_[i], s, 0, 0, total);
-      all = all.merged(walls_[i].bounds);
-    }
-    for (std::size_t i = 0; i < papers_.size(); ++i) {
-      paper_pts[i] = sample_checked("paper[" + std::to_string(i) + "].shape", papers_[i].region, s, 0, 0, total);
-      all = all.merged(papers_[i].region.bounds);
-    }
-    if (!domain_set_) {
-      const real margin = std::max(real(4) * s.support(), real(0.25) * all.size().maxCoeff());
-      s.domain = all.inflated(margin);
-    }
-    validate::finite("settings.domain.lo", s.domain.lo);
-    validate::finite("settings.domain.hi", s.domain.hi);
-    for (int a = 0; a < 3; ++a)
-      if (!(s.domain.hi[a] - s.domain.lo[a] >= s.spacing))
-        throw config_error(fmt::format("settings.domain ({} axis)", "xyz"[a]),
+      if (!pigments_set_)
+        for (const auto& f : fluids_) k = std::max(k, f.material.concentrations.size());
+      validate::in_range("builder.pigments", k, std::size_t{0}, std::size_t{64});
+      if (err) return std::nullopt;
+
+      for (std::size_t i = 0; i < fluids_.size(); ++i) {
+        const std::string where = "fluid[" + std::to_string(i) + "]";
+        fluids_[i].material.validate(where);
+        validate::finite(where + ".velocity", fluids_[i].velocity);
+        if (err) return std::nullopt;
+        if (fluids_[i].material.concentrations.size() > k)
+          return fail(config_error(where + ".concentrations", fmt::format("{} values", fluids_[i].material.concentrations.size()),
+                                   fmt::format("at most pigments = {} values", k)));
+        materials.push_back(fluids_[i].material);
+      }
+      if (materials.size() > 65535)
+        return fail(config_error("builder.fluids", std::to_string(materials.size()), "at most 65535 materials"));
+      for (std::size_t i = 0; i < papers_.size(); ++i) {
+        papers_[i].material.validate("paper[" + std::to_string(i) + "]");
+        if (err) return std::nullopt;
+        papers.push_back(papers_[i].material);
+      }
+
+      // Sample every shape (counting against settings.max_particles before and after each).
+      std::size_t total = 0;
+      aabb all = fluids_.front().region.bounds;
+      for (std::size_t i = 0; i < fluids_.size(); ++i) {
+        if (!sample_checked("fluid[" + std::to_string(i) + "]", fluids_[i].region, s, jitter_, seed_ + static_cast<std::uint32_t>(i), total,
+                            fluid_pts[i], err))
+          return std::nullopt;
+        all = all.merged(fluids_[i].region.bounds);
+      }
+      for (std::size_t i = 0; i < walls_.size(); ++i) {
+        if (!sample_checked("wall[" + std::to_string(i) + "]", walls_[i], s, 0, 0, total, wall_pts[i], err)) return std::nullopt;
+        all = all.merged(walls_[i].bounds);
+      }
+      for (std::size_t i = 0; i < papers_.size(); ++i) {
+        if (!sample_checked("paper[" + std::to_string(i) + "].shape", papers_[i].region, s, 0, 0, total, paper_pts[i], err))
+          return std::nullopt;
+        all = all.merged(papers_[i].region.bounds);
+      }
+      if (!domain_set_) {
+        const real margin = std::max(real(4) * s.support(), real(0.25) * all.size().maxCoeff());
+        s.domain = all.inflated(margin);
+      }
+      validate::finite("settings.domain.lo", s.domain.lo);
+      validate::finite("settings.domain.hi", s.domain.hi);
+      if (err) return std::nullopt;
+      for (int a = 0; a < 3; ++a)
+        if (!(s.domain.hi[a] - s.domain.lo[a] >= s.spacing))
+          return fail(
+              config_error(fmt::format("settings.domain ({} axis)", "xyz"[a]),
                            fmt::format("[{}, {}] m, an extent of {} m", s.domain.lo[a], s.domain.hi[a], s.domain.hi[a] - s.domain.lo[a]),
-                           fmt::format("hi - lo >= the spacing {} m on every axis", s.spacing));
-    if constexpr (requires { P::neighbor_type::cells_needed(s.domain, s.support()); })
-      if (P::neighbor_type::cells_needed(s.domain, s.support()) > neighbor::max_cells)
-        throw config_error("settings.domain",
-                           fmt::format("extent ({}, {}, {}) m", s.domain.size().x(), s.domain.size().y(), s.domain.size().z()),
-                           fmt::format("at most {} grid cells of the support {} m", neighbor::max_cells, s.support()));
+                           fmt::format("hi - lo >= the spacing {} m on every axis", s.spacing)));
+      if constexpr (requires { P::neighbor_type::cells_needed(s.domain, s.support()); })
+        if (P::neighbor_type::cells_needed(s.domain, s.support()) > neighbor::max_cells)
+          return fail(config_error("settings.domain",
+                                   fmt::format("extent ({}, {}, {}) m", s.domain.size().x(), s.domain.size().y(), s.domain.size().z()),
+                                   fmt::format("at most {} grid cells of the support {} m", neighbor::max_cells, s.support())));
+    }
 
     // On periodic axes the sampled shapes are wrapped into the domain (a shape may straddle a periodic face).
     const auto wrap = neighbor::periodic_box::make(s.domain, s.periodic);
@@ -211,6 +271,12 @@ class simulation_builder {
       for (auto* group : {&fluid_pts, &wall_pts, &paper_pts})
         for (auto& pts : *group)
           for (vec3& p : pts) p = wrap.wrap(p);
+    for (std::size_t i = 0; i < fluids_.size(); ++i)
+      for (const vec3& p : fluid_pts[i])
+        if (!s.domain.contains(p))
+          return fail(config_error("fluid[" + std::to_string(i) + "].shape",
+                                   fmt::format("a particle at ({}, {}, {}) m", p.x(), p.y(), p.z()),
+                                   "every fluid particle inside settings.domain"));
 
     const typename P::kernel_type kernel(s.support());
     particle_set fluid(k);
@@ -218,9 +284,6 @@ class simulation_builder {
       const auto& f = fluids_[i];
       const real mass = calibrated_mass(kernel, s.spacing, f.material.rest_density);
       for (const vec3& p : fluid_pts[i]) {
-        if (!s.domain.contains(p))
-          throw config_error("fluid[" + std::to_string(i) + "].shape", fmt::format("a particle at ({}, {}, {}) m", p.x(), p.y(), p.z()),
-                             "every fluid particle inside settings.domain");
         const std::size_t idx = fluid.add(p, mass, static_cast<std::uint16_t>(i));
         fluid.velocities()[idx] = f.velocity;
         const auto c = fluid.concentration(idx);
@@ -235,7 +298,8 @@ class simulation_builder {
       for (const vec3& p : paper_pts[i]) boundary.add(p, boundary_kind::paper, static_cast<std::uint16_t>(i));
     compute_boundary_volumes(boundary, kernel, s.spacing, s.domain, wrap);
 
-    simulation_type sim(s, std::move(materials), std::move(papers), std::move(fluid), std::move(boundary));
+    std::optional<simulation_type> made(std::in_place, s, std::move(materials), std::move(papers), std::move(fluid), std::move(boundary));
+    simulation_type& sim = *made;
     sim.pressure_ = pressure_;
     sim.viscosity_ = viscosity_;
     sim.elasticity_ = elasticity_;
@@ -245,10 +309,23 @@ class simulation_builder {
     sim.set_task_system(tasks_);
     sim.add_policy_fields();
     sim.refresh();
-    return sim;
+    return made;
   }
 
- private:
+  // Points validate::reject() at an error slot for the scope (the previous slot is put back after).
+  class capture_errors {
+   public:
+    explicit capture_errors(std::optional<config_error>& slot) noexcept : outer_(detail::error_capture()) {
+      detail::error_capture() = &slot;
+    }
+    capture_errors(const capture_errors&) = delete;
+    capture_errors& operator=(const capture_errors&) = delete;
+    ~capture_errors() { detail::error_capture() = outer_; }
+
+   private:
+    std::optional<config_error>* outer_;
+  };
+
   struct fluid_entry {
     fluid_material material;
     paintsph::shape region;
@@ -259,12 +336,19 @@ class simulation_builder {
     paintsph::shape region;
   };
 
-  static std::vector<vec3> sample_checked(const std::string& where, const shape& sh, const simulation_settings& settings, real jitter,
-                                          std::uint32_t seed, std::size_t& total) {
+  // Samples a shape into `pts`, counting against settings.max_particles; false (the first error in `err`) when
+  // the shape is invalid or too large. Sizes are checked before any point is made.
+  static bool sample_checked(const std::string& where, const shape& sh, const simulation_settings& settings, real jitter,
+                             std::uint32_t seed, std::size_t& total, std::vector<vec3>& pts, std::optional<config_error>& err) {
     const real spacing = settings.spacing;
     const std::size_t limit = settings.max_particles;
+    const auto fail = [&](config_error e) {
+      if (!err) err.emplace(std::move(e));
+      return false;
+    };
     validate::finite(where + ".bounds.lo", sh.bounds.lo);
     validate::finite(where + ".bounds.hi", sh.bounds.hi);
+    if (err) return false;
     const auto too_many = [&](const std::string& what) {
       return config_error(where + " (" + sh.name + ")", what + fmt::format(" beside {} particles of the shapes before it", total),
                           fmt::format("a scene of at most settings.max_particles = {} particles", limit));
@@ -274,21 +358,22 @@ class simulation_builder {
       for (int a = 0; a < 3; ++a)
         n *= std::max(0.0, std::floor(static_cast<double>(sh.bounds.size()[a]) / static_cast<double>(spacing) + 1e-3));
       if (n + static_cast<double>(total) > static_cast<double>(limit))
-        throw too_many(fmt::format("{:.3g} lattice points in its bounding box at spacing {} m", n, spacing));
+        return fail(too_many(fmt::format("{:.3g} lattice points in its bounding box at spacing {} m", n, spacing)));
     }
-    if (sh.points.size() > limit - std::min(limit, total)) throw too_many(fmt::format("{} points", sh.points.size()));
+    if (sh.points.size() > limit - std::min(limit, total)) return fail(too_many(fmt::format("{} points", sh.points.size())));
     if (sh.points.empty()) {
       const vec3 e = sh.bounds.size();
       if (e.minCoeff() < spacing)
-        throw config_error(where + " (" + sh.name + ")", fmt::format("smallest extent {} m", e.minCoeff()),
-                           fmt::format("at least the spacing {} m on every axis", spacing));
+        return fail(config_error(where + " (" + sh.name + ")", fmt::format("smallest extent {} m", e.minCoeff()),
+                                 fmt::format("at least the spacing {} m on every axis", spacing)));
     }
-    auto pts = shapes::sample(sh, spacing, jitter, seed);
-    if (pts.empty()) throw config_error(where + " (" + sh.name + ")", "0 particles", "a shape that holds at least one lattice point");
-    if (pts.size() > limit - std::min(limit, total)) throw too_many(fmt::format("{} particles", pts.size()));
+    pts = shapes::sample(sh, spacing, jitter, seed);
+    if (pts.empty())
+      return fail(config_error(where + " (" + sh.name + ")", "0 particles", "a shape that holds at least one lattice point"));
+    if (pts.size() > limit - std::min(limit, total)) return fail(too_many(fmt::format("{} particles", pts.size())));
     total += pts.size();
     for (const auto& p : pts) validate::finite(where + ".points", p);
-    return pts;
+    return !err;
   }
 
   template <class Kernel>

@@ -63,7 +63,8 @@ struct nozzle_settings {
     validate::finite("nozzle.position", position);
     validate::finite("nozzle.direction", direction);
     if (!(direction.norm() > real(1e-12)))
-      throw config_error("nozzle.direction", fmt::format("({}, {}, {})", direction.x(), direction.y(), direction.z()), "a non-zero vector");
+      validate::reject(
+          config_error("nozzle.direction", fmt::format("({}, {}, {})", direction.x(), direction.y(), direction.z()), "a non-zero vector"));
     validate::finite("nozzle.velocity", velocity);
     validate::in_range("nozzle.exit_speed", exit_speed, real(1e-4), real(100));
     validate::in_range("nozzle.radius", radius, real(1e-6), real(10));
@@ -92,9 +93,10 @@ class nozzle {
     const vec3 e1 = d.cross(a).normalized(), e2 = d.cross(e1);
     const double ratio = spacing > 0 ? std::ceil(static_cast<double>(settings.radius) / static_cast<double>(spacing)) : 0.0;
     if (!(spacing > 0) || !((2 * ratio + 1) * (2 * ratio + 1) <= static_cast<double>(shapes::max_points)))
-      throw config_error("nozzle.radius", fmt::format("{} m at spacing {} m", settings.radius, spacing),
-                         fmt::format("a disc of at most shapes::max_points = {} lattice points (radius / spacing <= {})",
-                                     shapes::max_points, static_cast<int>(std::sqrt(static_cast<double>(shapes::max_points)) / 2 - 1)));
+      PAINTSPH_THROW config_error(
+          "nozzle.radius", fmt::format("{} m at spacing {} m", settings.radius, spacing),
+          fmt::format("a disc of at most shapes::max_points = {} lattice points (radius / spacing <= {})", shapes::max_points,
+                      static_cast<int>(std::sqrt(static_cast<double>(shapes::max_points)) / 2 - 1)));
     const int m = static_cast<int>(ratio);
     const double r2 = static_cast<double>(settings.radius) * static_cast<double>(settings.radius) * (1 + 1e-6);
     std::vector<vec3> pts{vec3::Zero()};
@@ -143,10 +145,10 @@ class nozzle {
     const double room =
         static_cast<double>(sim.settings().max_particles) - static_cast<double>(sim.particles().size() + sim.boundary().size());
     if (!(std::floor(due / n) * n <= room))
-      throw config_error("nozzle.rate",
-                         fmt::format("{} m^3/s over dt = {} s at spacing {} m ({:.3g} particles due)", settings.rate, dt, s, due),
-                         fmt::format("a flow that keeps the simulation within settings.max_particles = {} particles ({} held now)",
-                                     sim.settings().max_particles, sim.particles().size() + sim.boundary().size()));
+      PAINTSPH_THROW config_error("nozzle.rate",
+                                  fmt::format("{} m^3/s over dt = {} s at spacing {} m ({:.3g} particles due)", settings.rate, dt, s, due),
+                                  fmt::format("a flow that keeps the simulation within settings.max_particles = {} particles ({} held now)",
+                                              sim.settings().max_particles, sim.particles().size() + sim.boundary().size()));
     double owed_now = due;  // committed to owed_ only once add_particles succeeded
     const vec3 d = settings.direction.normalized();
     const real speed = std::max(settings.exit_speed, static_cast<real>(static_cast<double>(settings.rate) / (n * ds * ds)));

@@ -134,9 +134,9 @@ struct simulation_settings {
       const std::string field = fmt::format("settings.periodic[{}] ({})", a, "xyz"[a]);
       const real extent = domain.hi[a] - domain.lo[a];
       if (!(std::isfinite(extent) && extent >= 3 * support()))
-        throw config_error(
-            field, fmt::format("true with a domain extent of {} m on that axis", extent),
-            fmt::format("settings.domain set explicitly with an extent of at least 3 kernel supports ({} m)", 3 * support()));
+        validate::reject(
+            config_error(field, fmt::format("true with a domain extent of {} m on that axis", extent),
+                         fmt::format("settings.domain set explicitly with an extent of at least 3 kernel supports ({} m)", 3 * support())));
     }
   }
 };
@@ -179,8 +179,8 @@ class basic_simulation {
     removed_.pigment.assign(fluid_.pigment_count(), 0.0);  // sized once: removing and rolling back then allocate nothing
     snapshot_removed_ = removed_;
     if (periodic_.any && !periodic_search)
-      throw config_error("settings.periodic", "a periodic axis",
-                         "no periodic axis with a neighbour policy without index(x, h, domain, periodic)");
+      PAINTSPH_THROW config_error("settings.periodic", "a periodic axis",
+                                  "no periodic axis with a neighbour policy without index(x, h, domain, periodic)");
     if (boundary_.size() > 0) index_boundary();
   }
 
@@ -322,17 +322,18 @@ class basic_simulation {
   /// Returns the index of the first new particle.
   std::size_t add_particles(std::uint16_t material, std::span<const vec3> positions, const vec3& v = vec3::Zero()) {
     if (material >= materials_.size())
-      throw config_error("add_particles.material", std::to_string(material), fmt::format("an index below {}", materials_.size()));
+      PAINTSPH_THROW config_error("add_particles.material", std::to_string(material), fmt::format("an index below {}", materials_.size()));
     validate::finite("add_particles.velocity", v);
     if (positions.size() > settings_.max_particles - std::min(settings_.max_particles, fluid_.size() + boundary_.size()))
-      throw config_error(
+      PAINTSPH_THROW config_error(
           "add_particles.positions",
           fmt::format("{} new particles beside {} fluid and {} boundary ones", positions.size(), fluid_.size(), boundary_.size()),
           fmt::format("a total of at most settings.max_particles = {}", settings_.max_particles));
     for (const vec3& p : positions) {
       validate::finite("add_particles.positions", p);
       if (!settings_.domain.contains(p))
-        throw config_error("add_particles.positions", fmt::format("({}, {}, {}) m", p.x(), p.y(), p.z()), "a point inside settings.domain");
+        PAINTSPH_THROW config_error("add_particles.positions", fmt::format("({}, {}, {}) m", p.x(), p.y(), p.z()),
+                                    "a point inside settings.domain");
     }
     const fluid_material& m = materials_[material];
     const real mass = particle_mass(material);
@@ -351,7 +352,7 @@ class basic_simulation {
   /// ("particle_mass.material") for an unknown material index.
   [[nodiscard]] real particle_mass(std::uint16_t material) const {
     if (material >= materials_.size())
-      throw config_error("particle_mass.material", std::to_string(material), fmt::format("an index below {}", materials_.size()));
+      PAINTSPH_THROW config_error("particle_mass.material", std::to_string(material), fmt::format("an index below {}", materials_.size()));
     return calibrated_mass(kernel_, settings_.spacing, materials_[material].rest_density);
   }
 
@@ -394,8 +395,8 @@ class basic_simulation {
     out.write(reinterpret_cast<const char*>(&n), sizeof n);
     out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
     if (!out)
-      throw config_error("checkpoint.stream", fmt::format("a stream that failed while writing {} bytes", n + sizeof n),
-                         "a writable stream");
+      PAINTSPH_THROW config_error("checkpoint.stream", fmt::format("a stream that failed while writing {} bytes", n + sizeof n),
+                                  "a writable stream");
   }
   /// Reads one checkpoint written by save_state(std::ostream&) (its length, then its bytes; the stream is left
   /// just after it) and restores it as restore_state(bytes) does. Throws config_error ("checkpoint.stream" for a
@@ -404,7 +405,8 @@ class basic_simulation {
   void restore_state(std::istream& in) {
     std::uint64_t n = 0;
     in.read(reinterpret_cast<char*>(&n), sizeof n);
-    if (!in) throw config_error("checkpoint.stream", "a stream without a checkpoint length", "the output of save_state(std::ostream&)");
+    if (!in)
+      PAINTSPH_THROW config_error("checkpoint.stream", "a stream without a checkpoint length", "the output of save_state(std::ostream&)");
     // Read in pieces, so that a corrupt length fails at the end of the stream instead of asking for its size at once.
     std::vector<std::byte> bytes;
     constexpr std::uint64_t piece = std::uint64_t{1} << 20;
@@ -414,7 +416,7 @@ class basic_simulation {
       bytes.resize(at + more);
       in.read(reinterpret_cast<char*>(bytes.data() + at), static_cast<std::streamsize>(more));
       if (!in)
-        throw config_error(
+        PAINTSPH_THROW config_error(
             "checkpoint.stream",
             fmt::format("a stream that ended after {} of the {} bytes of its checkpoint", at + static_cast<std::size_t>(in.gcount()), n),
             "the output of save_state(std::ostream&)");
@@ -430,37 +432,45 @@ class basic_simulation {
     std::uint64_t magic = 0, bundle = 0, materials = 0, papers = 0;
     std::uint32_t format = 0, precision = 0;
     rd(magic, format, precision, bundle, materials, papers);
-    if (magic != state_magic) throw config_error("checkpoint", "data without the paintsph state header", "the output of save_state()");
+    if (magic != state_magic)
+      PAINTSPH_THROW config_error("checkpoint", "data without the paintsph state header", "the output of save_state()");
     if (format != state_format)
-      throw config_error("checkpoint.format", std::to_string(format), fmt::format("format {} (this build's)", state_format));
+      PAINTSPH_THROW config_error("checkpoint.format", std::to_string(format), fmt::format("format {} (this build's)", state_format));
     if (precision != sizeof(real))
-      throw config_error("checkpoint.precision", fmt::format("{}-byte reals", precision),
-                         fmt::format("{}-byte reals (PAINTSPH_DOUBLE of this build)", sizeof(real)));
+      PAINTSPH_THROW config_error("checkpoint.precision", fmt::format("{}-byte reals", precision),
+                                  fmt::format("{}-byte reals (PAINTSPH_DOUBLE of this build)", sizeof(real)));
     if (bundle != bundle_hash())
-      throw config_error("checkpoint.policies", fmt::format("policy bundle {:#018x}", bundle),
-                         fmt::format("this simulation's bundle {:#018x} (the same policies in every slot)", bundle_hash()));
+      PAINTSPH_THROW config_error("checkpoint.policies", fmt::format("policy bundle {:#018x}", bundle),
+                                  fmt::format("this simulation's bundle {:#018x} (the same policies in every slot)", bundle_hash()));
     if (materials != materials_.size() || papers != papers_.size())
-      throw config_error("checkpoint.materials", fmt::format("{} fluid materials and {} papers", materials, papers),
-                         fmt::format("this simulation's {} and {}", materials_.size(), papers_.size()));
+      PAINTSPH_THROW config_error("checkpoint.materials", fmt::format("{} fluid materials and {} papers", materials, papers),
+                                  fmt::format("this simulation's {} and {}", materials_.size(), papers_.size()));
     std::vector<std::byte> backup;  // the state as it is, without the header, put back if the data fails
     state_writer keep(backup);
     state(keep);
-    try {
+    const auto load = [&] {
       state(rd);
       if (rd.remaining() != 0)
-        throw config_error("checkpoint", fmt::format("{} bytes after the state", rd.remaining()), "data that ends with the state");
+        PAINTSPH_THROW config_error("checkpoint", fmt::format("{} bytes after the state", rd.remaining()), "data that ends with the state");
       if (!fluid_.consistent() || !boundary_.consistent() || fluid_.pigment_count() != boundary_.pigment_count)
-        throw config_error("checkpoint", "particle arrays of different lengths", "a state from save_state()");
+        PAINTSPH_THROW config_error("checkpoint", "particle arrays of different lengths", "a state from save_state()");
       const auto mat = fluid_.materials();
       if (std::any_of(mat.begin(), mat.end(), [&](std::uint16_t m) { return m >= materials_.size(); }) ||
           std::any_of(boundary_.papers.begin(), boundary_.papers.end(),
                       [&](std::uint16_t q) { return q >= std::max<std::size_t>(papers_.size(), 1); }))
-        throw config_error("checkpoint", "a material or paper index out of range", "indices below this simulation's counts");
+        PAINTSPH_THROW config_error("checkpoint", "a material or paper index out of range", "indices below this simulation's counts");
+    };
+#if PAINTSPH_EXCEPTIONS
+    try {
+      load();
     } catch (...) {
       state_reader back(backup);
       state(back);
       throw;
     }
+#else
+    load();  // without exceptions an error aborts (core/error.hpp), so there is nothing to put back
+#endif
     index_boundary();
   }
 

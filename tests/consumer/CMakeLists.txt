@@ -3,6 +3,7 @@
 #   consumer: find_package                    a project using find_package(paintsph) on that prefix
 #   consumer: precision mismatch fails to link  a program compiled with the other precision must not link
 #   consumer: C API from C99                  a C program using paintsph/paintsph.h against that prefix
+#   consumer: built with -fno-exceptions      a C++ program compiled without exceptions (try_build, error handler)
 #   consumer: add_subdirectory (other precision)  a project using add_subdirectory on this source tree; it
 #       builds the library in the precision this build does not use, so CI compiles both precisions.
 # They configure separate CMake projects, so each takes some seconds; see run_consumer.cmake.
@@ -28,7 +29,9 @@ set_tests_properties("consumer: install" PROPERTIES FIXTURES_SETUP paintsph_inst
   add_test(NAME "consumer: find_package" COMMAND ${CMAKE_COMMAND} ${_common} -DMODE=find_package -P ${_script})
   add_test(NAME "consumer: precision mismatch fails to link" COMMAND ${CMAKE_COMMAND} ${_common} -DMODE=precision_mismatch -P ${_script})
   add_test(NAME "consumer: C API from C99" COMMAND ${CMAKE_COMMAND} ${_common} -DMODE=c_api -P ${_script})
-  set_tests_properties("consumer: find_package" "consumer: precision mismatch fails to link" "consumer: C API from C99" PROPERTIES
+  add_test(NAME "consumer: built with -fno-exceptions" COMMAND ${CMAKE_COMMAND} ${_common} -DMODE=no_exceptions -P ${_script})
+  set_tests_properties("consumer: find_package" "consumer: precision mismatch fails to link" "consumer: C API from C99"
+    "consumer: built with -fno-exceptions" PROPERTIES
     FIXTURES_REQUIRED paintsph_installed TIMEOUT 300 COST 500)
 else()
   message(STATUS "paintsph: PAINTSPH_INSTALL is off, so the find_package consumer tests are not registered")

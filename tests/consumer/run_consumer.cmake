@@ -3,6 +3,8 @@
 #   find_package        configures, builds and runs tests/consumer/find_package against PREFIX
 #   precision_mismatch  against PREFIX: `matched` must build and run, `mismatched` must fail to link
 #   c_api               configures, builds and runs the C99 program tests/consumer/c_api against PREFIX
+#   no_exceptions       against PREFIX: tests/consumer/no_exceptions, compiled with -fno-exceptions, must run, and
+#                       with --abort must stop through the error handler
 #   add_subdirectory    configures, builds and runs tests/consumer/add_subdirectory on the source tree
 # Inputs (-D): MODE SOURCE_DIR BINARY_DIR WORK_DIR PREFIX CONFIG GENERATOR MAKE_PROGRAM CXX_COMPILER CXX_FLAGS
 #              and for add_subdirectory: SUB_ARGS (-D options for the paintsph subproject, separated by |)
@@ -79,6 +81,19 @@ elseif(MODE STREQUAL "c_api")
   configure("${SOURCE_DIR}/tests/consumer/c_api" "${_dir}" ${_installed_args})
   must("${CMAKE_COMMAND}" --build "${_dir}" --config "${CONFIG}")
   must("${_dir}/bin/c_consumer")
+
+elseif(MODE STREQUAL "no_exceptions")
+  set(_dir "${WORK_DIR}/no_exceptions")
+  file(REMOVE_RECURSE "${_dir}")
+  configure("${SOURCE_DIR}/tests/consumer/no_exceptions" "${_dir}" ${_installed_args})
+  must("${CMAKE_COMMAND}" --build "${_dir}" --config "${CONFIG}")
+  must("${_dir}/bin/no_exceptions")
+  run("${_dir}/bin/no_exceptions" --abort)
+  message("${run_out}")
+  if(run_rc EQUAL 0 OR NOT run_out MATCHES "handler: settings.spacing = -1 is invalid")
+    message(FATAL_ERROR "build() of a bad scene without exceptions did not reach the error handler and abort (exit ${run_rc})")
+  endif()
+  message(STATUS "OK: the error reached the handler and the program stopped (${run_rc})")
 
 elseif(MODE STREQUAL "add_subdirectory")
   # The build folder is kept between runs so that re-running ctest rebuilds the library incrementally.

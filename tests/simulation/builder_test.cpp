@@ -3,7 +3,10 @@
 #include <cmath>
 #include <limits>
 
+#include <string>
+
 #include "paintsph/builder.hpp"
+#include "paintsph/core/state_hash.hpp"
 
 namespace ps = paintsph;
 using Catch::Matchers::Contains;
@@ -173,4 +176,71 @@ TEST_CASE("the policy concepts require what the builder needs: settings_type and
   STATIC_REQUIRE(ps::step_policy<with_settings_force>);
   STATIC_REQUIRE(ps::pressure_policy<ps::pressure::pcisph>);
   STATIC_REQUIRE(ps::step_policy<ps::viscosity::explicit_laplacian>);
+}
+
+TEST_CASE("try_build returns the error build() throws, and the same simulation when all is valid", "[simulation][builder]") {
+  struct bad_case {
+    const char* name;
+    void (*apply)(ps::simulation_builder<>&);
+  };
+  const bad_case cases[] = {
+      {"spacing", [](ps::simulation_builder<>& b) { b.spacing(-1); }},
+      {"NaN cfl and a bad jitter (the first is reported)",
+       [](ps::simulation_builder<>& b) {
+         ps::simulation_settings s;
+         s.spacing = real(0.01);
+         s.cfl = std::numeric_limits<real>::quiet_NaN();
+         b.settings(s).jitter(real(0.9));
+       }},
+      {"material",
+       [](ps::simulation_builder<>& b) {
+         ps::fluid_material m;
+         m.rest_density = -5;
+         b.add_fluid(m, ps::shapes::sphere(ps::vec3(0, real(0.05), 0), real(0.02)));
+       }},
+      {"paper absorbency columns",
+       [](ps::simulation_builder<>& b) {
+         ps::paper_material p;
+         p.absorbency = {1, 1, 1};
+         p.absorbency_columns = 0;  // the check after it divides by the columns: it must not run on 0
+         b.add_paper(p, ps::shapes::box(ps::vec3(0, -0.1F, 0), ps::vec3(0.1F, -0.07F, 0.1F)));
+       }},
+      {"a shape thinner than the spacing",
+       [](ps::simulation_builder<>& b) { b.add_wall(ps::shapes::box(ps::vec3(0, 0, 0), ps::vec3(real(0.001), real(0.05), real(0.05)))); }},
+      {"too many particles",
+       [](ps::simulation_builder<>& b) {
+         ps::simulation_settings s;
+         s.spacing = real(0.01);
+         s.max_particles = 100;
+         b.settings(s);
+       }},
+      {"fluid outside the domain",
+       [](ps::simulation_builder<>& b) {
+         b.domain(ps::aabb{ps::vec3(-0.1F, -0.1F, -0.1F), ps::vec3(0.2F, 0.02F, 0.2F)});  // the fluid reaches y = 0.05
+       }},
+  };
+  for (const auto& c : cases) {
+    INFO(c.name);
+    auto b = small_scene();
+    c.apply(b);
+    std::string thrown;
+    try {
+      (void)b.build();
+    } catch (const ps::config_error& e) {
+      thrown = e.what();
+    }
+    REQUIRE_FALSE(thrown.empty());
+    const auto r = b.try_build();
+    CHECK_FALSE(r);
+    CHECK_FALSE(r.simulation.has_value());
+    REQUIRE(r.error.has_value());
+    CHECK(std::string(r.error->what()) == thrown);
+    // Outside try_build() a bad value is raised again, not recorded.
+    CHECK_THROWS_AS(ps::validate::positive("after", real(-1)), ps::config_error);
+  }
+  auto good = small_scene().try_build();
+  REQUIRE(good);
+  CHECK_FALSE(good.error.has_value());
+  auto direct = small_scene().build();
+  CHECK(ps::state_hash(*good.simulation) == ps::state_hash(direct));
 }

@@ -147,7 +147,8 @@ class lucas_washburn {
       validate::in_range("absorption.max_wicking_cycles", max_wicking_cycles, 1, 1000000);
       validate::in_range("absorption.map_cell", map_cell, real(0), real(1));
       if (map_cell > 0 && map_cell < real(1e-7))  // the paper map's smallest cell (paper_map_spec::cell)
-        throw config_error("absorption.map_cell", fmt::format("{}", map_cell), "0 (the particle spacing) or a value in [1e-07, 1] m");
+        validate::reject(
+            config_error("absorption.map_cell", fmt::format("{}", map_cell), "0 (the particle spacing) or a value in [1e-07, 1] m"));
     }
   };
   settings_type settings;  ///< settings

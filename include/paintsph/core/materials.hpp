@@ -92,9 +92,9 @@ struct paper_material {
     validate::in_range(where + ".absorbency_cell", absorbency_cell, real(1e-6), real(1));
     if (!absorbency.empty()) {
       validate::in_range(where + ".absorbency_columns", absorbency_columns, std::size_t{1}, std::size_t{1000000});
-      if (absorbency.size() % absorbency_columns != 0)
-        throw config_error(where + ".absorbency", fmt::format("{} values", absorbency.size()),
-                           fmt::format("a multiple of absorbency_columns = {} values", absorbency_columns));
+      if (absorbency_columns > 0 && absorbency.size() % absorbency_columns != 0)  // (0 was rejected above)
+        validate::reject(config_error(where + ".absorbency", fmt::format("{} values", absorbency.size()),
+                                      fmt::format("a multiple of absorbency_columns = {} values", absorbency_columns)));
       for (std::size_t k = 0; k < absorbency.size(); ++k)
         validate::in_range(where + ".absorbency[" + std::to_string(k) + "]", absorbency[k], real(0), real(10));
     }

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "paintsph/config.hpp"
+#include "paintsph/core/error.hpp"
 #include "paintsph/core/task_system.hpp"
 
 PAINTSPH_NAMESPACE_BEGIN
@@ -57,11 +58,15 @@ void run_blocks(std::size_t blocks, F& f) {
       [](void* c, std::size_t b, std::size_t e) noexcept {
         auto& x = *static_cast<context*>(c);
         const in_block mark;
+#if PAINTSPH_EXCEPTIONS
         try {
           (*x.f)(b, e);
         } catch (...) {
           x.errors.capture();
         }
+#else
+        (*x.f)(b, e);
+#endif
       },
       &ctx);
   ctx.errors.rethrow();

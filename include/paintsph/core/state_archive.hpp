@@ -104,8 +104,8 @@ class state_reader {
     std::uint64_t n = 0;
     bytes(&n, sizeof n);
     if (n > remaining() / (sizeof(T) > 0 ? sizeof(T) : 1))
-      throw config_error("checkpoint", fmt::format("an array of {} elements of {} bytes at byte {}", n, sizeof(T), at_),
-                         fmt::format("at most the {} bytes left in the data", remaining()));
+      PAINTSPH_THROW config_error("checkpoint", fmt::format("an array of {} elements of {} bytes at byte {}", n, sizeof(T), at_),
+                                  fmt::format("at most the {} bytes left in the data", remaining()));
     v.resize(static_cast<std::size_t>(n));
     bytes(v.data(), v.size() * sizeof(T));
   }
@@ -114,8 +114,8 @@ class state_reader {
   void get(T& v) { v.state(*this); }
   void bytes(void* p, std::size_t n) {
     if (n > remaining())
-      throw config_error("checkpoint", fmt::format("{} bytes, which end before byte {}", data_.size(), at_ + n),
-                         "a complete checkpoint from save_state()");
+      PAINTSPH_THROW config_error("checkpoint", fmt::format("{} bytes, which end before byte {}", data_.size(), at_ + n),
+                                  "a complete checkpoint from save_state()");
     if (n > 0) std::memcpy(p, data_.data() + at_, n);
     at_ += n;
   }

@@ -43,7 +43,7 @@ enum class wall_model {
 /// Throws config_error unless `w` is extrapolated or mirrored (the models of pcisph and wcsph); `field` names the setting.
 inline void require_pressure_field_wall(const char* field, wall_model w) {
   if (w != wall_model::extrapolated && w != wall_model::mirrored)
-    throw config_error(field, "wall_model::akinci", "wall_model::extrapolated or wall_model::mirrored (akinci is dfsph only)");
+    validate::reject(config_error(field, "wall_model::akinci", "wall_model::extrapolated or wall_model::mirrored (akinci is dfsph only)"));
 }
 
 /// Wall pressures extrapolated from the fluid (see the file comment). prepare() once per sub-step at the

@@ -182,7 +182,8 @@ struct logo_into_solvent {
       if (column[x] && (x == 0 || !column[x - 1])) ++n;
       if (column[x]) letter_of[x] = n;
     }
-    if (n < 0) throw config_error("logo.mask (" + mask.string() + ")", "no pixel above mask_threshold", "an image with dark letters");
+    if (n < 0)
+      PAINTSPH_THROW config_error("logo.mask (" + mask.string() + ")", "no pixel above mask_threshold", "an image with dark letters");
     letters.assign(static_cast<std::size_t>(n + 1), {});
     const real s = spacing;
     const real pixel = logo_width / static_cast<real>(iw);
@@ -205,7 +206,8 @@ struct logo_into_solvent {
       }
     std::erase_if(letters, [](const logo_letter& l) { return l.positions.empty(); });  // a letter thinner than the spacing
     if (letters.empty())
-      throw config_error("logo.spacing", fmt::format("{} m", spacing), "a spacing fine enough to sample the letters of " + mask.string());
+      PAINTSPH_THROW config_error("logo.spacing", fmt::format("{} m", spacing),
+                                  "a spacing fine enough to sample the letters of " + mask.string());
     for (std::size_t k = 0; k < letters.size(); ++k) {
       letters[k].pigment = k % std::min(letters.size(), max_pigments);
       letters[k].release_time = static_cast<real>(k) * release_interval;
@@ -328,7 +330,8 @@ template <class Sim>
   const particle_set& f = sim.particles();
   const std::size_t k = f.pigment_count();
   if (v.pigments.size() != k)
-    throw config_error("side_view.pigments", fmt::format("{} pigments", v.pigments.size()), fmt::format("{} (the pigment count)", k));
+    PAINTSPH_THROW config_error("side_view.pigments", fmt::format("{} pigments", v.pigments.size()),
+                                fmt::format("{} (the pigment count)", k));
   const std::size_t n = static_cast<std::size_t>(cols) * static_cast<std::size_t>(rows);
   std::vector<real> load(f.size() * (k + 1));
   for (std::size_t i = 0; i < f.size(); ++i) {

@@ -69,7 +69,7 @@ struct painting_view {
     grid.validate();
     validate::positive("painting_view.support", support);
     if (!std::isgreater(max_height, real(0)))
-      throw config_error("painting_view.max_height", fmt::format("{}", max_height), "a value > 0 m (inf = all)");
+      PAINTSPH_THROW config_error("painting_view.max_height", fmt::format("{}", max_height), "a value > 0 m (inf = all)");
   }
   /// The map2 plane of the cell centres (u = +x, v = +z, spacing = cell).
   [[nodiscard]] splat::plane_spec plane() const {
@@ -100,7 +100,7 @@ template <class Sim>
     hi = hi.cwiseMax(b.positions[k]);
     any = true;
   }
-  if (!any) throw config_error("view_of_paper.boundary", "no boundary particles", "a scene with paper or wall particles");
+  if (!any) PAINTSPH_THROW config_error("view_of_paper.boundary", "no boundary particles", "a scene with paper or wall particles");
   const real s = sim.settings().spacing;
   real c = cell;
   if constexpr (detail::has_map_cell<Sim>) {
