@@ -13,7 +13,9 @@
 namespace ps = paintsph;
 using ps::real;
 
-TEST_CASE("pollock", "[scenes][pollock]") {
+namespace {
+// The scene at a small size: 4 mm spacing on a 10 x 8 cm canvas.
+ps::scenes::pollock small_scene() {
   ps::scenes::pollock scene;
   scene.spacing = real(0.004);
   scene.canvas_width = real(0.1);
@@ -22,6 +24,12 @@ TEST_CASE("pollock", "[scenes][pollock]") {
   scene.sweep = real(0.6);
   scene.path_frequency = real(8);
   scene.nozzle_radius = real(0.006);  // 9 lattice points at 4 mm
+  return scene;
+}
+}  // namespace
+
+TEST_CASE("pollock", "[scenes][pollock]") {
+  ps::scenes::pollock scene = small_scene();
   ps::simulation_builder<ps::scenes::pollock_policies> b;
   auto sim = scene.configure(b).build();
   const std::size_t primed = sim.particles().size();
@@ -89,12 +97,7 @@ TEST_CASE("pollock", "[scenes][pollock]") {
 }
 
 TEST_CASE("pollock: the nozzles close at pour_duration", "[scenes][pollock]") {
-  ps::scenes::pollock scene;
-  scene.spacing = real(0.004);
-  scene.canvas_width = real(0.1);
-  scene.canvas_depth = real(0.08);
-  scene.nozzle_height = real(0.04);
-  scene.nozzle_radius = real(0.006);
+  ps::scenes::pollock scene = small_scene();
   scene.pour_duration = real(0.1);
   CHECK(scene.nozzle_rate(0, real(0.05)) > 0);
   CHECK(scene.nozzle_rate(0, real(0.1)) == 0);
