@@ -152,7 +152,7 @@ class simulation_builder {
   /// built without exceptions it goes to the error handler and aborts; try_build() returns it instead).
   [[nodiscard]] simulation_type build() const {
     build_result<simulation_type> r = try_build();
-    if (!r) PAINTSPH_THROW* r.error;
+    if (!r) PAINTSPH_THROW config_error(*r.error);
     return std::move(*r.simulation);
   }
 
