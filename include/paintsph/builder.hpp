@@ -180,7 +180,7 @@ class simulation_builder {
   std::optional<simulation_type> make(std::optional<config_error>& err) const {
     const task_scope scope(tasks_);
     const auto fail = [&](config_error e) -> std::optional<simulation_type> {
-      if (!err) err.emplace(std::move(e));
+      detail::keep_first(err, std::move(e));
       return std::nullopt;
     };
     simulation_settings s = settings_;
@@ -200,9 +200,7 @@ class simulation_builder {
       validate::in_range("builder.jitter", jitter_, real(0), real(0.49));
       if (err) return std::nullopt;
       if (fluids_.empty()) return fail(config_error("builder.fluids", "none", "at least one add_fluid() call"));
-      if (!simulation_type::periodic_search && (s.periodic[0] || s.periodic[1] || s.periodic[2]))
-        return fail(config_error("settings.periodic", "a periodic axis",
-                                 "no periodic axis with a neighbour policy without index(x, h, domain, periodic)"));
+      if (auto e = simulation_type::periodic_error(s)) return fail(std::move(*e));
 
       if (!pigments_set_)
         for (const auto& f : fluids_) k = std::max(k, f.material.concentrations.size());
@@ -343,7 +341,7 @@ class simulation_builder {
     const real spacing = settings.spacing;
     const std::size_t limit = settings.max_particles;
     const auto fail = [&](config_error e) {
-      if (!err) err.emplace(std::move(e));
+      detail::keep_first(err, std::move(e));
       return false;
     };
     validate::finite(where + ".bounds.lo", sh.bounds.lo);

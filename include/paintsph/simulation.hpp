@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <istream>
+#include <optional>
 #include <ostream>
 #include <span>
 #include <string_view>
@@ -178,9 +179,7 @@ class basic_simulation {
     periodic_ = neighbor::periodic_box::make(settings_.domain, settings_.periodic);
     removed_.pigment.assign(fluid_.pigment_count(), 0.0);  // sized once: removing and rolling back then allocate nothing
     snapshot_removed_ = removed_;
-    if (periodic_.any && !periodic_search)
-      PAINTSPH_THROW config_error("settings.periodic", "a periodic axis",
-                                  "no periodic axis with a neighbour policy without index(x, h, domain, periodic)");
+    if (auto e = periodic_error(settings_)) PAINTSPH_THROW std::move(*e);
     if (boundary_.size() > 0) index_boundary();
   }
 
@@ -699,6 +698,13 @@ class basic_simulation {
       for (std::size_t q = 0; q < k; ++q) removed_.pigment[q] += mi * static_cast<double>(c[q]);
     }
     r.removed_outside += fluid_.remove_if(remove_);
+  }
+
+  // The error of a periodic axis when the neighbour policy cannot search one (the builder reports it first).
+  static std::optional<config_error> periodic_error(const simulation_settings& s) {
+    if (periodic_search || !(s.periodic[0] || s.periodic[1] || s.periodic[2])) return std::nullopt;
+    return config_error("settings.periodic", "a periodic axis",
+                        "no periodic axis with a neighbour policy without index(x, h, domain, periodic)");
   }
 
   // Whether the neighbour policy can search periodic axes.

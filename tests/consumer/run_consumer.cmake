@@ -42,6 +42,16 @@ endfunction()
 set(_installed_args "-DCMAKE_PREFIX_PATH=${PREFIX}" -DCMAKE_FIND_PACKAGE_NO_PACKAGE_REGISTRY=ON
   -DCMAKE_FIND_PACKAGE_NO_SYSTEM_PACKAGE_REGISTRY=ON)
 
+# Configures tests/consumer/NAME against PREFIX in a fresh folder (nothing cached can hide a broken package) and
+# builds it; extra arguments go to the configure. Sets _dir to the folder.
+function(build_installed name)
+  set(_dir "${WORK_DIR}/${name}")
+  file(REMOVE_RECURSE "${_dir}")
+  configure("${SOURCE_DIR}/tests/consumer/${name}" "${_dir}" ${_installed_args} ${ARGN})
+  must("${CMAKE_COMMAND}" --build "${_dir}" --config "${CONFIG}")
+  set(_dir "${_dir}" PARENT_SCOPE)
+endfunction()
+
 if(MODE STREQUAL "install")
   file(REMOVE_RECURSE "${PREFIX}")
   must("${CMAKE_COMMAND}" --install "${BINARY_DIR}" --prefix "${PREFIX}" --config "${CONFIG}")
@@ -51,10 +61,7 @@ if(MODE STREQUAL "install")
   endif()
 
 elseif(MODE STREQUAL "find_package")
-  set(_dir "${WORK_DIR}/find_package")
-  file(REMOVE_RECURSE "${_dir}")  # a fresh configure, so nothing cached can hide a broken package
-  configure("${SOURCE_DIR}/tests/consumer/find_package" "${_dir}" ${_installed_args} "-DPAINTSPH_EXPECTED_PREFIX=${PREFIX}")
-  must("${CMAKE_COMMAND}" --build "${_dir}" --config "${CONFIG}")
+  build_installed(find_package "-DPAINTSPH_EXPECTED_PREFIX=${PREFIX}")
   must("${_dir}/bin/consumer")
 
 elseif(MODE STREQUAL "precision_mismatch")
@@ -76,17 +83,11 @@ elseif(MODE STREQUAL "precision_mismatch")
   message(STATUS "OK: the precision mismatch failed at link time")
 
 elseif(MODE STREQUAL "c_api")
-  set(_dir "${WORK_DIR}/c_api")
-  file(REMOVE_RECURSE "${_dir}")
-  configure("${SOURCE_DIR}/tests/consumer/c_api" "${_dir}" ${_installed_args})
-  must("${CMAKE_COMMAND}" --build "${_dir}" --config "${CONFIG}")
+  build_installed(c_api)
   must("${_dir}/bin/c_consumer")
 
 elseif(MODE STREQUAL "no_exceptions")
-  set(_dir "${WORK_DIR}/no_exceptions")
-  file(REMOVE_RECURSE "${_dir}")
-  configure("${SOURCE_DIR}/tests/consumer/no_exceptions" "${_dir}" ${_installed_args})
-  must("${CMAKE_COMMAND}" --build "${_dir}" --config "${CONFIG}")
+  build_installed(no_exceptions)
   must("${_dir}/bin/no_exceptions")
   run("${_dir}/bin/no_exceptions" --abort)
   message("${run_out}")

@@ -11,6 +11,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -49,6 +50,11 @@ error_handler set_error_handler(error_handler h) noexcept;
 namespace detail {
 /// Calls the error handler, then std::abort() (src/core/error.cpp).
 [[noreturn]] void fail(const config_error& e);
+
+/// Stores `e` in `slot` unless an earlier error is there: the first error of a build is the one reported.
+inline void keep_first(std::optional<config_error>& slot, config_error e) {
+  if (!slot) slot.emplace(std::move(e));
+}
 
 /// Where validate::reject() records the first error while simulation_builder::try_build() validates, instead of
 /// raising it (null otherwise). Per thread.

@@ -16,7 +16,7 @@ namespace validate {
 /// records it if it is the first and returns: every check in a validate() function goes through here.
 inline void reject(config_error e) {
   if (auto* slot = detail::error_capture()) {
-    if (!slot->has_value()) slot->emplace(std::move(e));
+    detail::keep_first(*slot, std::move(e));
     return;
   }
   PAINTSPH_THROW e;
