@@ -51,18 +51,18 @@ find_package(TBB REQUIRED)
 find_package(fmt REQUIRED)
 find_package(PNG REQUIRED)
 
-# Sources are globbed so that each module folder owns its files without a shared list to edit.
+# Two libraries. paintsph (paintsph::paintsph) is the simulation: every module a scene is built from, with no
+# image or file-format dependency, so a game can link it alone. paintsph_output (paintsph::output) is what turns a
+# simulation into pictures and files: the splatter, the renderer and mesher, PNG/PLY/OBJ/VTK, the ink canvas; it
+# links libpng. Sources are globbed so that each module folder owns its files without a shared list to edit.
+set(_paintsph_output_dirs splat render io ink)
 file(GLOB_RECURSE _paintsph_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp")
-add_library(paintsph ${_paintsph_sources})
-add_library(paintsph::paintsph ALIAS paintsph)
-target_compile_features(paintsph PUBLIC cxx_std_20)
-target_include_directories(paintsph PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(paintsph PUBLIC Eigen3::Eigen TBB::tbb fmt::fmt PRIVATE PNG::PNG)
-# The precision is part of the public interface: it selects the scalar type and the inline namespace,
-# so a program built with the other precision fails to link against this library.
-target_compile_definitions(paintsph PUBLIC PAINTSPH_DOUBLE=$<BOOL:${PAINTSPH_DOUBLE}>)
+set(_paintsph_output_sources)
+foreach(_dir IN LISTS _paintsph_output_dirs)
+  list(FILTER _paintsph_sources EXCLUDE REGEX "/src/${_dir}/")
+  file(GLOB_RECURSE _s CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/${_dir}/*.cpp")
+  list(APPEND _paintsph_output_sources ${_s})
+endforeach()
 # While the major version is 0 a minor release may break the ABI, so the soname carries major.minor (0.x);
 # from 1.0 on it is the major version alone.
 if(PROJECT_VERSION_MAJOR EQUAL 0)
@@ -70,11 +70,30 @@ if(PROJECT_VERSION_MAJOR EQUAL 0)
 else()
   set(_paintsph_soversion ${PROJECT_VERSION_MAJOR})
 endif()
-set_target_properties(paintsph PROPERTIES
-  VERSION ${PROJECT_VERSION} SOVERSION ${_paintsph_soversion}
-  POSITION_INDEPENDENT_CODE ON EXPORT_NAME paintsph)
-paintsph_set_library_warnings(paintsph)
-paintsph_set_fast_math_flags(paintsph)
+
+add_library(paintsph ${_paintsph_sources})
+add_library(paintsph::paintsph ALIAS paintsph)
+target_compile_features(paintsph PUBLIC cxx_std_20)
+target_include_directories(paintsph PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(paintsph PUBLIC Eigen3::Eigen TBB::tbb fmt::fmt)
+# The precision is part of the public interface: it selects the scalar type and the inline namespace,
+# so a program built with the other precision fails to link against this library.
+target_compile_definitions(paintsph PUBLIC PAINTSPH_DOUBLE=$<BOOL:${PAINTSPH_DOUBLE}>)
+
+add_library(paintsph_output ${_paintsph_output_sources})
+add_library(paintsph::output ALIAS paintsph_output)
+target_link_libraries(paintsph_output PUBLIC paintsph PRIVATE PNG::PNG)
+
+foreach(_lib paintsph paintsph_output)
+  set_target_properties(${_lib} PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${_paintsph_soversion} POSITION_INDEPENDENT_CODE ON)
+  paintsph_set_library_warnings(${_lib})
+  paintsph_set_fast_math_flags(${_lib})
+  paintsph_enable_sanitizers(${_lib})
+endforeach()
+set_target_properties(paintsph PROPERTIES EXPORT_NAME paintsph)
+set_target_properties(paintsph_output PROPERTIES EXPORT_NAME output)
 # The hot loops are header templates compiled in the user's own files, so the flag they need travels with the
 # target: without -fno-math-errno, GCC keeps a scalar call path around every sqrt for errno (issue 17 measured the
 # benchmark's density loop at 6.2 ns per pair without it, at -march=native). It only drops errno writes from math
@@ -82,8 +101,11 @@ paintsph_set_fast_math_flags(paintsph)
 if(NOT MSVC)
   target_compile_options(paintsph INTERFACE -fno-math-errno)
 endif()
-paintsph_enable_sanitizers(paintsph)
 
+# shared/: the scenes and test cases that the tests, examples and benchmarks share (not installed).
+if(PAINTSPH_BUILD_TESTS OR PAINTSPH_BUILD_EXAMPLES OR PAINTSPH_BUILD_BENCH)
+  add_subdirectory(shared)
+endif()
 if(PAINTSPH_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -10,12 +10,20 @@ install(TARGETS paintsph EXPORT paintsph-targets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# The output component has an export file of its own: the config file loads it (and finds libpng for it) only
+# when `find_package(paintsph COMPONENTS output)` asks for it, so a simulation-only user never needs libpng.
+install(TARGETS paintsph_output EXPORT paintsph-output-targets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY "${PROJECT_SOURCE_DIR}/include/paintsph" DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT paintsph-targets NAMESPACE paintsph:: DESTINATION "${PAINTSPH_CONFIG_DIR}")
+install(EXPORT paintsph-output-targets NAMESPACE paintsph:: DESTINATION "${PAINTSPH_CONFIG_DIR}")
 install(FILES "${PROJECT_SOURCE_DIR}/LICENSE" DESTINATION "${CMAKE_INSTALL_DATADIR}/doc/paintsph")
 
-# A static library's private dependencies (PNG) become link dependencies of its users.
-get_target_property(_paintsph_type paintsph TYPE)
+# A static library's private dependencies (PNG, of paintsph::output) become link dependencies of its users.
+get_target_property(_paintsph_type paintsph_output TYPE)
 if(_paintsph_type STREQUAL "STATIC_LIBRARY")
   set(PAINTSPH_CONFIG_STATIC TRUE)
 else()

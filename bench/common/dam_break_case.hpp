@@ -5,7 +5,7 @@
 #include <cstddef>
 
 #include <paintsph/paintsph.hpp>
-#include <paintsph/scenes/scenes.hpp>
+#include "scenes/scenes.hpp"
 
 namespace paintsph_bench {
 

@@ -5,7 +5,7 @@
 // and the error of the mass-weighted variance against sigma0^2 + 2 D t.
 //
 // The Gaussian itself (initial field, exact solution, mass-weighted variance, the flow-step loop) is
-// tests/diffusion/gaussian_case.hpp, the one tests/validation/diffusion_test.cpp validates; it lives beside
+// shared/cases/gaussian_case.hpp, the one tests/validation/diffusion_test.cpp validates; it lives beside
 // diffusion_fixture.hpp (the static particle cloud), which the diffusion benchmarks already share with the
 // tests. This header adds the benchmark's cube, material, timing and L2 error.
 #include <chrono>
@@ -14,7 +14,7 @@
 #include <cstdint>
 #include <memory>
 
-#include "../../tests/diffusion/gaussian_case.hpp"
+#include "cases/gaussian_case.hpp"
 #include "paintsph/core/materials.hpp"
 
 namespace paintsph_bench::gaussian {

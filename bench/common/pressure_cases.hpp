@@ -12,7 +12,7 @@
 #include "paintsph/paintsph.hpp"
 #include "paintsph/pressure/dfsph.hpp"
 #include "paintsph/pressure/wcsph.hpp"
-#include "paintsph/scenes/scenes.hpp"
+#include "scenes/scenes.hpp"
 #include "sweep_common.hpp"
 
 namespace paintsph_bench {

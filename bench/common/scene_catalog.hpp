@@ -27,13 +27,13 @@
 #include <vector>
 
 #include <paintsph/core/state_hash.hpp>
-#include <paintsph/paintsph.hpp>
-#include <paintsph/scenes/flower.hpp>
-#include <paintsph/scenes/logo.hpp>
-#include <paintsph/scenes/painting.hpp>
-#include <paintsph/scenes/pollock.hpp>
-#include <paintsph/scenes/scenes.hpp>
-#include <paintsph/scenes/viscoelastic_blobs.hpp>
+#include <paintsph/output.hpp>
+#include "scenes/flower.hpp"
+#include "scenes/logo.hpp"
+#include "scenes/painting.hpp"
+#include "scenes/pollock.hpp"
+#include "scenes/scenes.hpp"
+#include "scenes/viscoelastic_blobs.hpp"
 
 #ifndef PAINTSPH_SOURCE_ROOT
 #define PAINTSPH_SOURCE_ROOT "."

@@ -4,7 +4,7 @@
 //
 // Input: 47^3 = 103,823 particles on a lattice of spacing s = 1 mm jittered by +-0.25 s (fixed seed), support
 // h = 2 s, about 33 neighbours each, in lattice (spatially coherent) order; the same neighbour lists, densities
-// and step_context the simulation hands the policy (tests/diffusion/diffusion_fixture.hpp).
+// and step_context the simulation hands the policy (shared/cases/diffusion_fixture.hpp).
 // Each benchmark is a template over the thread count (1 or 2, tbb::global_control).
 // Counters: ns_per_particle and ns_per_pair (wall time per neighbour pair of the CSR lists).
 
@@ -17,7 +17,7 @@
 
 #include <tbb/global_control.h>
 
-#include "../../tests/diffusion/diffusion_fixture.hpp"
+#include "cases/diffusion_fixture.hpp"
 #include "paintsph/diffusion/curvature_fick.hpp"
 #include "paintsph/diffusion/fick.hpp"
 #include "paintsph/diffusion/pairwise.hpp"
@@ -48,10 +48,10 @@ void counters(benchmark::State& state, const diffusion_cloud& cl) {
   const double iters = static_cast<double>(state.iterations());
   state.counters["ns_per_particle"] =
       benchmark::Counter(iters * static_cast<double>(cl.fluid.size()) * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
-  state.counters["ns_per_pair"] =
-      benchmark::Counter(iters * static_cast<double>(cl.ff.pairs()) * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["ns_per_pair"] = benchmark::Counter(iters * static_cast<double>(cl.fluid_neighbors.pairs()) * 1e-9,
+                                                     benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.counters["particles"] = static_cast<double>(cl.fluid.size());
-  state.counters["pairs"] = static_cast<double>(cl.ff.pairs());
+  state.counters["pairs"] = static_cast<double>(cl.fluid_neighbors.pairs());
   state.SetComplexityN(static_cast<benchmark::IterationCount>(cl.fluid.size()));
 }
 
@@ -85,7 +85,7 @@ void BM_fick_subcycle(benchmark::State& state) {
   std::vector<real> dst(c.size());
   const std::size_t k = cl->fluid.pigment_count();
   for (auto _ : state) {
-    ps::diffusion::euler_step(cl->ff, coef, c, dst, k, real(1e-3));
+    ps::diffusion::euler_step(cl->fluid_neighbors, coef, c, dst, k, real(1e-3));
     benchmark::DoNotOptimize(dst.data());
   }
   counters(state, *cl);

@@ -11,6 +11,9 @@
 #include <tbb/global_control.h>
 
 #include <paintsph/paintsph.hpp>
+#include <paintsph/testing/policy_harness.hpp>
+
+#include "scenes/scenes.hpp"
 
 namespace ps = paintsph;
 using ps::real;
@@ -26,55 +29,26 @@ const std::unique_ptr<tbb::global_control> thread_limit = [] {
   return n > 0 ? std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(n)) : nullptr;
 }();
 
-// A jittered block of about n binder particles over a plate, with lists and densities, and a shear flow.
-struct bench_scene {
+// A jittered block of about n binder particles over a plate, with lists and densities (testing::policy_harness),
+// and a shear flow.
+struct bench_scene : ps::testing::policy_harness<> {
   real s = real(0.01);
-  ps::kernels::cubic_spline kernel{2 * real(0.01)};
-  std::vector<ps::fluid_material> materials;
-  ps::particle_set fluid;
-  ps::boundary_set boundary;
-  ps::neighbor::neighbor_lists ff, fb;
-  std::vector<vec3> accel;
-  std::vector<std::uint8_t> remove;
-  ps::step_report report;
 
-  explicit bench_scene(std::size_t n) : materials{ps::elasticity::pollock_binder()} {
+  explicit bench_scene(std::size_t n) : policy_harness(real(0.01)) {
+    add_material(ps::scenes::pollock_binder());
     const int side = static_cast<int>(std::cbrt(static_cast<double>(n)));
     std::mt19937 rng(1);
     std::uniform_real_distribution<real> u(-real(0.1) * s, real(0.1) * s);
-    const real mass = ps::calibrated_mass(kernel, s, materials[0].rest_density);
     for (int k = 0; k < side; ++k)
       for (int j = 0; j < side; ++j)
         for (int i = 0; i < side; ++i) {
           const vec3 p = (vec3(real(i), real(j), real(k)) + vec3::Constant(real(0.5))) * s + vec3(u(rng), u(rng), u(rng));
-          const std::size_t idx = fluid.add(p, mass, 0);
-          fluid.velocities()[idx] = vec3(real(0.5) * p.y(), 0, real(-0.2) * p.x());
+          add_fluid(p, 0, vec3(real(0.5) * p.y(), 0, real(-0.2) * p.x()));
         }
     for (int k = -2; k < side + 2; ++k)
       for (int j = -3; j < 0; ++j)
-        for (int i = -2; i < side + 2; ++i)
-          boundary.add((vec3(real(i), real(j), real(k)) + vec3::Constant(real(0.5))) * s, ps::boundary_kind::wall);
-    const ps::aabb dom{vec3::Constant(-5 * s), vec3::Constant(real(side + 5) * s)};
-    ps::neighbor::uniform_grid g, bg;
-    g.index(fluid.positions(), kernel.support(), dom);
-    g.build_self_lists(ff);
-    bg.index(boundary.positions, kernel.support(), dom);
-    bg.build_query_lists(fluid.positions(), fb);
-    for (auto& vol : boundary.volumes) vol = s * s * s;
-    const auto x = fluid.positions();
-    const auto rho = fluid.densities();
-    for (std::size_t i = 0; i < fluid.size(); ++i) {
-      real d = mass * kernel.value(0);
-      for (const auto jj : ff.of(i)) d += mass * kernel.value((x[i] - x[jj]).norm());
-      for (const auto kk : fb.of(i))
-        d += materials[0].rest_density * boundary.volumes[kk] * kernel.value((x[i] - boundary.positions[kk]).norm());
-      rho[i] = d;
-    }
-    accel.assign(fluid.size(), vec3::Zero());
-    remove.assign(fluid.size(), 0);
-  }
-  ps::step_context<ps::kernels::cubic_spline> context(real dt) {
-    return {fluid, boundary, ff, fb, materials, {}, kernel, accel, remove, dt, s, 0, vec3::Zero(), report};
+        for (int i = -2; i < side + 2; ++i) add_boundary((vec3(real(i), real(j), real(k)) + vec3::Constant(real(0.5))) * s);
+    refresh();
   }
 };
 
@@ -89,9 +63,9 @@ bench_scene& scene(std::size_t n) {
 }
 
 void set_pairs(benchmark::State& st, const bench_scene& sc) {
-  st.SetItemsProcessed(static_cast<std::int64_t>(st.iterations()) * static_cast<std::int64_t>(sc.ff.pairs()));
+  st.SetItemsProcessed(static_cast<std::int64_t>(st.iterations()) * static_cast<std::int64_t>(sc.fluid_neighbors.pairs()));
   st.counters["particles"] = static_cast<double>(sc.fluid.size());
-  st.counters["pairs_per_particle"] = static_cast<double>(sc.ff.pairs()) / static_cast<double>(sc.fluid.size());
+  st.counters["pairs_per_particle"] = static_cast<double>(sc.fluid_neighbors.pairs()) / static_cast<double>(sc.fluid.size());
 }
 
 void BM_elasticity_substep(benchmark::State& st) {
@@ -159,7 +133,7 @@ void BM_viscosity_implicit(benchmark::State& st) {
   std::size_t iters = 0, solves = 0;
   for (auto _ : st) {
     auto ctx = sc.context(dt);
-    std::fill(sc.accel.begin(), sc.accel.end(), vec3::Zero());
+    std::fill(sc.acceleration.begin(), sc.acceleration.end(), vec3::Zero());
     vis.apply(ctx);
     iters += vis.last_solve().iterations;
     ++solves;
@@ -178,7 +152,7 @@ void BM_step(benchmark::State& st) {
   ps::simulation_settings ss;
   ss.spacing = real(0.01);
   ss.fixed_dt = real(2e-4);
-  ps::fluid_material m = st.range(0) ? ps::elasticity::pollock_binder() : ps::fluid_material{};
+  ps::fluid_material m = st.range(0) ? ps::scenes::pollock_binder() : ps::fluid_material{};
   auto sim = ps::simulation_builder<pol>{}
                  .settings(ss)
                  .add_fluid(m, ps::shapes::box(vec3(0, 0, 0), vec3(real(0.3), real(0.3), real(0.3))))
@@ -209,7 +183,7 @@ void BM_pollock(benchmark::State& st) {
     st.PauseTiming();
     auto sim = ps::simulation_builder<pol>{}
                    .settings(ss)
-                   .add_fluid(ps::elasticity::pollock_binder(), ps::shapes::sphere(vec3(0, r + real(0.01), 0), r))
+                   .add_fluid(ps::scenes::pollock_binder(), ps::shapes::sphere(vec3(0, r + real(0.01), 0), r))
                    .add_wall(ps::shapes::box(vec3(-real(0.12), -3 * s, -real(0.12)), vec3(real(0.12), 0, real(0.12))))
                    .build();
     n = sim.particles().size();

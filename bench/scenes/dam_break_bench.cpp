@@ -18,7 +18,7 @@
 #include <paintsph/paintsph.hpp>
 #include <paintsph/pressure/dfsph.hpp>
 #include <paintsph/pressure/wcsph.hpp>
-#include <paintsph/scenes/scenes.hpp>
+#include "scenes/scenes.hpp"
 
 #include <tbb/global_control.h>
 

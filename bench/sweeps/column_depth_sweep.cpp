@@ -22,7 +22,7 @@
 #include "../common/thread_counts.hpp"
 #include "paintsph/pressure/dfsph.hpp"
 #include "paintsph/pressure/wcsph.hpp"
-#include "paintsph/scenes/scenes.hpp"
+#include "scenes/scenes.hpp"
 
 namespace ps = paintsph;
 using ps::real;

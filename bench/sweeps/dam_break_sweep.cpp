@@ -39,7 +39,7 @@
 
 #include "../common/sweep_common.hpp"
 #include "paintsph/paintsph.hpp"
-#include "paintsph/scenes/scenes.hpp"
+#include "scenes/scenes.hpp"
 
 namespace pb = paintsph_bench;
 namespace ps = paintsph;

@@ -11,7 +11,7 @@
 // field is convex (the fastest, least stable case).
 //
 // Cloud: 16^3 particles, spacing 5 mm jittered +-0.25 s (h = 1 cm, as stability_sweep), static (no flow), the
-// lists and densities the simulation computes (tests/diffusion/diffusion_fixture.hpp); K = 1 pigment, a step
+// lists and densities the simulation computes (shared/cases/diffusion_fixture.hpp); K = 1 pigment, a step
 // c = 1 for x < 0, c = 0 for x >= 0. Each run covers t_end = h^2 / D (the front spreads about 2 h), at least 50
 // sub-cycles, and fails at the first sub-cycle with
 //   non_finite     a NaN/inf concentration
@@ -40,8 +40,8 @@
 #include <fmt/os.h>
 #include <tbb/info.h>
 
-#include "../../tests/diffusion/diffusion_fixture.hpp"
 #include "../common/sweep_common.hpp"
+#include "cases/diffusion_fixture.hpp"
 #include "paintsph/diffusion/curvature_fick.hpp"
 #include "paintsph/diffusion/fick.hpp"
 #include "paintsph/diffusion/pairwise.hpp"
@@ -116,7 +116,7 @@ struct fick_probe {
   void step(diffusion_cloud& cl, real dt) {
     auto c = cl.fluid.concentrations();
     scratch.resize(c.size());
-    ps::diffusion::euler_step(cl.ff, coef, c, scratch, 1, dt);
+    ps::diffusion::euler_step(cl.fluid_neighbors, coef, c, scratch, 1, dt);
     std::copy(scratch.begin(), scratch.end(), c.begin());
   }
 };
@@ -143,7 +143,7 @@ struct curvature_probe {
   void step(diffusion_cloud& cl, real dt) {
     const auto c = cl.fluid.concentrations();
     const auto x = cl.fluid.positions();
-    const auto& nl = cl.ff;
+    const auto& nl = cl.fluid_neighbors;
     const std::size_t n = cl.fluid.size();
     kappa.resize(n);
     scratch.resize(n);

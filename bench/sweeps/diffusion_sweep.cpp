@@ -38,7 +38,7 @@ using result = run_result;
 // Shepard interpolation of the reference cloud's field at x.
 double sample(const diffusion_cloud& ref, const ps::vec3& x) {
   double num = 0, den = 0;
-  ref.grid.for_each_near(x, ref.kernel.support(), [&](std::uint32_t j) {
+  ref.fluid_search.for_each_near(x, ref.kernel.support(), [&](std::uint32_t j) {
     const double w =
         static_cast<double>(ref.fluid.masses()[j] / ref.fluid.densities()[j] * ref.kernel.value((x - ref.fluid.positions()[j]).norm()));
     num += w * static_cast<double>(ref.fluid.concentration(j)[0]);

@@ -45,7 +45,7 @@
 #include <tbb/global_control.h>
 
 #include <paintsph/paintsph.hpp>
-#include <paintsph/scenes/scenes.hpp>
+#include "scenes/scenes.hpp"
 
 namespace ps = paintsph;
 using ps::real;

@@ -34,6 +34,7 @@
 #include <paintsph/paintsph.hpp>
 
 #include "../common/sweep_common.hpp"
+#include "scenes/scenes.hpp"
 
 namespace ps = paintsph;
 using ps::real;
@@ -197,14 +198,14 @@ int main(int argc, char** argv) {
     sweep("viscosity", m, ps::viscosity::explicit_laplacian{}.settings.dt_factor * h * h / nu);
   }
   for (const real mu : mus) {
-    ps::fluid_material m = ps::elasticity::pollock_binder();
+    ps::fluid_material m = ps::scenes::pollock_binder();
     m.kinematic_viscosity = real(0.001);
     m.elasticity = mu;
     sweep("elasticity", m, ps::elasticity::von_mises{}.settings.dt_factor * h / std::sqrt(mu));
   }
   // The paper's Pollock binder itself (nu = 0.08, mu_e = 1): dt_limit is the explicit viscous limit.
-  sweep("pollock", ps::elasticity::pollock_binder(),
-        ps::viscosity::explicit_laplacian{}.settings.dt_factor * h * h / ps::elasticity::pollock_binder().kinematic_viscosity);
+  sweep("pollock", ps::scenes::pollock_binder(),
+        ps::viscosity::explicit_laplacian{}.settings.dt_factor * h * h / ps::scenes::pollock_binder().kinematic_viscosity);
   fmt::print(stderr, "wrote {}\n", path.string());
   return 0;
 }

@@ -33,7 +33,7 @@
 
 #include <paintsph/core/state_hash.hpp>
 #include <paintsph/paintsph.hpp>
-#include <paintsph/scenes/scenes.hpp>
+#include "scenes/scenes.hpp"
 
 #include "../common/sweep_common.hpp"
 #include "../common/thread_counts.hpp"

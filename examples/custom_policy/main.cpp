@@ -1,12 +1,15 @@
 // A user-written force and a user-written diffusion law in a policy bundle (docs/writing_a_policy.md): a wind that
 // pulls the paint's surface toward a wind speed, and pigment diffusion with one constant diffusivity in the
 // conservative pair form. Both go through the public contract only: settings_type and settings, `enabled`,
-// apply(step_context&), max_dt(step_context) and, for state carried between sub-steps, state(Archive&).
+// apply(step_context&), max_dt(step_context), a per-material parameter (material_parameters()) and, for state carried
+// between sub-steps, state(Archive&).
 //
 //   custom_policy [--frames N]     (default 60 frames of 1/60 s)
 //
 // Prints the pigment total at the start and the end and the paint's mean drift, and exits non-zero if the pigment
 // is not conserved to 1e-5 relative or the wind did not move the paint downwind.
+#include <algorithm>
+#include <array>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -21,37 +24,45 @@ using ps::real;
 using ps::vec3;
 
 /// A user's force: drag toward a wind velocity on the particles near the free surface (fewer neighbours than in the
-/// bulk), a = k (u_wind - v). It goes in a force slot (here the surface-tension slot, which the bundle leaves free).
+/// bulk), a = k (u_wind - v), with the coupling k a per-material parameter ("wind_coupling", 1/s) that each material
+/// may set (fluid_material::parameters; build() checks it and gives the materials that leave it out the default).
+/// It goes in a force slot (here the surface-tension slot, which the bundle leaves free).
 struct wind {
   struct settings_type {
     vec3 velocity = vec3(real(0.5), 0, 0);  ///< wind speed, m/s
-    real coupling = real(20);               ///< k, 1/s
     real surface_fraction = real(0.8);      ///< a particle with fewer than this fraction of the bulk's neighbours is at the surface
     /// Throws config_error when out of range (the builder calls it).
     void validate() const {
       ps::validate::finite("wind.velocity", velocity);
-      ps::validate::in_range("wind.coupling", coupling, real(0), real(1e4));
       ps::validate::in_range("wind.surface_fraction", surface_fraction, real(0), real(1));
     }
   };
   static constexpr bool enabled = true;  ///< the simulation calls it every sub-step
   settings_type settings;                ///< set through the builder: builder.surface_tension(wind::settings_type{...})
 
+  /// The per-material parameter this force reads: name, default, valid range, unit.
+  static constexpr std::array<ps::material_parameter_spec, 1> material_parameters() {
+    return {{{"wind_coupling", real(20), real(0), real(1e4), "1/s"}}};
+  }
+
   /// Adds k (u - v) to the acceleration of surface particles. Parallel over particles; each call writes only its own slot.
   template <class Ctx>
   void apply(Ctx& ctx) const {
     const auto v = ctx.fluid.velocities();
+    const auto mat = ctx.fluid.materials();
     const std::size_t bulk = 30;  // neighbours of a particle inside a lattice with h = 2 spacings (cubic spline): 32
     ps::parallel_for_each(ctx.fluid.size(), [&](std::size_t i) {
       const std::size_t n = ctx.fluid_neighbors.of(i).size() + ctx.boundary_neighbors.of(i).size();
       if (static_cast<real>(n) < settings.surface_fraction * static_cast<real>(bulk))
-        ctx.acceleration[i] += settings.coupling * (settings.velocity - v[i]);
+        ctx.acceleration[i] += ctx.materials[mat[i]].parameter("wind_coupling") * (settings.velocity - v[i]);
     });
   }
-  /// Explicit drag is stable for dt < 1 / k.
+  /// Explicit drag is stable for dt < 1 / k, with the largest k of the materials.
   template <class Ctx>
-  [[nodiscard]] real max_dt(const Ctx&) const {
-    return settings.coupling > 0 ? real(0.5) / settings.coupling : ps::no_dt_limit;
+  [[nodiscard]] real max_dt(const Ctx& ctx) const {
+    real k = 0;
+    for (const ps::fluid_material& m : ctx.materials) k = std::max(k, m.parameter("wind_coupling"));
+    return k > 0 ? real(0.5) / k : ps::no_dt_limit;
   }
 };
 
@@ -140,6 +151,7 @@ int main(int argc, char** argv) {
   dark.name = "dark";
   dark.kinematic_viscosity = clear.kinematic_viscosity = real(1e-3);
   dark.concentrations = {real(1)};
+  dark.parameters = {{"wind_coupling", real(40)}};  // the dark paint catches the wind twice as much; clear keeps 20
   clear.concentrations = {real(0)};
   const real s = real(0.01);
   auto sim = ps::simulation_builder<bundle>{}

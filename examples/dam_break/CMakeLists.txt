@@ -1,3 +1,3 @@
 add_executable(dam_break main.cpp)
-target_link_libraries(dam_break PRIVATE paintsph::paintsph)
+target_link_libraries(dam_break PRIVATE paintsph_shared)
 paintsph_configure_program(dam_break)

@@ -7,8 +7,8 @@
 #include <paintsph/core/image.hpp>
 #include <paintsph/io/ply.hpp>
 #include <paintsph/io/png.hpp>
-#include <paintsph/paintsph.hpp>
-#include <paintsph/scenes/scenes.hpp>
+#include <paintsph/output.hpp>
+#include "scenes/scenes.hpp"
 
 #include <algorithm>
 #include <chrono>

@@ -18,7 +18,7 @@
 
 #include <fmt/format.h>
 
-#include <paintsph/paintsph.hpp>
+#include <paintsph/output.hpp>
 
 namespace ps = paintsph;
 using ps::real;

@@ -1,4 +1,4 @@
-// flower: the watercolor flower of Lee et al. 2013, Figure 7 (include/paintsph/scenes/flower.hpp).
+// flower: the watercolor flower of Lee et al. 2013, Figure 7 (shared/scenes/flower.hpp).
 //
 // Petals, centre and leaves of pigmented watercolor binder come from flower_mask.png (made by
 // make_flower.py). The flower head is dropped onto a wash of clear solvent laid first (wet-in-wet: its
@@ -21,9 +21,9 @@
 
 #include <fmt/format.h>
 
-#include <paintsph/paintsph.hpp>
-#include <paintsph/scenes/flower.hpp>
-#include <paintsph/scenes/painting.hpp>
+#include <paintsph/output.hpp>
+#include "scenes/flower.hpp"
+#include "scenes/painting.hpp"
 
 #include "example_cli.hpp"
 

@@ -3,7 +3,7 @@
 centre, a stem and two leaves, and a pale blue wet wash around the flower head, as an 8-bit RGB PNG.
 Standard library only (zlib + struct).
 
-Each colour is one class the scene (include/paintsph/scenes/flower.hpp) turns into particles:
+Each colour is one class the scene (shared/scenes/flower.hpp) turns into particles:
   rose   (214,  46,  92)  petals: binder with quinacridone rose, laid wet-in-wet onto the wash
   yellow (245, 190,  20)  centre: binder with cadmium yellow (and a little rose), onto the wash
   green  ( 60, 140,  50)  stem and leaves: binder with ultramarine + cadmium yellow, on dry paper

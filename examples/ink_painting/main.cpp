@@ -8,7 +8,7 @@
 //
 //   ink_painting [--out DIR] [--image PNG] [--seconds T] [--frames-every N]
 
-#include <paintsph/paintsph.hpp>
+#include <paintsph/output.hpp>
 
 #include <chrono>
 #include <cmath>

@@ -1,5 +1,5 @@
 add_executable(logo_into_solvent main.cpp)
-target_link_libraries(logo_into_solvent PRIVATE paintsph::paintsph)
+target_link_libraries(logo_into_solvent PRIVATE paintsph_shared)
 target_include_directories(logo_into_solvent PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common)
 target_link_libraries(logo_into_solvent PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(logo_into_solvent PRIVATE PAINTSPH_LOGO_MASK="${CMAKE_CURRENT_SOURCE_DIR}/logo.png")

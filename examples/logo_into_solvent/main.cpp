@@ -1,7 +1,7 @@
 // logo_into_solvent: the paper's Figure 8 (Lee et al. 2013, §6). The letters of the project's logo
 // ("PSPH", examples/logo_into_solvent/logo.png, drawn by make_logo.py) fall one after another into a pool of
 // solvent over absorbent paper; their pigment diffuses into the solvent (curvature-based Fick, Eq. 8) and the
-// paper takes up what reaches it. The scene is scenes::logo_into_solvent (include/paintsph/scenes/logo.hpp),
+// paper takes up what reaches it. The scene is scenes::logo_into_solvent (shared/scenes/logo.hpp),
 // the one tests/scenes/logo_test.cpp checks.
 //
 //   logo_into_solvent [--spacing m] [--duration s] [--fps n] [--out folder] [--threads n] [--full]
@@ -34,8 +34,8 @@
 #include <fmt/format.h>
 
 #include <paintsph/io/png.hpp>
-#include <paintsph/scenes/logo.hpp>
-#include <paintsph/scenes/painting.hpp>
+#include "scenes/logo.hpp"
+#include "scenes/painting.hpp"
 
 #include "example_cli.hpp"
 

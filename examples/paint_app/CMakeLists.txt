@@ -3,7 +3,7 @@
 # when Debian's libimgui-dev is installed (its libimgui.a carries the GLFW and OpenGL3 backends).
 add_library(paint_session STATIC paint_session.cpp script.cpp)
 target_include_directories(paint_session PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(paint_session PUBLIC paintsph::paintsph)
+target_link_libraries(paint_session PUBLIC paintsph_shared)
 paintsph_configure_program(paint_session)
 
 add_executable(paint_bench paint_bench.cpp)

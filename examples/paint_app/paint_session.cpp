@@ -13,8 +13,9 @@
 
 #include <fmt/format.h>
 
-#include <paintsph/paintsph.hpp>
-#include <paintsph/scenes/painting.hpp>
+#include <paintsph/output.hpp>
+#include "scenes/painting.hpp"
+#include "scenes/scenes.hpp"
 
 namespace paint_app {
 
@@ -128,7 +129,7 @@ any_sim make_sim(paint_kind k, const session_settings& st) {
       // the elastic wave limit h / sqrt(mu_e) no longer takes 25 sub-steps per frame (0.7 s per frame at 4k particles).
       ps::simulation_builder<acrylic_policies> b;
       b.settings(ss).add_wall(plate(st));
-      ps::fluid_material m = ps::elasticity::pollock_binder();
+      ps::fluid_material m = ps::scenes::pollock_binder();
       m.name = "acrylic";
       m.kinematic_viscosity = real(0.002);
       m.elasticity = real(0.1);

@@ -18,7 +18,7 @@
 #include <paintsph/io/ply.hpp>
 #include <paintsph/io/png.hpp>
 #include <paintsph/render/surface.hpp>
-#include <paintsph/scenes/pollock.hpp>
+#include "scenes/pollock.hpp"
 
 namespace ps = paintsph;
 using ps::real;

@@ -1,4 +1,4 @@
 add_executable(viscoelastic_comparison main.cpp)
 target_include_directories(viscoelastic_comparison PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common)
-target_link_libraries(viscoelastic_comparison PRIVATE paintsph::paintsph nlohmann_json::nlohmann_json)
+target_link_libraries(viscoelastic_comparison PRIVATE paintsph_shared nlohmann_json::nlohmann_json)
 paintsph_configure_program(viscoelastic_comparison)

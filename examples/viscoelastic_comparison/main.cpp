@@ -1,5 +1,5 @@
 // The paper's Figure 5: three paint blobs fall side by side onto a plate.
-//   red    viscoelastic: the Jackson Pollock binder (mu_v = 80, mu_e = 1000; elasticity::pollock_binder())
+//   red    viscoelastic: the Jackson Pollock binder (mu_v = 80, mu_e = 1000; scenes::pollock_binder())
 //   green  viscous only: the same viscosity, no elasticity
 //   yellow basic: no elasticity and a thin viscosity (nu = 1e-4 m^2/s, 1/800 of the paint's; with nu = 0 the
 //          splash leaves a one-particle film on the plate that never settles and drags the CFL step down)
@@ -22,8 +22,8 @@
 
 #include <fmt/format.h>
 
-#include <paintsph/paintsph.hpp>
-#include <paintsph/scenes/viscoelastic_blobs.hpp>
+#include <paintsph/output.hpp>
+#include "scenes/viscoelastic_blobs.hpp"
 
 #include "example_cli.hpp"
 

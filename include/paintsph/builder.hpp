@@ -30,6 +30,33 @@ template <class T>
 void validate_settings(const T& s) {
   if constexpr (has_validate<T>) s.validate();
 }
+
+/// Sets the volume of every boundary particle of `b` (m^3): Akinci's psi = 1 / sum_k W_bk over the boundary
+/// particles within the support of `kernel` (found with the search Neighbor), capped at the volume of a full lattice
+/// neighbourhood of `spacing` (m). Used by build() and testing::policy_harness.
+template <class Neighbor, class Kernel>
+void compute_boundary_volumes(boundary_set& b, const Kernel& kernel, real spacing, const aabb& domain,
+                              const neighbor::periodic_box& periodic) {
+  if (b.size() == 0) return;
+  Neighbor g;  // the bundle's own search (periodic axes need one that supports them)
+  if constexpr (requires { g.index(b.positions, kernel.support(), domain, periodic.axes); })
+    g.index(b.positions, kernel.support(), domain, periodic.axes);
+  else
+    g.index(b.positions, kernel.support(), domain);
+  neighbor::neighbor_lists l;
+  g.build_self_lists(l);
+  // Akinci's psi = 1 / sum_k W_bk, capped at the volume of a full lattice neighbourhood. Akinci's
+  // formula is meant for a one-particle-thick boundary; on a lattice-sampled thick wall its surface
+  // layer sees only half a neighbourhood and would get up to twice the volume, which makes the fluid
+  // beside the wall read about 3% over rho0. The cap makes a resting fluid next to any lattice-aligned
+  // wall read rho0 exactly (with h = 2 s only the first wall layer is within the support).
+  const real lattice_sum = calibrated_mass(kernel, spacing, real(1));  // = 1 / sum_lattice W
+  parallel_for_each(b.size(), [&](std::size_t i) {
+    real sum = kernel.value(0);
+    for (const std::uint32_t j : l.of(i)) sum += kernel.value(periodic.separation(b.positions[i], b.positions[j]).norm());
+    b.volumes[i] = std::min(real(1) / sum, lattice_sum);
+  });
+}
 }  // namespace detail
 
 /// What simulation_builder::try_build() returns: the simulation, or the first error build() would have thrown.
@@ -197,6 +224,14 @@ class simulation_builder {
       detail::validate_settings(diffusion_.settings);
       detail::validate_settings(absorption_.settings);
       detail::validate_settings(surface_tension_.settings);
+      std::vector<material_parameter_spec> specs;  // the per-material parameters the bundle's policies declare
+      detail::collect_material_parameters<typename P::pressure_type>(specs);
+      detail::collect_material_parameters<typename P::viscosity_type>(specs);
+      detail::collect_material_parameters<typename P::elasticity_type>(specs);
+      detail::collect_material_parameters<typename P::diffusion_type>(specs);
+      detail::collect_material_parameters<typename P::absorption_type>(specs);
+      detail::collect_material_parameters<typename P::surface_tension_type>(specs);
+      detail::validate_parameter_specs(specs);
       validate::in_range("builder.jitter", jitter_, real(0), real(0.49));
       if (err) return std::nullopt;
       if (fluids_.empty()) return fail(config_error("builder.fluids", "none", "at least one add_fluid() call"));
@@ -216,6 +251,8 @@ class simulation_builder {
           return fail(config_error(where + ".concentrations", fmt::format("{} values", fluids_[i].material.concentrations.size()),
                                    fmt::format("at most pigments = {} values", k)));
         materials.push_back(fluids_[i].material);
+        detail::resolve_material_parameters(materials.back(), specs, where);
+        if (err) return std::nullopt;
       }
       if (materials.size() > 65535)
         return fail(config_error("builder.fluids", std::to_string(materials.size()), "at most 65535 materials"));
@@ -294,7 +331,7 @@ class simulation_builder {
       for (const vec3& p : w) boundary.add(p, boundary_kind::wall);
     for (std::size_t i = 0; i < paper_pts.size(); ++i)
       for (const vec3& p : paper_pts[i]) boundary.add(p, boundary_kind::paper, static_cast<std::uint16_t>(i));
-    compute_boundary_volumes(boundary, kernel, s.spacing, s.domain, wrap);
+    detail::compute_boundary_volumes<typename P::neighbor_type>(boundary, kernel, s.spacing, s.domain, wrap);
 
     std::optional<simulation_type> made(std::in_place, s, std::move(materials), std::move(papers), std::move(fluid), std::move(boundary));
     simulation_type& sim = *made;
@@ -372,30 +409,6 @@ class simulation_builder {
     total += pts.size();
     for (const auto& p : pts) validate::finite(where + ".points", p);
     return !err;
-  }
-
-  template <class Kernel>
-  static void compute_boundary_volumes(boundary_set& b, const Kernel& kernel, real spacing, const aabb& domain,
-                                       const neighbor::periodic_box& periodic) {
-    if (b.size() == 0) return;
-    typename P::neighbor_type g;  // the bundle's own search (periodic axes need one that supports them)
-    if constexpr (requires { g.index(b.positions, kernel.support(), domain, periodic.axes); })
-      g.index(b.positions, kernel.support(), domain, periodic.axes);
-    else
-      g.index(b.positions, kernel.support(), domain);
-    neighbor::neighbor_lists l;
-    g.build_self_lists(l);
-    // Akinci's psi = 1 / sum_k W_bk, capped at the volume of a full lattice neighbourhood. Akinci's
-    // formula is meant for a one-particle-thick boundary; on a lattice-sampled thick wall its surface
-    // layer sees only half a neighbourhood and would get up to twice the volume, which makes the fluid
-    // beside the wall read about 3% over rho0. The cap makes a resting fluid next to any lattice-aligned
-    // wall read rho0 exactly (with h = 2 s only the first wall layer is within the support).
-    const real lattice_sum = calibrated_mass(kernel, spacing, real(1));  // = 1 / sum_lattice W
-    parallel_for_each(b.size(), [&](std::size_t i) {
-      real sum = kernel.value(0);
-      for (const std::uint32_t j : l.of(i)) sum += kernel.value(periodic.separation(b.positions[i], b.positions[j]).norm());
-      b.volumes[i] = std::min(real(1) / sum, lattice_sum);
-    });
   }
 
   simulation_settings settings_;

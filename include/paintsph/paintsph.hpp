@@ -1,6 +1,7 @@
 #pragma once
 /// @file
-/// Umbrella header: everything a user of paintsph needs.
+/// Umbrella header of the simulation library (target paintsph::paintsph): every module a simulation is built
+/// from. The splatter, renderer, file formats and ink canvas are the output library: paintsph/output.hpp.
 
 #include "paintsph/absorption/lucas_washburn.hpp"
 #include "paintsph/absorption/paper_map.hpp"
@@ -32,13 +33,7 @@
 #include "paintsph/forces/implicit_viscosity.hpp"
 #include "paintsph/forces/surface_tension.hpp"
 #include "paintsph/forces/viscosity.hpp"
-#include "paintsph/ink/canvas.hpp"
 #include "paintsph/interaction.hpp"
-#include "paintsph/io/obj.hpp"
-#include "paintsph/io/particle_table.hpp"
-#include "paintsph/io/ply.hpp"
-#include "paintsph/io/png.hpp"
-#include "paintsph/io/vtk.hpp"
 #include "paintsph/neighbor/uniform_grid.hpp"
 #include "paintsph/policies.hpp"
 #include "paintsph/policy_list.hpp"
@@ -47,12 +42,7 @@
 #include "paintsph/pressure/none.hpp"
 #include "paintsph/pressure/pcisph.hpp"
 #include "paintsph/pressure/wcsph.hpp"
-#include "paintsph/render/kubelka_munk.hpp"
-#include "paintsph/render/mesh.hpp"
-#include "paintsph/render/surface.hpp"
 #include "paintsph/simulation.hpp"
-#include "paintsph/splat/grid.hpp"
-#include "paintsph/splat/splatter.hpp"
 #include "paintsph/step_context.hpp"
 #include "paintsph/step_report.hpp"
 #include "paintsph/version.hpp"

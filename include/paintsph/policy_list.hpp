@@ -10,8 +10,10 @@
 #include <algorithm>
 #include <tuple>
 #include <utility>
+#include <vector>
 
 #include "paintsph/config.hpp"
+#include "paintsph/core/materials.hpp"
 #include "paintsph/core/particle_set.hpp"
 #include "paintsph/policies.hpp"
 
@@ -67,6 +69,13 @@ class policy_list {
     real dt = no_dt_limit;
     std::apply([&](const auto&... p) { ((dt = std::min(dt, max_dt_one(p, ctx))), ...); }, parts_);
     return dt;
+  }
+
+  /// The per-material parameters the parts declare (material_parameter_spec), in the order of Ps.
+  static std::vector<material_parameter_spec> material_parameters() {
+    std::vector<material_parameter_spec> specs;
+    (detail::collect_material_parameters<Ps>(specs), ...);
+    return specs;
   }
 
   /// Lets each part add its per-particle fields (the parts that have an add_fields() member).

@@ -4,7 +4,6 @@
 
 #include "paintsph/core/error.hpp"
 #include "paintsph/core/validate.hpp"
-#include "paintsph/io/png.hpp"
 
 PAINTSPH_NAMESPACE_BEGIN
 
@@ -66,12 +65,6 @@ shape image_mask(const image& img, const image_mask_settings& s, const std::stri
                       ((static_cast<real>(y) + real(0.5)) * s.pixel_size) * v + ((static_cast<real>(l) + real(0.5)) * ls) * nn);
       }
   return points(std::move(pts), name);
-}
-
-shape image_mask(const std::filesystem::path& png, const image_mask_settings& s) {
-  s.validate();
-  const image img = io::read_png(png);  // io_error naming the path: missing, not a PNG, corrupt
-  return image_mask(img, s, "image_mask(" + png.string() + ")");
 }
 
 }  // namespace shapes

@@ -130,4 +130,14 @@ image read_png(const std::filesystem::path& path) {
 
 }  // namespace io
 
+namespace shapes {
+
+shape image_mask(const std::filesystem::path& png, const image_mask_settings& s) {
+  s.validate();
+  const image img = io::read_png(png);  // io_error naming the path: missing, not a PNG, corrupt
+  return image_mask(img, s, "image_mask(" + png.string() + ")");
+}
+
+}  // namespace shapes
+
 PAINTSPH_NAMESPACE_END

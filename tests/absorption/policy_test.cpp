@@ -8,6 +8,7 @@
 #include <catch2/catch.hpp>
 
 #include <paintsph/absorption/lucas_washburn.hpp>
+#include <paintsph/testing/policy_harness.hpp>
 
 namespace ps = paintsph;
 namespace ab = paintsph::absorption;
@@ -18,42 +19,30 @@ namespace {
 
 constexpr real s = real(1e-3);
 
-// A 7 x 2 x 7 sheet of paper particles (top layer centred at y = -s/2) and one liquid particle at (0, s/2, 0).
-struct contact_scene {
-  ps::particle_set fluid{2};
-  ps::boundary_set boundary;
-  ps::neighbor::neighbor_lists ff, fb;
-  std::vector<ps::fluid_material> materials{1};
-  std::vector<ps::paper_material> papers{1};
-  std::vector<vec3> accel;
-  std::vector<std::uint8_t> remove;
-  ps::step_report report;
-  ps::kernels::cubic_spline kernel{2 * s};
-
-  contact_scene() {
-    boundary.pigment_count = 2;
+// A 7 x 2 x 7 sheet of paper particles (top layer centred at y = -s/2) and one liquid particle at (0, s/2, 0), on
+// the library's testing::policy_harness. The analytic answers below take a particle of exactly s^3 of liquid over
+// paper particles of s^3, so those two are set after refresh().
+struct contact_scene : ps::testing::policy_harness<> {
+  contact_scene() : policy_harness(s, 2) {
+    add_material(ps::fluid_material{});
+    ps::paper_material paper;
+    paper.capillary_radius = real(1e-6);
+    paper.thickness = real(0.01);
+    paper.porosity = real(0.5);
+    add_paper(paper);
     for (int y = 0; y < 2; ++y)
       for (int z = -3; z <= 3; ++z)
-        for (int x = -3; x <= 3; ++x) boundary.add(vec3(real(x) * s, -(real(y) + real(0.5)) * s, real(z) * s), ps::boundary_kind::paper, 0);
-    for (real& v : boundary.volumes) v = s * s * s;
-    const std::size_t i = fluid.add(vec3(0, real(0.5) * s, 0), 1000 * s * s * s, 0);
+        for (int x = -3; x <= 3; ++x) add_boundary(vec3(real(x) * s, -(real(y) + real(0.5)) * s, real(z) * s), ps::boundary_kind::paper, 0);
+    const std::size_t i = add_fluid(vec3(0, real(0.5) * s, 0), 0);
     fluid.concentration(i)[0] = real(0.1);
     fluid.concentration(i)[1] = real(0.02);
+    refresh();
+    for (real& v : boundary.volumes) v = s * s * s;
+    fluid.masses()[i] = 1000 * s * s * s;
     fluid.pressures()[i] = real(50);
-    papers[0].capillary_radius = real(1e-6);
-    papers[0].thickness = real(0.01);
-    papers[0].porosity = real(0.5);
-    const ps::aabb domain{vec3::Constant(-8 * s), vec3::Constant(8 * s)};
-    ps::neighbor::uniform_grid grid;
-    grid.index(boundary.positions, kernel.support(), domain);
-    grid.build_query_lists(fluid.positions(), fb);
-    ff.offsets.assign(fluid.size() + 1, 0);
-    accel.assign(fluid.size(), vec3::Zero());
-    remove.assign(fluid.size(), 0);
   }
-  ps::step_context<ps::kernels::cubic_spline> context(real dt) {
-    return {fluid, boundary, ff, fb, materials, papers, kernel, accel, remove, dt, s, 0, vec3(0, real(-9.81), 0), report};
-  }
+  /// The context of a sub-step of dt under gravity.
+  context_type contact(real dt) { return context(dt, 0, vec3(0, real(-9.81), 0)); }
   double rate() const {
     ab::washburn_params w;
     w.radius = static_cast<double>(papers[0].capillary_radius);
@@ -70,7 +59,7 @@ struct contact_scene {
 int run(contact_scene& sc, ab::lucas_washburn& policy, int steps, real dt) {
   policy.settings.footprint = 1;
   policy.settings.wicking = 0;  // the law under the particle alone
-  auto ctx = sc.context(dt);
+  auto ctx = sc.contact(dt);
   for (int k = 0; k < steps; ++k) {
     policy.apply(ctx);
     if (sc.remove[0] != 0) return k + 1;

@@ -29,8 +29,8 @@
 #include <fmt/format.h>
 #include <tbb/global_control.h>
 #include <paintsph/paintsph.hpp>
-#include <paintsph/scenes/flower.hpp>
-#include <paintsph/scenes/scenes.hpp>
+#include "scenes/flower.hpp"
+#include "scenes/scenes.hpp"
 
 #include "counting_new.hpp"
 

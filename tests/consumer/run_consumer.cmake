@@ -1,6 +1,7 @@
 # Driver for the consumer tests (cmake -P). Each MODE is one ctest test:
 #   install             installs the main build into PREFIX (fixture setup for the next two)
-#   find_package        configures, builds and runs tests/consumer/find_package against PREFIX
+#   find_package        configures, builds and runs tests/consumer/find_package against PREFIX: the simulation
+#                       library alone (no libpng), then the output component
 #   precision_mismatch  against PREFIX: `matched` must build and run, `mismatched` must fail to link
 #   c_api               configures, builds and runs the C99 program tests/consumer/c_api against PREFIX
 #   no_exceptions       against PREFIX: tests/consumer/no_exceptions, compiled with -fno-exceptions, must run, and
@@ -56,13 +57,19 @@ if(MODE STREQUAL "install")
   file(REMOVE_RECURSE "${PREFIX}")
   must("${CMAKE_COMMAND}" --install "${BINARY_DIR}" --prefix "${PREFIX}" --config "${CONFIG}")
   file(GLOB_RECURSE _cfg "${PREFIX}/*/paintsphConfig.cmake")
-  if(NOT _cfg OR NOT EXISTS "${PREFIX}/include/paintsph/paintsph.hpp")
+  if(NOT _cfg OR NOT EXISTS "${PREFIX}/include/paintsph/paintsph.hpp" OR NOT EXISTS "${PREFIX}/include/paintsph/output.hpp")
     message(FATAL_ERROR "the install tree at ${PREFIX} lacks paintsphConfig.cmake or the headers")
+  endif()
+  # The installed headers are the library alone: the demo scenes (shared/) stay in the source tree.
+  file(GLOB_RECURSE _scenes "${PREFIX}/include/paintsph/scenes/*" "${PREFIX}/include/scenes/*" "${PREFIX}/include/cases/*")
+  if(_scenes)
+    message(FATAL_ERROR "the install tree holds the shared scenes or test cases: ${_scenes}")
   endif()
 
 elseif(MODE STREQUAL "find_package")
   build_installed(find_package "-DPAINTSPH_EXPECTED_PREFIX=${PREFIX}")
   must("${_dir}/bin/consumer")
+  must("${_dir}/bin/output_consumer" "${_dir}")
 
 elseif(MODE STREQUAL "precision_mismatch")
   set(_dir "${WORK_DIR}/precision_mismatch")

@@ -9,8 +9,8 @@
 #include <tbb/global_control.h>
 
 #include "paintsph/core/state_hash.hpp"
-#include "paintsph/scenes/scenes.hpp"
 #include "paintsph/simulation.hpp"
+#include "scenes/scenes.hpp"
 
 namespace ps = paintsph;
 using ps::real;

@@ -3,9 +3,9 @@
 
 #include "paintsph/core/table1.hpp"
 #include "paintsph/forces/elasticity.hpp"
-#include "paintsph/scenes/flower.hpp"
-#include "paintsph/scenes/logo.hpp"
-#include "paintsph/scenes/pollock.hpp"
+#include "scenes/flower.hpp"
+#include "scenes/logo.hpp"
+#include "scenes/pollock.hpp"
 
 namespace ps = paintsph;
 using ps::real;
@@ -57,7 +57,7 @@ TEST_CASE("table1: the viscosity floor raises water only, and only at coarse spa
 
 TEST_CASE("table1: every scene builds its liquids with the one mapping", "[table1]") {
   const ps::fluid_material mapped = ps::table1::material(ps::table1::pollock_binder);
-  check_same_mapping(ps::elasticity::pollock_binder(), mapped);
+  check_same_mapping(ps::scenes::pollock_binder(), mapped);
   check_same_mapping(ps::scenes::pollock{}.paint(0), mapped);
 
   const ps::scenes::flower flower;

@@ -8,7 +8,7 @@
 #include <fmt/format.h>
 #include <tbb/global_control.h>
 
-#include "diffusion/diffusion_fixture.hpp"
+#include "cases/diffusion_fixture.hpp"
 #include "paintsph/builder.hpp"
 #include "paintsph/diffusion/curvature_fick.hpp"
 #include "paintsph/diffusion/fick.hpp"

@@ -187,11 +187,11 @@ TEST_CASE("central viscosity gives no acceleration for a rigid motion", "[viscos
   auto v = fx.fluid.velocities();
   const auto x = fx.fluid.positions();
   auto max_accel = [&](auto& policy) {
-    std::fill(fx.accel.begin(), fx.accel.end(), vec3::Zero());
+    std::fill(fx.acceleration.begin(), fx.acceleration.end(), vec3::Zero());
     auto ctx = fx.context(real(1e-4));
     policy.apply(ctx);
     real a = 0;
-    for (const auto& ai : fx.accel) a = std::max(a, ai.norm());
+    for (const auto& ai : fx.acceleration) a = std::max(a, ai.norm());
     return a;
   };
   // Reference: the same operator on a random field of similar speed.

@@ -132,7 +132,7 @@ TEST_CASE("rigid translation and rotation give zero strain rate and zero elastic
   for (std::size_t i = 0; i < fx.fluid.size(); ++i) {
     const sym3 d = sym3::symmetric_part(vm.gradients()[i]);
     worst_rate = std::max(worst_rate, frob(d.matrix()) / omega.norm());
-    worst_force = std::max(worst_force, fx.accel[i].norm());
+    worst_force = std::max(worst_force, fx.acceleration[i].norm());
   }
   // Force scale: the largest elastic acceleration of the same block after one step of a pure shear of the
   // same rate (u_x = |omega| y), i.e. what a real deformation of that rate produces.
@@ -145,7 +145,7 @@ TEST_CASE("rigid translation and rotation give zero strain rate and zero elastic
     el::von_mises vs;
     auto c2 = sh.context(dt);
     vs.apply(c2);
-    for (const auto& acc : sh.accel) force_scale = std::max(force_scale, acc.norm());
+    for (const auto& acc : sh.acceleration) force_scale = std::max(force_scale, acc.norm());
   }
   INFO("jitter " << jitter << ": max |D| / |omega| = " << worst_rate << ", max |a| / scale = " << worst_force / force_scale);
   CHECK(worst_rate < 1e-5);
@@ -202,15 +202,15 @@ TEST_CASE("elastic forces conserve momentum", "[elasticity]") {
   el::von_mises vm;
   for (const bool dev : {true, false}) {
     vm.settings.deviatoric_force = dev;
-    std::fill(fx.accel.begin(), fx.accel.end(), vec3::Zero());
+    std::fill(fx.acceleration.begin(), fx.acceleration.end(), vec3::Zero());
     auto ctx = fx.context(real(1e-4));
     vm.add_accelerations(ctx);
     vec3 p = vec3::Zero();
     real total = 0, solvent_push = 0;
     for (std::size_t i = 0; i < fx.fluid.size(); ++i) {
-      p += fx.fluid.masses()[i] * fx.accel[i];
-      total += fx.fluid.masses()[i] * fx.accel[i].norm();
-      if (i >= 512) solvent_push += fx.accel[i].norm();
+      p += fx.fluid.masses()[i] * fx.acceleration[i];
+      total += fx.fluid.masses()[i] * fx.acceleration[i].norm();
+      if (i >= 512) solvent_push += fx.acceleration[i].norm();
     }
     INFO("deviatoric " << dev << ": |sum m a| / sum m |a| = " << p.norm() / total);
     CHECK(p.norm() / total < 1e-5);
@@ -229,7 +229,7 @@ TEST_CASE("elastic time-step limit", "[elasticity]") {
   // No binder: apply() leaves everything untouched.
   fx.fluid.velocities()[0] = vec3(1, 0, 0);
   vm.apply(ctx);
-  for (const auto& a : fx.accel) CHECK(a.norm() == 0);
+  for (const auto& a : fx.acceleration) CHECK(a.norm() == 0);
   for (const auto& e : fx.fluid.strains()) CHECK(el::deviatoric_norm(e) == 0);
 }
 

@@ -36,15 +36,15 @@ TEST_CASE("implicit viscosity matches explicit viscosity for a small time step",
   ps::viscosity::explicit_laplacian ex;
   auto c1 = fx.context(dt);
   ex.apply(c1);
-  const std::vector<vec3> a_ex = fx.accel;
-  std::fill(fx.accel.begin(), fx.accel.end(), vec3::Zero());
+  const std::vector<vec3> a_ex = fx.acceleration;
+  std::fill(fx.acceleration.begin(), fx.acceleration.end(), vec3::Zero());
   ps::viscosity::implicit im;
   im.settings.tolerance = real(1e-6);
   auto c2 = fx.context(dt);
   im.apply(c2);
   real num = 0, den = 0;
-  for (std::size_t i = 0; i < fx.accel.size(); ++i) {
-    num += (fx.accel[i] - a_ex[i]).squaredNorm();
+  for (std::size_t i = 0; i < fx.acceleration.size(); ++i) {
+    num += (fx.acceleration[i] - a_ex[i]).squaredNorm();
     den += a_ex[i].squaredNorm();
   }
   const real rel = std::sqrt(num / den);
@@ -62,7 +62,7 @@ TEST_CASE("implicit viscosity converges at large time steps and the warm start s
     im.settings.max_iterations = 500;
     std::size_t iters[2] = {0, 0};
     for (int step = 0; step < 2; ++step) {
-      std::fill(fx.accel.begin(), fx.accel.end(), vec3::Zero());
+      std::fill(fx.acceleration.begin(), fx.acceleration.end(), vec3::Zero());
       auto ctx = fx.context(k * limit);
       im.apply(ctx);
       iters[step] = im.last_solve().iterations;
@@ -97,7 +97,7 @@ TEST_CASE("implicit viscosity dissipates kinetic energy and conserves momentum w
   const auto x = fx.fluid.positions();
   const auto m = fx.fluid.masses();
   for (std::size_t i = 0; i < v.size(); ++i) {
-    const vec3 vn = v[i] + dt * fx.accel[i];
+    const vec3 vn = v[i] + dt * fx.acceleration[i];
     q0 += m[i] * v[i];
     q1 += m[i] * vn;
     qscale += m[i] * v[i].norm();

@@ -16,6 +16,8 @@
 
 #include <paintsph/paintsph.hpp>
 
+#include "scenes/scenes.hpp"
+
 namespace ps = paintsph;
 using ps::real;
 using ps::vec3;
@@ -29,7 +31,7 @@ void run_pollock(const char* name) {
   ps::simulation_settings st;
   st.spacing = s;
   st.max_dt = real(0.004);
-  const ps::fluid_material paint = ps::elasticity::pollock_binder();
+  const ps::fluid_material paint = ps::scenes::pollock_binder();
   auto sim = ps::simulation_builder<pol>{}
                  .settings(st)
                  .add_fluid(paint, ps::shapes::sphere(vec3(0, r + drop, 0), r))

@@ -42,10 +42,10 @@ TEST_CASE("separation() without periodic axes is bitwise the plain pair vector",
   visc.settings.wall_friction = 0;  // fluid pairs only, as in the copy
   const real factor = ps::viscosity::lattice_central_factor(f.kernel, f.spacing);
   auto ctx = f.context(real(1e-4));
-  std::fill(f.accel.begin(), f.accel.end(), vec3::Zero());
+  std::fill(f.acceleration.begin(), f.acceleration.end(), vec3::Zero());
   visc.apply(ctx);
-  const std::vector<vec3> a_lib = f.accel;
-  std::fill(f.accel.begin(), f.accel.end(), vec3::Zero());
+  const std::vector<vec3> a_lib = f.acceleration;
+  std::fill(f.acceleration.begin(), f.acceleration.end(), vec3::Zero());
   plain_viscosity(ctx, factor);
-  CHECK(a_lib == f.accel);
+  CHECK(a_lib == f.acceleration);
 }

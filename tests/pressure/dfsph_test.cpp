@@ -8,7 +8,7 @@
 #include <tbb/global_control.h>
 
 #include "paintsph/pressure/dfsph.hpp"
-#include "paintsph/scenes/scenes.hpp"
+#include "scenes/scenes.hpp"
 
 namespace ps = paintsph;
 using ps::real;

@@ -21,11 +21,11 @@
 #include "paintsph/pressure/clavet_relaxation.hpp"
 #include "paintsph/pressure/dfsph.hpp"
 #include "paintsph/pressure/wcsph.hpp"
-#include "paintsph/scenes/flower.hpp"
-#include "paintsph/scenes/logo.hpp"
-#include "paintsph/scenes/painting.hpp"
-#include "paintsph/scenes/pollock.hpp"
-#include "paintsph/scenes/viscoelastic_blobs.hpp"
+#include "scenes/flower.hpp"
+#include "scenes/logo.hpp"
+#include "scenes/painting.hpp"
+#include "scenes/pollock.hpp"
+#include "scenes/viscoelastic_blobs.hpp"
 
 namespace ps = paintsph;
 using bad_input::bad_case;

@@ -1,4 +1,4 @@
-// The watercolor flower (Lee et al. 2013, Figure 7; include/paintsph/scenes/flower.hpp) at a small size:
+// The watercolor flower (Lee et al. 2013, Figure 7; shared/scenes/flower.hpp) at a small size:
 // the shipped mask, Table 1's materials, absorbent paper. Checks that the run is unflagged, that pigment
 // and liquid are conserved (fluid + what the paper took), that the Kubelka-Munk image is neither blank nor
 // saturated, and that the paint ends up flat: the standing height on paper is a small fraction of what the
@@ -12,8 +12,8 @@
 
 #include <fmt/format.h>
 
-#include <paintsph/scenes/flower.hpp>
-#include <paintsph/scenes/painting.hpp>
+#include "scenes/flower.hpp"
+#include "scenes/painting.hpp"
 
 namespace ps = paintsph;
 using ps::real;

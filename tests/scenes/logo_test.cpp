@@ -1,4 +1,4 @@
-// The logo falling into solvent (Lee et al. 2013, Figure 8; include/paintsph/scenes/logo.hpp) at a small
+// The logo falling into solvent (Lee et al. 2013, Figure 8; shared/scenes/logo.hpp) at a small
 // size: the shipped PSPH mask, letters released one after another into solvent over absorbent paper.
 // Checks that no frame is flagged, that pigment and liquid are conserved (fluid + what the paper took),
 // that the side-view image is neither blank nor saturated, and that pigment spreads from the letters into
@@ -12,8 +12,8 @@
 
 #include <fmt/format.h>
 
-#include <paintsph/scenes/logo.hpp>
-#include <paintsph/scenes/painting.hpp>
+#include "scenes/logo.hpp"
+#include "scenes/painting.hpp"
 
 namespace ps = paintsph;
 using ps::real;

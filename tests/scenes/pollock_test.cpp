@@ -8,7 +8,7 @@
 
 #include <fmt/format.h>
 
-#include "paintsph/scenes/pollock.hpp"
+#include "scenes/pollock.hpp"
 
 namespace ps = paintsph;
 using ps::real;

@@ -5,7 +5,7 @@
 #include <limits>
 #include <vector>
 
-#include "paintsph/scenes/scenes.hpp"
+#include "scenes/scenes.hpp"
 #include "simulation_test_util.hpp"
 
 namespace ps = paintsph;

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include <paintsph/paintsph.hpp>
-#include <paintsph/scenes/scenes.hpp>
+#include "scenes/scenes.hpp"
 
 #include "simulation_test_util.hpp"
 

@@ -8,7 +8,7 @@
 
 #include <fmt/format.h>
 
-#include "paintsph/scenes/scenes.hpp"
+#include "scenes/scenes.hpp"
 #include "simulation_test_util.hpp"
 
 namespace ps = paintsph;

@@ -3,7 +3,7 @@
 // the validated resting column, a drop of paint on paper and Clavet ink on a plate (built by several tests).
 
 #include "paintsph/paintsph.hpp"
-#include "paintsph/scenes/scenes.hpp"
+#include "scenes/scenes.hpp"
 
 namespace simulation_test {
 

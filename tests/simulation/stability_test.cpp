@@ -5,7 +5,7 @@
 #include <fmt/format.h>
 #include <tbb/global_control.h>
 
-#include "paintsph/scenes/scenes.hpp"
+#include "scenes/scenes.hpp"
 
 namespace ps = paintsph;
 using ps::real;

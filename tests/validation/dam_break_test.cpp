@@ -6,7 +6,7 @@
 
 #include <fmt/format.h>
 
-#include "paintsph/scenes/scenes.hpp"
+#include "scenes/scenes.hpp"
 
 namespace ps = paintsph;
 using ps::real;

@@ -12,8 +12,8 @@
 
 #include <fmt/format.h>
 
-#include "diffusion/diffusion_fixture.hpp"
-#include "diffusion/gaussian_case.hpp"
+#include "cases/diffusion_fixture.hpp"
+#include "cases/gaussian_case.hpp"
 #include "paintsph/diffusion/curvature_fick.hpp"
 #include "paintsph/diffusion/fick.hpp"
 
@@ -58,7 +58,7 @@ std::vector<double> front_radii(const diffusion_cloud& cl, int bins) {
   const auto x = cl.fluid.positions();
   auto field = [&](const ps::vec3& p) {
     double num = 0, den = 0;
-    cl.grid.for_each_near(p, cl.kernel.support(), [&](std::uint32_t j) {
+    cl.fluid_search.for_each_near(p, cl.kernel.support(), [&](std::uint32_t j) {
       const double w = static_cast<double>(cl.fluid.masses()[j] / cl.fluid.densities()[j] * cl.kernel.value((p - x[j]).norm()));
       num += w * static_cast<double>(cl.fluid.concentration(j)[0]);
       den += w;

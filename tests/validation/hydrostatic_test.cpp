@@ -5,7 +5,7 @@
 #include <fmt/format.h>
 
 #include "paintsph/pressure/wcsph.hpp"
-#include "paintsph/scenes/scenes.hpp"
+#include "scenes/scenes.hpp"
 
 namespace ps = paintsph;
 using ps::real;

@@ -11,7 +11,6 @@
 /// the simulation spacing so the particles form a lattice of that spacing.
 
 #include <cstddef>
-#include <filesystem>
 
 #include "paintsph/core/image.hpp"
 #include "paintsph/core/shapes.hpp"
@@ -44,13 +43,9 @@ struct image_mask_settings {
 /// Number of pixels of `img` whose ink value is above the threshold.
 [[nodiscard]] std::size_t image_mask_count(const image& img, const image_mask_settings& s);
 
-/// Particles from an image in memory; `name` labels errors. Throws config_error for bad settings, when
-/// no pixel is above the threshold (empty mask), or when ink pixels times layers exceeds shapes::max_points.
+/// Particles from an image in memory (a PNG file: io/png.hpp, in the paintsph::output library); `name` labels errors. Throws config_error
+/// for bad settings, when no pixel is above the threshold (empty mask), or when ink pixels times layers exceeds shapes::max_points.
 [[nodiscard]] shape image_mask(const image& img, const image_mask_settings& s, const std::string& name = "image_mask");
-
-/// Particles from a PNG file. Throws io_error naming the path when the file is missing or is not a
-/// (readable) PNG, config_error naming the path when the mask is empty or a setting is out of range.
-[[nodiscard]] shape image_mask(const std::filesystem::path& png, const image_mask_settings& s);
 
 }  // namespace shapes
 

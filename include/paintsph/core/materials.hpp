@@ -3,14 +3,36 @@
 /// Material descriptions with SI units. Every field has a documented unit and valid range; validate()
 /// throws config_error naming the field, the value and the range.
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <span>
 #include <string>
+#include <string_view>
 #include <vector>
+
+#include <fmt/format.h>
 
 #include "paintsph/core/validate.hpp"
 
 PAINTSPH_NAMESPACE_BEGIN
+
+/// A per-material parameter that a policy declares: a policy with a static member `material_parameters()` returning
+/// a list of these (a std::array or std::vector) has each declared value checked and filled in on every fluid
+/// material by build() (docs/writing_a_policy.md, "Per-material parameters").
+struct material_parameter_spec {
+  std::string_view name;   ///< unique among the bundle's policies, e.g. "wind_coupling"
+  real default_value = 0;  ///< the value of a material that leaves the parameter out, in [min, max]
+  real min = 0;            ///< smallest valid value, in the parameter's unit
+  real max = 0;            ///< largest valid value, in the parameter's unit
+  std::string_view unit;   ///< the unit, for error messages, e.g. "1/s"
+};
+
+/// A value of a declared per-material parameter, set on a fluid_material.
+struct material_parameter {
+  std::string name;  ///< a name declared by a policy of the bundle
+  real value = 0;    ///< in the declared unit and range
+};
 
 /// A liquid: paint binder (pigment carrier) or solvent.
 ///
@@ -34,6 +56,17 @@ struct fluid_material {
   real absorbable_fraction = 1;           ///< share of the liquid volume paper can absorb, dimensionless, in [0, 1]; the
                                           ///< rest (binder) stays on the sheet as residue (absorption/lucas_washburn.hpp)
   std::vector<real> concentrations;       ///< initial pigment concentrations, one per pigment, each in [0, 1]
+  /// Values of the per-material parameters that the bundle's policies declare (material_parameter_spec), by name.
+  /// build() rejects a name no policy declares or a value out of its range, and adds each declared parameter left
+  /// out at its default, so after build() every declared parameter is present.
+  std::vector<material_parameter> parameters;
+
+  /// Value of the per-material parameter `parameter_name`, or `fallback` when this material does not hold it.
+  [[nodiscard]] real parameter(std::string_view parameter_name, real fallback = 0) const noexcept {
+    for (const material_parameter& p : parameters)
+      if (p.name == parameter_name) return p.value;
+    return fallback;
+  }
 
   /// Throws config_error for any field out of range; `where` prefixes field names (e.g. "fluid[0]").
   void validate(const std::string& where) const {
@@ -49,8 +82,65 @@ struct fluid_material {
     validate::in_range(where + ".absorbable_fraction", absorbable_fraction, real(0), real(1));
     for (std::size_t k = 0; k < concentrations.size(); ++k)
       validate::in_range(where + ".concentrations[" + std::to_string(k) + "]", concentrations[k], real(0), real(1));
+    for (std::size_t k = 0; k < parameters.size(); ++k) {
+      const std::string at = where + ".parameters[" + std::to_string(k) + "]";
+      if (parameters[k].name.empty()) validate::reject(config_error(at + ".name", "\"\"", "the name of a declared parameter"));
+      for (std::size_t q = 0; q < k; ++q)
+        if (parameters[q].name == parameters[k].name)
+          validate::reject(config_error(at + ".name", parameters[k].name, "a name set once per material"));
+    }
   }
 };
+
+namespace detail {
+
+/// Appends the per-material parameters policy P declares (its static material_parameters(), optional) to `specs`.
+template <class P>
+void collect_material_parameters(std::vector<material_parameter_spec>& specs) {
+  if constexpr (requires { P::material_parameters(); })
+    for (const material_parameter_spec& s : P::material_parameters()) specs.push_back(s);
+}
+
+/// Checks the declarations: non-empty names, each declared once in the bundle, min <= default <= max, finite.
+inline void validate_parameter_specs(std::span<const material_parameter_spec> specs) {
+  for (std::size_t k = 0; k < specs.size(); ++k) {
+    const material_parameter_spec& s = specs[k];
+    const std::string at = fmt::format("material_parameters[{}] ({})", k, s.name);
+    if (s.name.empty()) validate::reject(config_error(at + ".name", "\"\"", "a non-empty name"));
+    for (std::size_t q = 0; q < k; ++q)
+      if (specs[q].name == s.name) validate::reject(config_error(at + ".name", std::string(s.name), "a name declared once in the bundle"));
+    if (!(std::isfinite(s.min) && std::isfinite(s.max) && s.min <= s.default_value && s.default_value <= s.max))
+      validate::reject(
+          config_error(at, fmt::format("min {}, default {}, max {}", s.min, s.default_value, s.max), "finite, min <= default <= max"));
+  }
+}
+
+/// Checks the parameters `m` sets against the declarations `specs` (each one declared, in its range) and appends
+/// each declared parameter it leaves out, at its default. `where` prefixes field names ("fluid[0]").
+inline void resolve_material_parameters(fluid_material& m, std::span<const material_parameter_spec> specs, const std::string& where) {
+  for (std::size_t k = 0; k < m.parameters.size(); ++k) {
+    const material_parameter& p = m.parameters[k];
+    const material_parameter_spec* spec = nullptr;
+    for (const material_parameter_spec& s : specs)
+      if (s.name == p.name) spec = &s;
+    if (spec == nullptr) {
+      std::string declared;
+      for (const material_parameter_spec& s : specs) declared += (declared.empty() ? "" : ", ") + std::string(s.name);
+      validate::reject(config_error(where + ".parameters[" + std::to_string(k) + "].name", p.name,
+                                    declared.empty() ? "none: no policy of the bundle declares a per-material parameter"
+                                                     : "a parameter a policy of the bundle declares: " + declared));
+      continue;
+    }
+    if (!(std::isfinite(p.value) && p.value >= spec->min && p.value <= spec->max))
+      validate::reject(config_error(where + ".parameters." + p.name, fmt::format("{}", p.value),
+                                    fmt::format("a finite value in [{}, {}] {}", spec->min, spec->max, spec->unit)));
+  }
+  for (const material_parameter_spec& s : specs)
+    if (std::none_of(m.parameters.begin(), m.parameters.end(), [&](const material_parameter& p) { return p.name == s.name; }))
+      m.parameters.push_back({std::string(s.name), s.default_value});
+}
+
+}  // namespace detail
 
 /// An absorbing sheet: paper or canvas (Lucas-Washburn, Eq. 9-10).
 struct paper_material {

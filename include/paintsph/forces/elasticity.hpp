@@ -19,7 +19,7 @@
 ///
 /// Units: mu_e (fluid_material::elasticity) is a specific modulus in m^2/s^2: sigma = rho0 mu_e eps, Pa, so
 /// mu_e = 2 G / rho0 for a shear modulus G. The paper's Eq. 5 carries m / (rho_i rho_j), which makes its mu_e
-/// a modulus in Pa; its value enters here divided by rho0 (see pollock_binder()).
+/// a modulus in Pa; its value enters here divided by rho0 (see table1::material()).
 ///
 /// By default the force uses the deviator eps' only (deviatoric_force): the volumetric response of a nearly
 /// incompressible liquid belongs to the pressure solver, and the trace of eps, never touched by the von
@@ -34,7 +34,6 @@
 
 #include "paintsph/core/materials.hpp"
 #include "paintsph/core/parallel.hpp"
-#include "paintsph/core/table1.hpp"
 #include "paintsph/policies.hpp"
 
 PAINTSPH_NAMESPACE_BEGIN
@@ -67,20 +66,6 @@ namespace elasticity {
     e = {t + s * (e.xx - t), t + s * (e.yy - t), t + s * (e.zz - t), s * e.xy, s * e.xz, s * e.yz};
   }
   return e;
-}
-
-/// The paper's Jackson Pollock binder (Table 1: mu_v = 80, mu_e = 1000), table1::material() of
-/// table1::pollock_binder at rest density `rest_density` (kg/m^3): nu = 80 / rho0 m^2/s, mu_e = 1000 / rho0 m^2/s^2
-/// (0.08 and 1.0 for rho0 = 1000; core/table1.hpp gives the mapping). Check: the classic explicit viscous limit
-/// 0.125 h^2 / nu at h = 1.13 cm equals the paper's dt = 2e-4 s. The paper gives no yield point or decay rate
-/// (Table 1's gamma is a surface tension, 0.028 N/m); gamma = 0.1 and alpha = 1/s are this library's defaults.
-[[nodiscard]] inline fluid_material pollock_binder(real rest_density = 1000) {
-  fluid_material m = table1::material(table1::pollock_binder);
-  m.name = "pollock_binder";
-  m.rest_density = rest_density;
-  m.kinematic_viscosity = table1::pollock_binder.mu_v / rest_density;
-  m.elasticity = table1::pollock_binder.mu_e / rest_density;
-  return m;
 }
 
 /// Elastic strain with von Mises plasticity on binder particles (materials with elasticity > 0).

@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "paintsph/core/image.hpp"
+#include "paintsph/core/image_mask.hpp"
 
 PAINTSPH_NAMESPACE_BEGIN
 
@@ -24,5 +25,13 @@ inline constexpr std::size_t max_png_pixels = std::size_t{1} << 28;
 [[nodiscard]] image read_png(const std::filesystem::path& path);
 
 }  // namespace io
+
+namespace shapes {
+
+/// Particles from a PNG file. Throws io_error naming the path when the file is missing or is not a
+/// (readable) PNG, config_error naming the path when the mask is empty or a setting is out of range.
+[[nodiscard]] shape image_mask(const std::filesystem::path& png, const image_mask_settings& s);
+
+}  // namespace shapes
 
 PAINTSPH_NAMESPACE_END

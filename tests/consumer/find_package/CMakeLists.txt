@@ -7,6 +7,14 @@ find_package(paintsph 0.1 REQUIRED)
 add_executable(consumer ../src/main.cpp)
 target_link_libraries(consumer PRIVATE paintsph::paintsph)
 
+# The simulation library alone needs no libpng and defines no output target; the output component brings both.
+if(TARGET paintsph::output OR TARGET PNG::PNG)
+  message(FATAL_ERROR "find_package(paintsph) without components loaded paintsph::output or libpng")
+endif()
+find_package(paintsph 0.1 REQUIRED COMPONENTS output)
+add_executable(output_consumer ../src/output_main.cpp)
+target_link_libraries(output_consumer PRIVATE paintsph::output)
+
 # The test passes the prefix it installed into, to prove the package came from there and not from a build tree.
 if(DEFINED PAINTSPH_EXPECTED_PREFIX)
   file(REAL_PATH "${PAINTSPH_EXPECTED_PREFIX}" _expected)

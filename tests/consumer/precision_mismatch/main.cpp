@@ -17,7 +17,7 @@
 #include <vector>
 
 // Only the two headers it needs (not the umbrella header), to keep this test quick.
-#include <paintsph/io/png.hpp>
+#include <paintsph/core/image_mask.hpp>
 #include <paintsph/neighbor/uniform_grid.hpp>
 
 namespace ps = paintsph;
@@ -29,7 +29,8 @@ int main(int argc, char**) {
   grid.index(x, ps::real(0.5), ps::aabb{ps::vec3::Zero(), ps::vec3::Constant(ps::real(1))});
   ps::neighbor::neighbor_lists lists;
   grid.build_self_lists(lists);
-  if (argc > 5) ps::io::write_png("never_written.png", ps::image(1, 1, ps::rgba8{0, 0, 0, 255}));
+  if (argc > 5)
+    std::printf("%zu\n", ps::shapes::image_mask_count(ps::image(1, 1, ps::rgba8{0, 0, 0, 255}), ps::shapes::image_mask_settings{}));
   std::printf("%s precision program linked: %zu pairs\n", ps::is_double_precision ? "double" : "float", lists.pairs());
   return lists.pairs() == 2 ? 0 : 1;
 }

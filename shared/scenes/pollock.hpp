@@ -35,7 +35,8 @@
 #include "paintsph/forces/elasticity.hpp"
 #include "paintsph/forces/implicit_viscosity.hpp"
 #include "paintsph/render/kubelka_munk.hpp"
-#include "paintsph/scenes/painting.hpp"
+#include "scenes/painting.hpp"
+#include "scenes/scenes.hpp"
 
 PAINTSPH_NAMESPACE_BEGIN
 
@@ -99,7 +100,7 @@ struct pollock {
 
   /// The paint of colour k: the Table 1 binder (see the file comment) carrying pigment k.
   [[nodiscard]] fluid_material paint(std::size_t k) const {
-    fluid_material m = elasticity::pollock_binder();
+    fluid_material m = scenes::pollock_binder();
     m.name = colours.at(k);
     m.concentrations.assign(colours.size(), real(0));
     m.concentrations[k] = pigment_concentration;

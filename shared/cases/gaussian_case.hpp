@@ -11,7 +11,7 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "diffusion_fixture.hpp"
+#include "cases/diffusion_fixture.hpp"
 
 namespace paintsph_test {
 

@@ -4,7 +4,7 @@
 /// into a tray. Shared by examples/viscoelastic_comparison and bench/scenes/scene_runner.cpp (scene
 /// "viscoelastic", at 6 mm).
 ///
-///  - material 0, red, viscoelastic: the Jackson Pollock binder (mu_v = 80, mu_e = 1000; elasticity::pollock_binder());
+///  - material 0, red, viscoelastic: the Jackson Pollock binder (mu_v = 80, mu_e = 1000; scenes::pollock_binder());
 ///  - material 1, green, viscous only: the same viscosity, no elasticity;
 ///  - material 2, yellow, basic: no elasticity and a thin viscosity (nu = 1e-4 m^2/s, 1/800 of the paint's; with
 ///    nu = 0 the splash leaves a one-particle film on the plate that never settles and drags the CFL step down).
@@ -17,6 +17,7 @@
 #include "paintsph/core/validate.hpp"
 #include "paintsph/forces/elasticity.hpp"
 #include "paintsph/forces/implicit_viscosity.hpp"
+#include "scenes/scenes.hpp"
 
 PAINTSPH_NAMESPACE_BEGIN
 
@@ -56,7 +57,7 @@ struct viscoelastic_blobs {
 
   /// Material 0 (red): the Pollock binder, nu = 0.08 m^2/s, mu_e = 1 m^2/s^2, von Mises yield.
   [[nodiscard]] fluid_material viscoelastic_material() const {
-    fluid_material m = elasticity::pollock_binder();
+    fluid_material m = scenes::pollock_binder();
     m.name = "viscoelastic";
     return m;
   }

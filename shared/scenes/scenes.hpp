@@ -10,10 +10,25 @@
 #include <vector>
 
 #include "paintsph/builder.hpp"
+#include "paintsph/core/table1.hpp"
 
 PAINTSPH_NAMESPACE_BEGIN
 
 namespace scenes {
+
+/// The paper's Jackson Pollock binder (Table 1: mu_v = 80, mu_e = 1000), table1::material() of
+/// table1::pollock_binder at rest density `rest_density` (kg/m^3): nu = 80 / rho0 m^2/s, mu_e = 1000 / rho0 m^2/s^2
+/// (0.08 and 1.0 for rho0 = 1000; core/table1.hpp gives the mapping). Check: the classic explicit viscous limit
+/// 0.125 h^2 / nu at h = 1.13 cm equals the paper's dt = 2e-4 s. The paper gives no yield point or decay rate
+/// (Table 1's gamma is a surface tension, 0.028 N/m); gamma = 0.1 and alpha = 1/s are this library's defaults.
+[[nodiscard]] inline fluid_material pollock_binder(real rest_density = 1000) {
+  fluid_material m = table1::material(table1::pollock_binder);
+  m.name = "pollock_binder";
+  m.rest_density = rest_density;
+  m.kinematic_viscosity = table1::pollock_binder.mu_v / rest_density;
+  m.elasticity = table1::pollock_binder.mu_e / rest_density;
+  return m;
+}
 
 namespace detail {
 /// Configures `b` with the particle spacing `spacing` (m), a container of wall particles

@@ -50,8 +50,8 @@
 #include "paintsph/forces/implicit_viscosity.hpp"
 #include "paintsph/io/png.hpp"
 #include "paintsph/render/kubelka_munk.hpp"
-#include "paintsph/scenes/painting.hpp"
 #include "paintsph/splat/splatter.hpp"
+#include "scenes/painting.hpp"
 
 PAINTSPH_NAMESPACE_BEGIN
 
