@@ -75,6 +75,12 @@ set_target_properties(paintsph PROPERTIES
   POSITION_INDEPENDENT_CODE ON EXPORT_NAME paintsph)
 paintsph_set_library_warnings(paintsph)
 paintsph_set_fast_math_flags(paintsph)
+# src/neighbor/pair_sums.cpp compiles its neighbour loops for AVX2 and AVX-512 besides the baseline and picks one
+# at run time; g++'s generic tuning emulates gathers with scalar loads, which those loops need in hardware. Tuning
+# changes only the choice of instructions, never a result.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND NOT PAINTSPH_NATIVE)
+  set_source_files_properties(src/neighbor/pair_sums.cpp PROPERTIES COMPILE_OPTIONS -mtune-ctrl=use_gather)
+endif()
 # The hot loops are header templates compiled in the user's own files, so the flag they need travels with the
 # target: without -fno-math-errno, GCC keeps a scalar call path around every sqrt for errno (issue 17 measured the
 # benchmark's density loop at 6.2 ns per pair without it, at -march=native). It only drops errno writes from math

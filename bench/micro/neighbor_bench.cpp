@@ -1,12 +1,15 @@
-// Neighbour-search microbenchmarks: grid build, reorder, CSR list build, enumeration, and a cubic-spline
-// density pass over cached CSR lists and over on-the-fly cells.
+// Neighbour-search microbenchmarks: grid build, reorder, CSR list build, enumeration, the library's cubic-spline
+// density pass over cached CSR lists (neighbor::density_sum, the compiled loop basic_simulation runs, and
+// neighbor::generic_density_sum, the header loop it runs for other kernels and periodic domains) and over
+// on-the-fly cells, and the library's symmetric pressure acceleration (compiled and generic).
 //
 // Input: a jittered lattice of N points (spacing s = 1 mm, jitter +-0.25 s per axis), support h = 2 s,
 // about 33 neighbours per particle. Every benchmark is a template over the thread count (1 or 2, set with
 // tbb::global_control), so each thread count is its own family with its own Complexity(oN) fit.
 // Counters: ns_per_particle and ns_per_pair (wall time, per neighbour pair of the CSR lists).
 // BM_goals times the stages inside one iteration and reports their ratios, which is what to compare on a
-// shared, noisy machine.
+// shared, noisy machine. BM_density_csr_isa runs one thread with each variant of the
+// compiled loops (neighbor::pair_sum_isa: 0 baseline, 1 AVX2, 2 AVX-512) that this CPU has.
 
 #include <benchmark/benchmark.h>
 
@@ -24,9 +27,14 @@
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 
+#include "paintsph/core/boundary_set.hpp"
 #include "paintsph/core/kernels.hpp"
+#include "paintsph/core/materials.hpp"
 #include "paintsph/core/particle_set.hpp"
+#include "paintsph/neighbor/pair_sums.hpp"
 #include "paintsph/neighbor/uniform_grid.hpp"
+#include "paintsph/pressure/pressure_force.hpp"
+#include "paintsph/step_context.hpp"
 
 namespace ps = paintsph;
 using ps::real;
@@ -72,60 +80,27 @@ std::vector<vec3> cell_ordered(const scene& s) {
 
 constexpr std::size_t block = 1024;
 
-// The cubic spline of kernels::cubic_spline::value() in branch-free form (a select instead of returns), so
-// that a loop over neighbours vectorises; same constants and operation order.
-struct cubic_spline_select {
-  real inv_h, sigma;
-  explicit cubic_spline_select(real h) : inv_h(real(1) / h), sigma(real(8) / (std::numbers::pi_v<real> * h * h * h)) {}
-  [[nodiscard]] real operator()(real r) const noexcept {
-    const real q = r * inv_h;
-    const real inner = sigma * (real(6) * (q * q * q - q * q) + real(1));
-    const real t = std::max(real(1) - q, real(0));
-    const real outer = sigma * real(2) * t * t * t;
-    return q <= real(0.5) ? inner : outer;
+// The library's density pass over CSR lists, fluid only (no boundary particles, one material): the compiled
+// loop (neighbor::density_sum) or the generic header loop (neighbor::generic_density_sum).
+struct density_pass {
+  std::vector<ps::fluid_material> table{ps::fluid_material{}};
+  std::vector<std::uint16_t> materials;
+  neighbor_lists no_boundary;
+
+  explicit density_pass(std::size_t n) : materials(n, 0) { no_boundary.offsets.assign(n + 1, 0); }
+
+  [[nodiscard]] ps::neighbor::density_inputs inputs(std::span<const vec3> x, std::span<const real> m, const neighbor_lists& l) const {
+    return {x, m, &l, {}, {}, &no_boundary, materials, table};
+  }
+  void compiled(std::span<const vec3> x, std::span<const real> m, const neighbor_lists& l, const ps::kernels::cubic_spline& w,
+                std::span<real> rho) const {
+    ps::neighbor::density_sum(w, inputs(x, m, l), rho);
+  }
+  void generic(std::span<const vec3> x, std::span<const real> m, const neighbor_lists& l, const ps::kernels::cubic_spline& w,
+               std::span<real> rho) const {
+    ps::neighbor::generic_density_sum(w, ps::neighbor::periodic_box{}, inputs(x, m, l), rho);
   }
 };
-
-// rho_i = sum_j m_j W(|x_i - x_j|), self included; gather form over fixed blocks. The neighbours are summed
-// in `lanes` interleaved partial sums (a fixed order, so bitwise reproducible) so that the compiler can
-// vectorise without -ffast-math; positions are read as a flat float array because a gather cannot scale an
-// index by sizeof(vec3) = 12.
-constexpr std::size_t lanes = 8;
-
-void density_csr(std::span<const vec3> x, std::span<const real> m, const neighbor_lists& l, const ps::kernels::cubic_spline& w,
-                 std::span<real> rho) {
-  const real w0 = w.value(0);
-  const cubic_spline_select ws(w.support());
-  const real* xp = x.data()->data();
-  const real* mp = m.data();
-  tbb::parallel_for(
-      tbb::blocked_range<std::size_t>(0, x.size(), block),
-      [&](const tbb::blocked_range<std::size_t>& r) {
-        for (std::size_t i = r.begin(); i != r.end(); ++i) {
-          const real xi = xp[3 * i], yi = xp[3 * i + 1], zi = xp[3 * i + 2];
-          const std::uint32_t* nb = l.indices.data() + l.offsets[i];
-          const std::size_t cnt = l.offsets[i + 1] - l.offsets[i];
-          real part[lanes] = {};
-          std::size_t t = 0;
-          for (; t + lanes <= cnt; t += lanes) {
-            for (std::size_t u = 0; u < lanes; ++u) {
-              const std::size_t j = nb[t + u];
-              const real dx = xi - xp[3 * j], dy = yi - xp[3 * j + 1], dz = zi - xp[3 * j + 2];
-              part[u] += mp[j] * ws(std::sqrt(dx * dx + dy * dy + dz * dz));
-            }
-          }
-          for (std::size_t u = 0; t < cnt; ++t, ++u) {
-            const std::size_t j = nb[t];
-            const real dx = xi - xp[3 * j], dy = yi - xp[3 * j + 1], dz = zi - xp[3 * j + 2];
-            part[u] += mp[j] * ws(std::sqrt(dx * dx + dy * dy + dz * dz));
-          }
-          real sum = mp[i] * w0;
-          for (std::size_t u = 0; u < lanes; ++u) sum += part[u];
-          rho[i] = sum;
-        }
-      },
-      tbb::simple_partitioner{});
-}
 
 void density_cells(std::span<const vec3> x, std::span<const real> m, const uniform_grid& g, const ps::kernels::cubic_spline& w,
                    std::span<real> rho) {
@@ -339,11 +314,110 @@ void BM_density_csr(benchmark::State& state) {
   g.index(x, support, s.domain);
   neighbor_lists l;
   g.build_self_lists(l);
+  const density_pass pass(x.size());
   const stopwatch sw = run(state, [&] {
-    density_csr(x, m, l, w, rho);
+    pass.compiled(x, m, l, w, rho);
     benchmark::DoNotOptimize(rho.data());
   });
   set_counters(state, sw, x.size(), l.pairs());
+}
+
+// The same over the generic single-accumulator loop (the library's loop before the compiled one).
+template <int Threads>
+void BM_density_csr_generic(benchmark::State& state) {
+  tbb::global_control c(tbb::global_control::max_allowed_parallelism, Threads);
+  const auto s = make_scene(static_cast<std::size_t>(state.range(0)));
+  const auto x = cell_ordered(s);
+  const std::vector<real> m(x.size(), rest_density * spacing * spacing * spacing);
+  std::vector<real> rho(x.size());
+  const ps::kernels::cubic_spline w(support);
+  uniform_grid g;
+  g.index(x, support, s.domain);
+  neighbor_lists l;
+  g.build_self_lists(l);
+  const density_pass pass(x.size());
+  const stopwatch sw = run(state, [&] {
+    pass.generic(x, m, l, w, rho);
+    benchmark::DoNotOptimize(rho.data());
+  });
+  set_counters(state, sw, x.size(), l.pairs());
+}
+
+// The compiled density pass with variant Isa (neighbor::pair_sum_isa), one thread; skipped when the CPU lacks it.
+template <int Isa>
+void BM_density_csr_isa(benchmark::State& state) {
+  const auto isa = static_cast<ps::neighbor::pair_sum_isa>(Isa);
+  if (!ps::neighbor::pair_sum_isa_available(isa)) {
+    state.SkipWithError("this CPU lacks the variant");
+    return;
+  }
+  tbb::global_control c(tbb::global_control::max_allowed_parallelism, 1);
+  const auto s = make_scene(static_cast<std::size_t>(state.range(0)));
+  const auto x = cell_ordered(s);
+  const std::vector<real> m(x.size(), rest_density * spacing * spacing * spacing);
+  std::vector<real> rho(x.size());
+  const ps::kernels::cubic_spline w(support);
+  uniform_grid g;
+  g.index(x, support, s.domain);
+  neighbor_lists l;
+  g.build_self_lists(l);
+  const density_pass pass(x.size());
+  const auto previous = ps::neighbor::current_pair_sum_isa();
+  ps::neighbor::set_pair_sum_isa(isa);
+  const stopwatch sw = run(state, [&] {
+    pass.compiled(x, m, l, w, rho);
+    benchmark::DoNotOptimize(rho.data());
+  });
+  ps::neighbor::set_pair_sum_isa(previous);
+  set_counters(state, sw, x.size(), l.pairs());
+}
+
+// The symmetric pressure acceleration (pressure/pressure_force.hpp) over CSR lists, fluid only, with pressures of a
+// compressed state: the compiled loop (Generic false) or the generic one.
+template <int Threads, bool Generic>
+void BM_pressure_csr(benchmark::State& state) {
+  tbb::global_control c(tbb::global_control::max_allowed_parallelism, Threads);
+  const auto s = make_scene(static_cast<std::size_t>(state.range(0)));
+  const auto x = cell_ordered(s);
+  ps::particle_set f(2);
+  f.reserve(x.size());
+  for (const auto& p : x) f.add(p, rest_density * spacing * spacing * spacing, 0);
+  ps::boundary_set b;
+  const ps::kernels::cubic_spline w(support);
+  uniform_grid g;
+  g.index(x, support, s.domain);
+  neighbor_lists l;
+  g.build_self_lists(l);
+  const density_pass pass(x.size());
+  pass.compiled(f.positions(), f.masses(), l, w, f.densities());
+  for (std::size_t i = 0; i < f.size(); ++i) f.pressures()[i] = real(1000) * (f.densities()[i] / rest_density - real(0.9));
+  std::vector<vec3> accel(x.size(), vec3::Zero());
+  std::vector<std::uint8_t> remove(x.size(), 0);
+  ps::step_report report;
+  const ps::step_context<ps::kernels::cubic_spline> ctx{f,     b,      l,          pass.no_boundary, pass.table, {},           w,
+                                                        accel, remove, real(1e-4), spacing,          real(0),    vec3::Zero(), report};
+  std::vector<vec3> a(x.size());
+  const auto xs = f.positions();
+  const auto m = f.masses();
+  const auto p = f.pressures();
+  const auto rho = f.densities();
+  const stopwatch sw = run(state, [&] {
+    if constexpr (Generic) {
+      ps::parallel_for_each(a.size(), [&](std::size_t i) { a[i] = ps::pressure::symmetric_pressure_acceleration(ctx, i, xs, m, p, rho); });
+    } else {
+      ps::pressure::pressure_accelerations(ctx, xs, m, p, rho, {}, a, false);
+    }
+    benchmark::DoNotOptimize(a.data());
+  });
+  set_counters(state, sw, x.size(), l.pairs());
+}
+template <int Threads>
+void BM_pressure_csr_compiled(benchmark::State& state) {
+  BM_pressure_csr<Threads, false>(state);
+}
+template <int Threads>
+void BM_pressure_csr_generic(benchmark::State& state) {
+  BM_pressure_csr<Threads, true>(state);
 }
 
 template <int Threads>
@@ -379,7 +453,8 @@ void BM_goals(benchmark::State& state) {
   // One untimed round first, so that the lists' storage exists (as in a running simulation).
   g.index(p.positions(), support, s.domain);
   g.build_self_lists(l);
-  density_csr(p.positions(), p.masses(), l, w, p.densities());
+  const density_pass pass(p.size());
+  pass.compiled(p.positions(), p.masses(), l, w, p.densities());
   stopwatch t_index, t_reorder, t_lists, t_density;
   std::mt19937 rng(1);
   for (auto _ : state) {
@@ -397,7 +472,7 @@ void BM_goals(benchmark::State& state) {
       g.renumber(g.cell_order());
     });
     t_lists.time([&] { g.build_self_lists(l); });
-    t_density.time([&] { density_csr(p.positions(), p.masses(), l, w, p.densities()); });
+    t_density.time([&] { pass.compiled(p.positions(), p.masses(), l, w, p.densities()); });
     benchmark::DoNotOptimize(p.densities().data());
   }
   const double it = static_cast<double>(state.iterations());
@@ -446,6 +521,14 @@ PAINTSPH_NEIGHBOR_BENCH(BM_build_query_lists);
 PAINTSPH_NEIGHBOR_BENCH(BM_enumerate_csr);
 PAINTSPH_NEIGHBOR_BENCH(BM_enumerate_cells);
 PAINTSPH_NEIGHBOR_BENCH(BM_density_csr);
+PAINTSPH_NEIGHBOR_BENCH(BM_density_csr_generic);
+PAINTSPH_NEIGHBOR_BENCH(BM_pressure_csr_compiled);
+PAINTSPH_NEIGHBOR_BENCH(BM_pressure_csr_generic);
+#define PAINTSPH_ISA_BENCH(fn, isa) \
+  BENCHMARK_TEMPLATE(fn, isa)->RangeMultiplier(10)->Range(10000, 1000000)->UseRealTime()->Unit(benchmark::kMillisecond)
+PAINTSPH_ISA_BENCH(BM_density_csr_isa, 0);
+PAINTSPH_ISA_BENCH(BM_density_csr_isa, 1);
+PAINTSPH_ISA_BENCH(BM_density_csr_isa, 2);
 PAINTSPH_NEIGHBOR_BENCH(BM_density_cells);
 PAINTSPH_NEIGHBOR_BENCH(BM_goals);
 

@@ -26,6 +26,7 @@
 #include "paintsph/core/task_system.hpp"
 #include "paintsph/core/validate.hpp"
 #include "paintsph/forces/viscosity.hpp"
+#include "paintsph/neighbor/pair_sums.hpp"
 #include "paintsph/neighbor/uniform_grid.hpp"
 #include "paintsph/policies.hpp"
 #include "paintsph/pressure/pcisph.hpp"
@@ -528,20 +529,18 @@ class basic_simulation {
     }
   }
 
+  // rho_i = m_i W(0) + sum_j m_j W_ij + sum_b rho0_i V_b W_ib: the library's compiled loop for the cubic spline
+  // without periodic axes (neighbor/pair_sums.hpp), the generic one otherwise.
   void compute_density() {
-    const auto x = fluid_.positions();
-    const auto m = fluid_.masses();
-    const auto rho = fluid_.densities();
-    const auto mat = fluid_.materials();
-    const real w0 = kernel_.value(0);
-    parallel_for_each(fluid_.size(), [&](std::size_t i) {
-      real d = m[i] * w0;
-      for (const std::uint32_t j : ff_.of(i)) d += m[j] * kernel_.value(periodic_.separation(x[i], x[j]).norm());
-      const real r0 = materials_[mat[i]].rest_density;
-      for (const std::uint32_t k : fb_.of(i))
-        d += r0 * boundary_.volumes[k] * kernel_.value(periodic_.separation(x[i], boundary_.positions[k]).norm());
-      rho[i] = d;
-    });
+    const neighbor::density_inputs in{fluid_.positions(), fluid_.masses(), &ff_, boundary_.positions, boundary_.volumes, &fb_,
+                                      fluid_.materials(), materials_};
+    if constexpr (std::is_same_v<kernel_type, kernels::cubic_spline>) {
+      if (!periodic_.any) {
+        neighbor::density_sum(kernel_, in, fluid_.densities());
+        return;
+      }
+    }
+    neighbor::generic_density_sum(kernel_, periodic_, in, fluid_.densities());
   }
 
   // Largest |a|^2 of the accelerations in `accel_`, m^2/s^4.

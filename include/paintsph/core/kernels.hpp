@@ -34,6 +34,10 @@ class cubic_spline {
 
   /// Support radius h, m.
   [[nodiscard]] real support() const noexcept { return h_; }
+  /// 1 / h, 1/m (the factor value() and derivative() scale r by).
+  [[nodiscard]] real inverse_support() const noexcept { return inv_h_; }
+  /// sigma = 8 / (pi h^3), 1/m^3 (W(0) = sigma).
+  [[nodiscard]] real normalisation() const noexcept { return sigma_; }
 
   /// W(r), 1/m^3.
   /// Branch-free: W = sigma (2 max(1 - q, 0)^3 - 8 max(1/2 - q, 0)^3), which equals the two-piece

@@ -19,9 +19,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <span>
+#include <type_traits>
 #include <vector>
 
 #include "paintsph/core/parallel.hpp"
+#include "paintsph/neighbor/pair_sums.hpp"
 #include "paintsph/policies.hpp"
 #include "paintsph/pressure/pressure_force.hpp"
 #include "paintsph/pressure/wall_pressure.hpp"
@@ -116,7 +119,6 @@ class pcisph {
     const auto v = f.velocities();
     const auto m = f.masses();
     const auto p = f.pressures();
-    const auto& b = ctx.boundary;
     xp_.resize(n);
     ap_.resize(n);
     err_.resize(n);
@@ -128,13 +130,12 @@ class pcisph {
     const bool extrapolated = settings.wall == wall_model::extrapolated;
     if (extrapolated) walls_.prepare(ctx);
     auto pressure_accel = [&] {
+      std::span<const real> pw;
       if (extrapolated) {
         walls_.update(p);
-        const auto pw = walls_.pressures();
-        parallel_for_each(n, [&](std::size_t i) { ap_[i] = symmetric_pressure_acceleration(ctx, i, x, m, p, rho, pw); });
-      } else {
-        parallel_for_each(n, [&](std::size_t i) { ap_[i] = symmetric_pressure_acceleration(ctx, i, x, m, p, rho); });
+        pw = walls_.pressures();
       }
+      pressure_accelerations(ctx, x, m, p, rho, pw, ap_, false);
     };
     // Without a warm start p = 0, so the first pressure acceleration is zero but for the walls' hydrostatic part,
     // which the first correction adds: skip that neighbour pass.
@@ -143,18 +144,18 @@ class pcisph {
     else
       std::fill(ap_.begin(), ap_.end(), vec3::Zero());
 
-    const real w0 = ctx.kernel.value(0);
+    const bool compiled = uses_compiled_pair_sums(ctx);
+    const neighbor::density_inputs predicted = density_inputs_of(ctx, xp_);
     for (;;) {
       // Predict positions and their density error.
       parallel_for_each(n, [&](std::size_t i) { xp_[i] = x[i] + dt * (v[i] + dt * (ctx.acceleration[i] + ap_[i])); });
-      parallel_for_each(n, [&](std::size_t i) {
-        const real r0i = ctx.rest_density(i);
-        real rho_pred = m[i] * w0;
-        for (const std::uint32_t j : ctx.fluid_neighbors.of(i)) rho_pred += m[j] * ctx.kernel.value(ctx.separation(xp_[i], xp_[j]).norm());
-        for (const std::uint32_t k : ctx.boundary_neighbors.of(i))
-          rho_pred += r0i * b.volumes[k] * ctx.kernel.value(ctx.separation(xp_[i], b.positions[k]).norm());
-        err_[i] = rho_pred - r0i;
-      });
+      // (The compiled loop of neighbor/pair_sums.hpp for the cubic spline without periodic axes.)
+      if (compiled) {
+        if constexpr (std::is_same_v<std::remove_cvref_t<decltype(ctx.kernel)>, kernels::cubic_spline>)
+          neighbor::density_error_sum(ctx.kernel, predicted, err_);
+      } else {
+        neighbor::generic_density_sum(ctx.kernel, ctx.periodic, predicted, err_, true);
+      }
       measure_compression(
           n, [&](std::size_t i) { return err_[i] / ctx.rest_density(i); }, res);
       if (res.iterations >= settings.min_iterations && res.mean_error <= settings.tolerance && res.max_error <= settings.max_tolerance)

@@ -55,14 +55,13 @@ class wcsph {
       p[i] = std::max(real(0), r0 * c2 / g * (std::pow(rho[i] / r0, g) - real(1)));
     });
     // The symmetric pressure acceleration (pressure_force.hpp).
+    std::span<const real> pw;
     if (settings.wall == wall_model::extrapolated) {
       walls_.prepare(ctx);
       walls_.update(p);
-      const auto pw = walls_.pressures();
-      parallel_for_each(n, [&](std::size_t i) { ctx.acceleration[i] += symmetric_pressure_acceleration(ctx, i, x, m, p, rho, pw); });
-    } else {
-      parallel_for_each(n, [&](std::size_t i) { ctx.acceleration[i] += symmetric_pressure_acceleration(ctx, i, x, m, p, rho); });
+      pw = walls_.pressures();
     }
+    pressure_accelerations(ctx, x, m, p, rho, pw, ctx.acceleration, true);
     measure_compression(
         n, [&](std::size_t i) { return rho[i] / ctx.rest_density(i) - real(1); }, res);
     return res;

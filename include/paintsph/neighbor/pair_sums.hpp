@@ -1,0 +1,117 @@
+#pragma once
+/// @file
+/// The hot neighbour sums of the density family, compiled inside the library for the default kernel
+/// (kernels::cubic_spline) on a non-periodic domain: the SPH density, PCISPH's predicted density error and the
+/// symmetric pressure acceleration (pressure_force.hpp). The simulation and the pressure solvers call them
+/// instead of their generic header loops when the kernel is the cubic spline and no axis is periodic.
+///
+/// Why compiled: the generic loops are header templates compiled in the user's own files at the user's flags,
+/// with one scalar accumulator, and they do not vectorise (about 5.4-7 ns per neighbour pair per core at default
+/// flags). Here every particle's neighbours are summed in `pair_sum_lanes` interleaved partial sums (lane u takes
+/// neighbours u, u + lanes, ...; a short list fills the first lanes), combined in lane order after the
+/// particle's own term, so a compiler can vectorise without reassociating. On x86-64 with g++ the loops are
+/// compiled three times (baseline SSE2, AVX2, and x86-64-v4 with AVX-512) and the fastest one the CPU runs is
+/// picked once at run time. Every variant performs the same IEEE operations in the same order (no fused
+/// multiply-add: the file is compiled with fp-contract off; the square root is the exact one), so the results
+/// are bitwise identical on any x86-64 CPU, for any thread count and any task system (the loops run on the fixed
+/// partition of parallel.hpp).
+///
+/// The order differs from the generic loops' single accumulator, so results differ from theirs in the last bits.
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+
+#include "paintsph/core/kernels.hpp"
+#include "paintsph/core/materials.hpp"
+#include "paintsph/core/parallel.hpp"
+#include "paintsph/core/vec.hpp"
+#include "paintsph/neighbor/periodic.hpp"
+#include "paintsph/neighbor/uniform_grid.hpp"
+
+PAINTSPH_NAMESPACE_BEGIN
+
+namespace neighbor {
+
+/// Interleaved partial sums per particle in the compiled sums.
+inline constexpr std::size_t pair_sum_lanes = 8;
+
+/// What a density sum reads. Every span is indexed as in the simulation: fluid quantities by fluid particle,
+/// boundary ones by boundary particle; the neighbour lists are those of basic_simulation (fluid -> fluid without
+/// the particle itself, fluid -> boundary).
+struct density_inputs {
+  std::span<const vec3> positions;                     ///< fluid positions x_i (current or predicted), m
+  std::span<const real> masses;                        ///< fluid masses m_i, kg
+  const neighbor_lists* fluid_neighbors = nullptr;     ///< fluid -> fluid lists (self excluded)
+  std::span<const vec3> boundary_positions;            ///< boundary positions x_b, m
+  std::span<const real> boundary_volumes;              ///< boundary volumes V_b (Akinci psi), m^3
+  const neighbor_lists* boundary_neighbors = nullptr;  ///< fluid -> boundary lists
+  std::span<const std::uint16_t> materials;            ///< material index of each fluid particle
+  std::span<const fluid_material> material_table;      ///< indexed by `materials` (rest_density read), kg/m^3
+};
+
+/// What a pressure acceleration reads: the density inputs (positions are the current ones) plus the fields.
+struct pressure_inputs {
+  density_inputs particles;              ///< positions, masses, neighbour lists, boundary, rest densities
+  std::span<const real> pressures;       ///< fluid pressures p_i, Pa
+  std::span<const real> densities;       ///< fluid densities rho_i, kg/m^3 (> 0)
+  std::span<const real> wall_pressures;  ///< per boundary particle, Pa (extrapolated walls); empty: p_b = p_i (mirrored)
+};
+
+/// rho_i = m_i W(0) + sum_j m_j W(|x_i - x_j|) + sum_b rho0_i V_b W(|x_i - x_b|), kg/m^3, into `rho` (one per
+/// fluid particle) with the cubic spline `w`, no periodic axis. The compiled counterpart of
+/// generic_density_sum().
+void density_sum(const kernels::cubic_spline& w, const density_inputs& in, std::span<real> rho);
+
+/// The same sum minus the rest density, rho_i - rho0_i, kg/m^3, into `error`: PCISPH's density error at the
+/// predicted positions (in.positions).
+void density_error_sum(const kernels::cubic_spline& w, const density_inputs& in, std::span<real> error);
+
+/// The symmetric pressure acceleration of every fluid particle (pressure_force.hpp), m/s^2, with the cubic spline
+/// `w` and no periodic axis:
+///   a_i = - sum_j m_j (p_i / rho_i^2 + p_j / rho_j^2) grad W - sum_b rho0_i V_b (p_i / rho_i^2 + p_b / rho0_i^2) grad W
+/// with p_b = in.wall_pressures[b], or with the mirrored wall 2 rho0_i V_b (p_i / rho_i^2) grad W when
+/// wall_pressures is empty. Written into `out` (assigned), or added to it when `add` is true.
+void pressure_acceleration(const kernels::cubic_spline& w, const pressure_inputs& in, std::span<vec3> out, bool add = false);
+
+/// The generic single-accumulator density loop (any kernel, periodic axes through `box`), kg/m^3, into `out`;
+/// with `subtract_rest_density` it writes rho_i - rho0_i. Terms are summed in neighbour-list order, the
+/// particle's own term first, then the fluid, then the boundary neighbours.
+template <class Kernel>
+void generic_density_sum(const Kernel& w, const periodic_box& box, const density_inputs& in, std::span<real> out,
+                         bool subtract_rest_density = false) {
+  const auto x = in.positions;
+  const auto m = in.masses;
+  const neighbor_lists& ff = *in.fluid_neighbors;
+  const neighbor_lists& fb = *in.boundary_neighbors;
+  const real w0 = w.value(0);
+  parallel_for_each(x.size(), [&](std::size_t i) {
+    real d = m[i] * w0;
+    for (const std::uint32_t j : ff.of(i)) d += m[j] * w.value(box.separation(x[i], x[j]).norm());
+    const real r0 = in.material_table[in.materials[i]].rest_density;
+    for (const std::uint32_t k : fb.of(i))
+      d += r0 * in.boundary_volumes[k] * w.value(box.separation(x[i], in.boundary_positions[k]).norm());
+    out[i] = subtract_rest_density ? d - r0 : d;
+  });
+}
+
+/// Instruction sets of the compiled sums' variants (x86-64 with g++; elsewhere only `baseline` exists).
+enum class pair_sum_isa : std::uint8_t {
+  baseline,  ///< the build's own flags (SSE2 on a default x86-64 build)
+  avx2,      ///< AVX2 (gathers), no FMA
+  avx512,    ///< x86-64-v4 (AVX-512 F/BW/CD/DQ/VL), no FMA contraction
+};
+
+/// The variant the compiled sums use now (the fastest the CPU supports unless set_pair_sum_isa() chose one).
+[[nodiscard]] pair_sum_isa current_pair_sum_isa() noexcept;
+
+/// True when this build has the variant and this CPU can run it.
+[[nodiscard]] bool pair_sum_isa_available(pair_sum_isa isa) noexcept;
+
+/// Makes the compiled sums use `isa` (for tests and benchmarks that compare the variants); false, and nothing
+/// changes, when it is not available. Not to be called while a sum runs.
+bool set_pair_sum_isa(pair_sum_isa isa) noexcept;
+
+}  // namespace neighbor
+
+PAINTSPH_NAMESPACE_END
