@@ -260,8 +260,10 @@ bool cpu_has(pair_sum_isa isa) noexcept {
   return false;
 }
 
+// AVX2 when the CPU has it. The x86-64-v4 variant is not picked by itself: on the AMD EPYC this was measured on
+// (bench/micro BM_density_csr_isa, one thread, N = 1e5 and 1e6) it took 2.32-2.38 ns per pair against AVX2's
+// 2.03-2.06 (and the baseline's 2.24-2.30); set_pair_sum_isa() selects it.
 pair_sum_isa best_isa() noexcept {
-  if (cpu_has(pair_sum_isa::avx512)) return pair_sum_isa::avx512;
   if (cpu_has(pair_sum_isa::avx2)) return pair_sum_isa::avx2;
   return pair_sum_isa::baseline;
 }

@@ -10,11 +10,12 @@
 /// flags). Here every particle's neighbours are summed in `pair_sum_lanes` interleaved partial sums (lane u takes
 /// neighbours u, u + lanes, ...; a short list fills the first lanes), combined in lane order after the
 /// particle's own term, so a compiler can vectorise without reassociating. On x86-64 with g++ the loops are
-/// compiled three times (baseline SSE2, AVX2, and x86-64-v4 with AVX-512) and the fastest one the CPU runs is
-/// picked once at run time. Every variant performs the same IEEE operations in the same order (no fused
-/// multiply-add: the file is compiled with fp-contract off; the square root is the exact one), so the results
-/// are bitwise identical on any x86-64 CPU, for any thread count and any task system (the loops run on the fixed
-/// partition of parallel.hpp).
+/// compiled three times (baseline SSE2, AVX2, and x86-64-v4 with AVX-512); AVX2 is used when the CPU has it
+/// (it measured fastest, src/neighbor/pair_sums.cpp), the baseline otherwise (a build with -march=native, e.g.
+/// PAINTSPH_NATIVE, compiles only its own flags' loop). Every variant performs the same IEEE operations in the
+/// same order (no fused multiply-add: the file is compiled with fp-contract off; the square root is the exact
+/// one), so the results are bitwise identical on any x86-64 CPU, for any thread count and any task system (the
+/// loops run on the fixed partition of parallel.hpp).
 ///
 /// The order differs from the generic loops' single accumulator, so results differ from theirs in the last bits.
 
@@ -102,7 +103,7 @@ enum class pair_sum_isa : std::uint8_t {
   avx512,    ///< x86-64-v4 (AVX-512 F/BW/CD/DQ/VL), no FMA contraction
 };
 
-/// The variant the compiled sums use now (the fastest the CPU supports unless set_pair_sum_isa() chose one).
+/// The variant the compiled sums use now (avx2 when the CPU has it, else baseline, unless set_pair_sum_isa() chose one).
 [[nodiscard]] pair_sum_isa current_pair_sum_isa() noexcept;
 
 /// True when this build has the variant and this CPU can run it.
