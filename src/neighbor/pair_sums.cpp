@@ -64,6 +64,17 @@ struct pressure_view {
 // max(a, 0) as std::max(a, real(0)) computes it ((a < 0) ? 0 : a), written out so that nothing is left to inline.
 [[gnu::always_inline]] inline real clamp_positive(real a) { return a < real(0) ? real(0) : a; }
 
+// Sum of part[Begin .. Begin + Count), pairwise: first half + second half, each half the same way.
+template <std::size_t Count, std::size_t Begin = 0>
+[[gnu::always_inline]] inline real lane_total(const real (&part)[lanes]) {
+  if constexpr (Count == 1) {
+    return part[Begin];
+  } else {
+    return lane_total<Count / 2, Begin>(part) + lane_total<Count - Count / 2, Begin + Count / 2>(part);
+  }
+}
+[[gnu::always_inline]] inline real lane_total(const real (&part)[lanes]) { return lane_total<lanes, 0>(part); }
+
 // W(r) of kernels::cubic_spline::value(), same operations in the same order.
 [[gnu::always_inline]] inline real spline_value(real r, real inv_h, real sigma) {
   const real q = r * inv_h;
@@ -102,7 +113,7 @@ template <bool Boundary>
   }
 }
 
-// rho_i (or rho_i - rho0_i) of particles [b, e): own term, then the fluid lanes in order, then the boundary lanes.
+// rho_i (or rho_i - rho0_i) of particles [b, e): (own term + fluid lanes) + boundary lanes, each set of lanes pairwise.
 [[gnu::always_inline]] inline void density_body(const density_view& v, real* out, bool subtract, std::size_t b, std::size_t e) {
   for (std::size_t i = b; i != e; ++i) {
     const real xi = v.x[3 * i], yi = v.x[3 * i + 1], zi = v.x[3 * i + 2];
@@ -112,9 +123,7 @@ template <bool Boundary>
                          v.inv_h, v.sigma);
     density_lanes<true>(wall, v.xb, v.vb, r0, v.fb_indices + v.fb_offsets[i], v.fb_offsets[i + 1] - v.fb_offsets[i], xi, yi, zi, v.inv_h,
                         v.sigma);
-    real d = v.m[i] * v.w0;
-    for (std::size_t u = 0; u < lanes; ++u) d += fluid[u];
-    for (std::size_t u = 0; u < lanes; ++u) d += wall[u];
+    const real d = v.m[i] * v.w0 + lane_total(fluid) + lane_total(wall);
     out[i] = subtract ? d - r0 : d;
   }
 }
@@ -195,17 +204,7 @@ template <pressure_term Term>
       const pressure_coefficients wc{d.vb, nullptr, pi, real(2) * r0, real(0)};
       gradient_lanes<pressure_term::mirrored_wall>(wx, wy, wz, d.xb, wc, nb, nb_count, xi, yi, zi, d.inv_h, d.sigma, v.h2);
     }
-    real ax = 0, ay = 0, az = 0;
-    for (std::size_t u = 0; u < lanes; ++u) {
-      ax += fx[u];
-      ay += fy[u];
-      az += fz[u];
-    }
-    for (std::size_t u = 0; u < lanes; ++u) {
-      ax += wx[u];
-      ay += wy[u];
-      az += wz[u];
-    }
+    const real ax = lane_total(fx) + lane_total(wx), ay = lane_total(fy) + lane_total(wy), az = lane_total(fz) + lane_total(wz);
     real* o = out + 3 * i;
     if (add) {
       o[0] += ax;

@@ -8,8 +8,9 @@
 /// Why compiled: the generic loops are header templates compiled in the user's own files at the user's flags,
 /// with one scalar accumulator, and they do not vectorise (about 5.4-7 ns per neighbour pair per core at default
 /// flags). Here every particle's neighbours are summed in `pair_sum_lanes` interleaved partial sums (lane u takes
-/// neighbours u, u + lanes, ...; a short list fills the first lanes), combined in lane order after the
-/// particle's own term, so a compiler can vectorise without reassociating. On x86-64 with g++ the loops are
+/// neighbours u, u + lanes, ...; a short list fills the first lanes), added pairwise in a fixed order
+/// (((0 + 1) + (2 + 3)) + ((4 + 5) + (6 + 7))) to the particle's own term, fluid lanes before boundary lanes, so
+/// a compiler can vectorise without reassociating. On x86-64 with g++ the loops are
 /// compiled three times (baseline SSE2, AVX2, and x86-64-v4 with AVX-512); AVX2 is used when the CPU has it
 /// (it measured fastest, src/neighbor/pair_sums.cpp), the baseline otherwise (a build with -march=native, e.g.
 /// PAINTSPH_NATIVE, compiles only its own flags' loop). Every variant performs the same IEEE operations in the
