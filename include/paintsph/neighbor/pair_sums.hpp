@@ -10,13 +10,13 @@
 /// flags). Here every particle's neighbours are summed in `pair_sum_lanes` interleaved partial sums (lane u takes
 /// neighbours u, u + lanes, ...; a short list fills the first lanes), added pairwise in a fixed order
 /// (((0 + 1) + (2 + 3)) + ((4 + 5) + (6 + 7))) to the particle's own term, fluid lanes before boundary lanes, so
-/// a compiler can vectorise without reassociating. On x86-64 with g++ the loops are
-/// compiled three times (baseline SSE2, AVX2, and x86-64-v4 with AVX-512); AVX2 is used when the CPU has it
-/// (it measured fastest, src/neighbor/pair_sums.cpp), the baseline otherwise (a build with -march=native, e.g.
-/// PAINTSPH_NATIVE, compiles only its own flags' loop). Every variant performs the same IEEE operations in the
-/// same order (no fused multiply-add: the file is compiled with fp-contract off; the square root is the exact
-/// one), so the results are bitwise identical on any x86-64 CPU, for any thread count and any task system (the
-/// loops run on the fixed partition of parallel.hpp).
+/// a compiler can vectorise without reassociating. On x86-64 with g++ the loops are compiled three times
+/// (baseline SSE2, AVX2, and x86-64-v4 with AVX-512); AVX2 is used when the CPU has it (it measured fastest,
+/// src/neighbor/pair_sums.cpp), the baseline otherwise (a build with -march=native, e.g. PAINTSPH_NATIVE,
+/// compiles only its own flags' loop). Every variant performs the same IEEE operations in the same order (no
+/// fused multiply-add: the file is compiled with fp-contract off; the square root is the exact one), so the
+/// results are bitwise identical on any x86-64 CPU, for any thread count and any task system (the loops run on
+/// the fixed partition of parallel.hpp).
 ///
 /// The order differs from the generic loops' single accumulator, so results differ from theirs in the last bits.
 
