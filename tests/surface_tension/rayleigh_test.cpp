@@ -82,10 +82,16 @@ void check_rayleigh(real r_spacings) {
 
 // nu = 1e-6 m^2/s (water; viscous decay time R^2 / (5 nu) = 7 s at R = 6 mm), gamma = 0.0728 N/m, spacing 1 mm,
 // aspect (1.1)^(3/2) = 1.15; the calibration was made at R = 8 spacings (docs/architecture.md, "Surface tension").
-TEST_CASE("surface tension: Rayleigh l = 2 period of a free drop within 10% (R = 6 spacings)", "[surface_tension]") { check_rayleigh(6); }
-
-TEST_CASE("surface tension: Rayleigh l = 2 period of a free drop within 10% (R = 9 spacings)", "[.][surface_tension][slow]") {
+// R = 9 spacings (3,043 particles, 10 s in Release) runs in the Release pass; the sanitizer pass leaves it out
+// ([long]). The R = 6 drop is hidden: its period moves with the summation order of the density alone (measured with
+// 2, 4, 6, 8, 12 and 16 interleaved partial sums: 1.087, 1.057, 1.000, 0.898, 1.013, 1.092 of Rayleigh's), so at that
+// size a pass or a failure says little about the method.
+TEST_CASE("surface tension: Rayleigh l = 2 period of a free drop within 10% (R = 9 spacings)", "[surface_tension][long]") {
   check_rayleigh(9);
+}
+
+TEST_CASE("surface tension: Rayleigh l = 2 period of a free drop within 10% (R = 6 spacings)", "[.][surface_tension]") {
+  check_rayleigh(6);
 }
 
 TEST_CASE("rayleigh calibration sweep", "[.][calibrate]") {

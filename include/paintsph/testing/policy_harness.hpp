@@ -17,8 +17,8 @@
 #include "paintsph/core/boundary_set.hpp"
 #include "paintsph/core/kernels.hpp"
 #include "paintsph/core/materials.hpp"
-#include "paintsph/core/parallel.hpp"
 #include "paintsph/core/particle_set.hpp"
+#include "paintsph/neighbor/pair_sums.hpp"
 #include "paintsph/neighbor/uniform_grid.hpp"
 #include "paintsph/step_context.hpp"
 #include "paintsph/step_report.hpp"
@@ -124,19 +124,9 @@ class policy_harness {
       boundary_neighbors.offsets.assign(fluid.size() + 1, 0);
       boundary_neighbors.indices.clear();
     }
-    const auto x = fluid.positions();
-    const auto m = fluid.masses();
-    const auto rho = fluid.densities();
-    const auto mat = fluid.materials();
-    const real w0 = kernel.value(0);
-    parallel_for_each(fluid.size(), [&](std::size_t i) {
-      real d = m[i] * w0;
-      for (const std::uint32_t j : fluid_neighbors.of(i)) d += m[j] * kernel.value((x[i] - x[j]).norm());
-      const real r0 = materials[mat[i]].rest_density;
-      for (const std::uint32_t k : boundary_neighbors.of(i))
-        d += r0 * boundary.volumes[k] * kernel.value((x[i] - boundary.positions[k]).norm());
-      rho[i] = d;
-    });
+    const neighbor::density_inputs in{fluid.positions(), fluid.masses(),      &fluid_neighbors,  boundary.positions,
+                                      boundary.volumes,  &boundary_neighbors, fluid.materials(), materials};
+    neighbor::sph_density(kernel, neighbor::periodic_box{}, in, fluid.densities());
     acceleration.assign(fluid.size(), vec3::Zero());
     remove.assign(fluid.size(), 0);
   }
