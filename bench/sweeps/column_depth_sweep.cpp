@@ -7,8 +7,9 @@
 // the 20-layer column); `--wide` makes the 160-layer column 25 x 25 wide (100k particles).
 //
 //   column_depth_sweep [--quick | --full] [--out FILE.csv] [--layers 20,40,80,160] [--solver pcisph|dfsph|wcsph|all]
-//                      [--seconds 3] [--wide] [--verbose: per frame kinetic energy, densest particle, flag names] [--pcisph-* | --dfsph-*
-//                      settings, see parse()]
+//                      [--seconds 3] [--wide] [--width M: the tank's inner width along x and z, m; 0.05 is the
+//                      test's narrow 80-layer column] [--verbose: per frame kinetic energy, densest particle, flag names]
+//                      [--pcisph-* | --dfsph-* settings, see parse()]
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
@@ -34,6 +35,7 @@ struct options {
   std::string solver = "pcisph";
   double seconds = 3;
   bool wide = false, verbose = false;
+  double width = 0;                            // --width: tank inner width along x and z, m (0: the scene's 0.1 m)
   ps::pressure::pcisph::settings_type pcisph;  // --pcisph-* flags
   ps::pressure::dfsph::settings_type dfsph;    // --dfsph-* flags
   std::string out;
@@ -52,6 +54,7 @@ result run(std::size_t layers, const options& o, const typename Policies::pressu
   scene.viscosity = real(1e-6);
   scene.height = static_cast<real>(layers) * scene.spacing;
   if (o.wide && layers >= 160) scene.width = real(0.25);
+  if (o.width > 0) scene.width = static_cast<real>(o.width);
   ps::simulation_builder<Policies> b;
   // A held 0.1 s frame takes 50-130 sub-steps; a column that blows up runs 1e-6 s sub-steps, so 2,000 ends its frame
   // (frame_incomplete) within minutes instead of the default 20,000.
@@ -137,6 +140,8 @@ options parse(int argc, char** argv) {
       o.layers = paintsph_bench::parse_thread_counts(value());
     } else if (a == "--solver") {
       o.solver = value();
+    } else if (a == "--width") {
+      o.width = std::stod(value());
     } else if (a == "--seconds") {
       o.seconds = std::stod(value());
     } else if (a == "--pcisph-tolerance") {
