@@ -75,10 +75,11 @@
 /// = 1000 that column's first capped solves grew the predicted compression to 820% instead: run that long, the projected Jacobi iteration
 /// (omega 0.5, the diagonal above) is not convergent on it. Measured in docs/validation.md ("Deep columns", ninth session): the first
 /// solves accept the column's free fall (its compression is only at the floor, under max_tolerance), and the one after has to build
-/// the 80-layer pressure at once, which takes Jacobi about 790-870 corrections; in the 10 x 10 column the solve after that grows a
-/// smooth mode by about 0.2% per correction (mean kappa 11 -> 93 in 1,000), which the exact diagonal does not remove and Akinci walls
-/// do not show: the extrapolated wall's coupling, not the diagonal or the relaxation. The sub-step's pressure also jitters: one sub-step's
-/// pressure RMS error was 20-37% of rho0 g H in resting 20- and 40-layer columns against 2-3% averaged over 1 s.
+/// the 80-layer pressure at once, which takes Jacobi about 790-870 corrections; in the 10 x 10 column (and at 40 layers with the cap at
+/// 1,000) a solve that long grows a smooth mode by 0.2-0.55% per correction (80 layers: mean kappa 11 -> 93 in 1,000), which the exact
+/// diagonal does not remove and Akinci walls do not show: the extrapolated wall's coupling, not the diagonal or the relaxation. The
+/// sub-step's pressure also jitters: one sub-step's pressure RMS error was 20-37% of rho0 g H in resting 20- and 40-layer columns,
+/// against 2-3% averaged over 1 s.
 
 #include <algorithm>
 #include <cmath>
