@@ -128,7 +128,7 @@ TEST_CASE("hydrostatic column at rest under DFSPH, 20 layers", "[pressure][dfsph
 // breaks up: 116 of 120 frames flagged, 5,052 particle centres outside the tank over the 30 frames, pressure RMS
 // error 616%. The Jacobi solve cannot follow the pressure changes of a column this deep (dfsph.hpp, known limits):
 // building the column's pressure after the cold start takes about 865 corrections against the cap of 100, and in
-// solves that long the extrapolated walls' coupling grows a smooth mode (docs/validation.md, "Deep columns", ninth
+// solves that long the extrapolated walls' coupling grows a smooth mode (docs/validation.md, "Deep columns", eleventh
 // session). Run it by name to see the numbers.
 TEST_CASE("hydrostatic column at rest under DFSPH, 80 layers", "[.][pressure][dfsph][hydrostatic]") {
   const column_run run = run_column(real(0.8), real(0.05));

@@ -73,7 +73,7 @@
 /// 540%, 4,667 particles above the tank at 0.3 s; column_depth_sweep --layers 80 --seconds 0.3 --verbose), and 80
 /// layers 5 particles wide broke up too (116 of 120 frames flagged in 3 s; tests/pressure/dfsph_test.cpp, hidden case). With max_iterations
 /// = 1000 that column's first capped solves grew the predicted compression to 820% instead: run that long, the projected Jacobi iteration
-/// (omega 0.5, the diagonal above) is not convergent on it. Measured in docs/validation.md ("Deep columns", ninth session): the first
+/// (omega 0.5, the diagonal above) is not convergent on it. Measured in docs/validation.md ("Deep columns", eleventh session): the first
 /// solves accept the column's free fall (its compression is only at the floor, under max_tolerance), and the one after has to build
 /// the 80-layer pressure at once, which takes Jacobi about 790-870 corrections; in the 10 x 10 column (and at 40 layers with the cap at
 /// 1,000) a solve that long grows a smooth mode by 0.2-0.55% per correction (80 layers: mean kappa 11 -> 93 in 1,000), which the exact
