@@ -3,7 +3,7 @@
 #   1. checks the formatting of every tracked C++ file with clang-format,
 #   2. builds everything in Release with warnings as errors and runs the whole test suite,
 #   3. builds the libFuzzer targets with clang and runs each for a few seconds from its seed corpus (scripts/fuzz.sh),
-#   4. builds again under ASan + UBSan and runs the test suite again, all but the [long] cases (ten physics runs of
+#   4. builds again under ASan + UBSan and runs the test suite again, all but the [long] cases (eleven physics runs of
 #      thousands of sub-steps, up to 171 s each under ASan; the short cases cover the same code),
 #   5. builds the test programs with [threads] cases under ThreadSanitizer and runs those cases, with the library's
 #      loops on a std::thread task system that TSan can see (tests/tsan_tasks.cpp; oneTBB is not instrumented).

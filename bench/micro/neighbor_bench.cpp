@@ -302,45 +302,46 @@ void BM_enumerate_cells(benchmark::State& state) {
   set_counters(state, sw, x.size(), self_pairs(x, s.domain));
 }
 
+// A cell-ordered lattice of n particles of the rest mass with its CSR self lists: what the density benchmarks sum over.
+struct csr_lattice {
+  std::vector<vec3> x;
+  std::vector<real> m, rho;
+  ps::kernels::cubic_spline w{support};
+  neighbor_lists l;
+  explicit csr_lattice(std::size_t n) {
+    const auto s = make_scene(n);
+    x = cell_ordered(s);
+    m.assign(x.size(), rest_density * spacing * spacing * spacing);
+    rho.resize(x.size());
+    uniform_grid g;
+    g.index(x, support, s.domain);
+    g.build_self_lists(l);
+  }
+};
+
+// The density pass over CSR lists: the library's compiled loop (Generic false) or the generic single-accumulator
+// loop (the library's loop before the compiled one).
+template <int Threads, bool Generic>
+void density_csr(benchmark::State& state) {
+  tbb::global_control c(tbb::global_control::max_allowed_parallelism, Threads);
+  csr_lattice k(static_cast<std::size_t>(state.range(0)));
+  const density_pass pass(k.x.size());
+  const stopwatch sw = run(state, [&] {
+    if constexpr (Generic)
+      pass.generic(k.x, k.m, k.l, k.w, k.rho);
+    else
+      pass.compiled(k.x, k.m, k.l, k.w, k.rho);
+    benchmark::DoNotOptimize(k.rho.data());
+  });
+  set_counters(state, sw, k.x.size(), k.l.pairs());
+}
 template <int Threads>
 void BM_density_csr(benchmark::State& state) {
-  tbb::global_control c(tbb::global_control::max_allowed_parallelism, Threads);
-  const auto s = make_scene(static_cast<std::size_t>(state.range(0)));
-  const auto x = cell_ordered(s);
-  const std::vector<real> m(x.size(), rest_density * spacing * spacing * spacing);
-  std::vector<real> rho(x.size());
-  const ps::kernels::cubic_spline w(support);
-  uniform_grid g;
-  g.index(x, support, s.domain);
-  neighbor_lists l;
-  g.build_self_lists(l);
-  const density_pass pass(x.size());
-  const stopwatch sw = run(state, [&] {
-    pass.compiled(x, m, l, w, rho);
-    benchmark::DoNotOptimize(rho.data());
-  });
-  set_counters(state, sw, x.size(), l.pairs());
+  density_csr<Threads, false>(state);
 }
-
-// The same over the generic single-accumulator loop (the library's loop before the compiled one).
 template <int Threads>
 void BM_density_csr_generic(benchmark::State& state) {
-  tbb::global_control c(tbb::global_control::max_allowed_parallelism, Threads);
-  const auto s = make_scene(static_cast<std::size_t>(state.range(0)));
-  const auto x = cell_ordered(s);
-  const std::vector<real> m(x.size(), rest_density * spacing * spacing * spacing);
-  std::vector<real> rho(x.size());
-  const ps::kernels::cubic_spline w(support);
-  uniform_grid g;
-  g.index(x, support, s.domain);
-  neighbor_lists l;
-  g.build_self_lists(l);
-  const density_pass pass(x.size());
-  const stopwatch sw = run(state, [&] {
-    pass.generic(x, m, l, w, rho);
-    benchmark::DoNotOptimize(rho.data());
-  });
-  set_counters(state, sw, x.size(), l.pairs());
+  density_csr<Threads, true>(state);
 }
 
 // The compiled density pass with variant Isa (neighbor::pair_sum_isa), one thread; skipped when the CPU lacks it.
@@ -352,24 +353,16 @@ void BM_density_csr_isa(benchmark::State& state) {
     return;
   }
   tbb::global_control c(tbb::global_control::max_allowed_parallelism, 1);
-  const auto s = make_scene(static_cast<std::size_t>(state.range(0)));
-  const auto x = cell_ordered(s);
-  const std::vector<real> m(x.size(), rest_density * spacing * spacing * spacing);
-  std::vector<real> rho(x.size());
-  const ps::kernels::cubic_spline w(support);
-  uniform_grid g;
-  g.index(x, support, s.domain);
-  neighbor_lists l;
-  g.build_self_lists(l);
-  const density_pass pass(x.size());
+  csr_lattice k(static_cast<std::size_t>(state.range(0)));
+  const density_pass pass(k.x.size());
   const auto previous = ps::neighbor::current_pair_sum_isa();
   ps::neighbor::set_pair_sum_isa(isa);
   const stopwatch sw = run(state, [&] {
-    pass.compiled(x, m, l, w, rho);
-    benchmark::DoNotOptimize(rho.data());
+    pass.compiled(k.x, k.m, k.l, k.w, k.rho);
+    benchmark::DoNotOptimize(k.rho.data());
   });
   ps::neighbor::set_pair_sum_isa(previous);
-  set_counters(state, sw, x.size(), l.pairs());
+  set_counters(state, sw, k.x.size(), k.l.pairs());
 }
 
 // The symmetric pressure acceleration (pressure/pressure_force.hpp) over CSR lists, fluid only, with pressures of a
