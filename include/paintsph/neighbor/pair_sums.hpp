@@ -61,6 +61,30 @@ struct pressure_inputs {
   std::span<const real> wall_pressures;  ///< per boundary particle, Pa (extrapolated walls); empty: p_b = p_i (mirrored)
 };
 
+/// The density inputs of a step context (step_context.hpp), with fluid positions `x`, m.
+template <class Ctx>
+[[nodiscard]] neighbor::density_inputs density_inputs_of(const Ctx& ctx, std::span<const vec3> x) noexcept {
+  return neighbor::density_inputs{x,
+                                  ctx.fluid.masses(),
+                                  &ctx.fluid_neighbors,
+                                  ctx.boundary.positions,
+                                  ctx.boundary.volumes,
+                                  &ctx.boundary_neighbors,
+                                  ctx.fluid.materials(),
+                                  ctx.materials};
+}
+
+/// True when a context's sums can run the library's compiled loops (neighbor/pair_sums.hpp): the kernel is
+/// kernels::cubic_spline and no axis is periodic.
+template <class Ctx>
+[[nodiscard]] bool uses_compiled_pair_sums(const Ctx& ctx) noexcept {
+  if constexpr (std::is_same_v<std::remove_cvref_t<decltype(ctx.kernel)>, kernels::cubic_spline>) {
+    return !ctx.periodic.any;
+  } else {
+    return false;
+  }
+}
+
 /// rho_i = m_i W(0) + sum_j m_j W(|x_i - x_j|) + sum_b rho0_i V_b W(|x_i - x_b|), kg/m^3, into `rho` (one per
 /// fluid particle) with the cubic spline `w`, no periodic axis. The compiled counterpart of
 /// generic_density_sum().

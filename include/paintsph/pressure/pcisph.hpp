@@ -144,8 +144,8 @@ class pcisph {
     else
       std::fill(ap_.begin(), ap_.end(), vec3::Zero());
 
-    const bool compiled = uses_compiled_pair_sums(ctx);
-    const neighbor::density_inputs predicted = density_inputs_of(ctx, xp_);
+    const bool compiled = neighbor::uses_compiled_pair_sums(ctx);
+    const neighbor::density_inputs predicted = neighbor::density_inputs_of(ctx, xp_);
     for (;;) {
       // Predict positions and their density error.
       parallel_for_each(n, [&](std::size_t i) { xp_[i] = x[i] + dt * (v[i] + dt * (ctx.acceleration[i] + ap_[i])); });

@@ -60,30 +60,6 @@ template <class Ctx>
   return a;
 }
 
-/// The density inputs (neighbor/pair_sums.hpp) of a step context, with fluid positions `x`, m.
-template <class Ctx>
-[[nodiscard]] neighbor::density_inputs density_inputs_of(const Ctx& ctx, std::span<const vec3> x) noexcept {
-  return neighbor::density_inputs{x,
-                                  ctx.fluid.masses(),
-                                  &ctx.fluid_neighbors,
-                                  ctx.boundary.positions,
-                                  ctx.boundary.volumes,
-                                  &ctx.boundary_neighbors,
-                                  ctx.fluid.materials(),
-                                  ctx.materials};
-}
-
-/// True when a context's sums can run the library's compiled loops (neighbor/pair_sums.hpp): the kernel is
-/// kernels::cubic_spline and no axis is periodic.
-template <class Ctx>
-[[nodiscard]] bool uses_compiled_pair_sums(const Ctx& ctx) noexcept {
-  if constexpr (std::is_same_v<std::remove_cvref_t<decltype(ctx.kernel)>, kernels::cubic_spline>) {
-    return !ctx.periodic.any;
-  } else {
-    return false;
-  }
-}
-
 /// symmetric_pressure_acceleration() of every fluid particle, m/s^2, written into `out` (or added to it when `add`
 /// is true), in parallel; with wall pressures p_wall (Pa, one per boundary particle), or mirrored walls when
 /// p_wall is empty. With the cubic spline and no periodic axis it runs the library's compiled loop
@@ -92,8 +68,8 @@ template <class Ctx>
 void pressure_accelerations(const Ctx& ctx, std::span<const vec3> x, std::span<const real> m, std::span<const real> p,
                             std::span<const real> rho, std::span<const real> p_wall, std::span<vec3> out, bool add) {
   if constexpr (std::is_same_v<std::remove_cvref_t<decltype(ctx.kernel)>, kernels::cubic_spline>) {
-    if (uses_compiled_pair_sums(ctx)) {
-      neighbor::pressure_acceleration(ctx.kernel, neighbor::pressure_inputs{density_inputs_of(ctx, x), p, rho, p_wall}, out, add);
+    if (neighbor::uses_compiled_pair_sums(ctx)) {
+      neighbor::pressure_acceleration(ctx.kernel, neighbor::pressure_inputs{neighbor::density_inputs_of(ctx, x), p, rho, p_wall}, out, add);
       return;
     }
   }

@@ -124,9 +124,7 @@ class policy_harness {
       boundary_neighbors.offsets.assign(fluid.size() + 1, 0);
       boundary_neighbors.indices.clear();
     }
-    const neighbor::density_inputs in{fluid.positions(), fluid.masses(),      &fluid_neighbors,  boundary.positions,
-                                      boundary.volumes,  &boundary_neighbors, fluid.materials(), materials};
-    neighbor::sph_density(kernel, neighbor::periodic_box{}, in, fluid.densities());
+    neighbor::sph_density(kernel, neighbor::periodic_box{}, neighbor::density_inputs_of(context(0), fluid.positions()), fluid.densities());
     acceleration.assign(fluid.size(), vec3::Zero());
     remove.assign(fluid.size(), 0);
   }
