@@ -55,12 +55,17 @@
 ///     nearest paper boundary particle (from ctx.boundary_neighbors) within contact_distance * spacing
 ///     belongs to an absorbing sheet (r_c > 0, absorbency > 0 at the particle) settles the fraction
 ///     1 - exp(-deposition_rate dt) of each of its pigments onto the paper every sub-step.
+///  6. Drying, only for materials with an "evaporation_rate" (a per-material parameter this policy declares;
+///     absorption/evaporation.hpp): solvent leaves the free surface into the air, the liquid at the contact line
+///     is refilled from inside (carrying pigment outward), and a particle that has dried leaves its pigment on the
+///     paper (or, off the paper, in the liquid around it). It needs a sheet: a drop drying on canvas stands on a
+///     paper with r_c = 0.
 ///
 /// particle_set::penetrations() of a standing particle is set to the front l_c of the cell under its centre
 /// (a copy of the paper's state, for display); absorbed_volumes() is its running charge, m^3.
 ///
 /// Everything moved is conserved: pigment in the fluid + on the paper, and liquid volume in the fluid +
-/// wetness + residue, equal their initial totals to round-off (tests/absorption).
+/// wetness + residue + evaporated, equal their initial totals to round-off (tests/absorption).
 ///
 /// Cost and parallelism: the contact search (steps 1, 5) runs over the fluid particles in parallel in
 /// gather form. Steps 2-4 and the transfers run serially in a fixed order (standing particles sorted by
@@ -79,6 +84,7 @@
 #include <tuple>
 #include <vector>
 
+#include "paintsph/absorption/evaporation.hpp"
 #include "paintsph/absorption/paper_map.hpp"
 #include "paintsph/absorption/paper_sheet.hpp"
 #include "paintsph/absorption/washburn.hpp"
@@ -106,11 +112,14 @@ struct absorption_statistics {
   double absorbed_volume = 0;     ///< liquid volume moved into paper, m^3, total
   double residue_volume = 0;      ///< binder volume left on the surface, m^3, total
   double deposited_pigment = 0;   ///< pigment moved onto paper, kg, total over pigments
+  std::size_t dried = 0;          ///< particles that dried (evaporated and removed), total
+  double evaporated_volume = 0;   ///< liquid volume that went into the air, m^3, total
 
   /// Lists the members for save_state() (the struct has padding, which is not saved).
   template <class Archive>
   void state(Archive& a) {
-    a(contacts, absorbing, covered_cells, wet_cells, wicking_cycles, absorbed, absorbed_volume, residue_volume, deposited_pigment);
+    a(contacts, absorbing, covered_cells, wet_cells, wicking_cycles, absorbed, absorbed_volume, residue_volume, deposited_pigment, dried,
+      evaporated_volume);
   }
 };
 
@@ -127,12 +136,13 @@ class lucas_washburn {
     real footprint = real(2);     ///< edge of a standing particle's footprint on the sheet, in particle sizes V^(1/3), in [1, 8]
     hydrostatic_model hydrostatic = hydrostatic_model::particle_pressure;  ///< source of P_h
     real max_column = real(0.05);                                          ///< cap of P_h as a liquid column height, m, in [0, 100]
-    real deposition_rate = real(1);   ///< pigment settling rate in contact with absorbing paper, 1/s, in [0, 1e4]
-    bool saturation = true;           ///< a cell's front stops at the sheet's thickness (its pores hold porosity * thickness)
-    real wicking = real(1);           ///< scale of the sideways wicking diffusivity (1 = the Washburn-matched law, 0 = none), in [0, 100]
-    real wet_threshold = real(1e-3);  ///< saturation a cell needs to wet a dry neighbour by wicking, in [0, 1]
-    int max_wicking_cycles = 4096;    ///< cap of explicit wicking sub-cycles per sub-step (beyond it wicking lags), in [1, 1e6]
-    real map_cell = 0;                ///< paper map cell edge, m, 0 (= the particle spacing) or in [1e-7, 1]
+    real deposition_rate = real(1);    ///< pigment settling rate in contact with absorbing paper, 1/s, in [0, 1e4]
+    bool saturation = true;            ///< a cell's front stops at the sheet's thickness (its pores hold porosity * thickness)
+    real wicking = real(1);            ///< scale of the sideways wicking diffusivity (1 = the Washburn-matched law, 0 = none), in [0, 100]
+    real wet_threshold = real(1e-3);   ///< saturation a cell needs to wet a dry neighbour by wicking, in [0, 1]
+    int max_wicking_cycles = 4096;     ///< cap of explicit wicking sub-cycles per sub-step (beyond it wicking lags), in [1, 1e6]
+    real map_cell = 0;                 ///< paper map cell edge, m, 0 (= the particle spacing) or in [1e-7, 1]
+    evaporation_settings evaporation;  ///< drying, for materials with an "evaporation_rate" (absorption/evaporation.hpp)
 
     /// Throws config_error naming the field when out of range.
     void validate() const {
@@ -149,9 +159,13 @@ class lucas_washburn {
       if (map_cell > 0 && map_cell < real(1e-7))  // the paper map's smallest cell (paper_map_spec::cell)
         validate::reject(
             config_error("absorption.map_cell", fmt::format("{}", map_cell), "0 (the particle spacing) or a value in [1e-07, 1] m"));
+      evaporation.validate();
     }
   };
   settings_type settings;  ///< settings
+
+  /// The per-material parameter this policy declares: "evaporation_rate", m/s, in [0, 0.01], default 0 (no drying).
+  static std::vector<material_parameter_spec> material_parameters() { return {evaporation_rate_parameter}; }
 
   /// The paper pigment/residue/wetness map (invalid until the first sub-step with paper particles).
   [[nodiscard]] const paper_map& map() const noexcept { return sheet_.map(); }
@@ -340,6 +354,10 @@ class lucas_washburn {
     stats_.wet_cells = sheet_.wet_cells();
     sheet_.sync_boundary(b);
 
+    // 5. Drying: solvent into the air; dried particles leave their pigment below (next step).
+    if (evaporation_.prepare(ctx.materials))
+      stats_.evaporated_volume += evaporation_.apply(ctx, settings.evaporation, state_, residue_, stats_.dried);
+
     // Pigment and residue onto the paper: serial in particle order (deterministic, no atomics).
     const std::size_t kp = f.pigment_count(), kb = std::min(kp, b.pigment_count);
     const double settle = 1.0 - std::exp(-static_cast<double>(settings.deposition_rate) * dt);
@@ -429,9 +447,10 @@ class lucas_washburn {
   }
 
   paper_sheet sheet_;
+  evaporation_pass evaporation_;
   absorption_statistics stats_;
   std::vector<std::uint32_t> target_, paper_ids_;
-  std::vector<std::uint8_t> state_;  // 1 = standing on absorbing paper, 2 = absorbed in this sub-step
+  std::vector<std::uint8_t> state_;  // 1 = standing on absorbing paper, 2 = absorbed or dried in this sub-step
   std::vector<double> weights_, residue_;
   std::vector<cell_sum> cover_;
   std::vector<double> low_, demand_, offer_;  // per cell: lowest standing particle (m), bottom layer's need and pending (m^3)
