@@ -54,7 +54,13 @@
 ///  5. Contact deposition (§5.2: paper takes on pigment density where liquid touches it). A particle whose
 ///     nearest paper boundary particle (from ctx.boundary_neighbors) within contact_distance * spacing
 ///     belongs to an absorbing sheet (r_c > 0, absorbency > 0 at the particle) settles the fraction
-///     1 - exp(-deposition_rate dt) of each of its pigments onto the paper every sub-step.
+///     1 - exp(-deposition_rate dt) of each of its pigments onto the paper every sub-step. With granulation on
+///     (pigment_density set, granulation > 0) a pigment denser than the liquid is shared over a few map cells with
+///     weights that favour the valleys of the paper's height texture (granulation.hpp); otherwise cloud-in-cell.
+///  6. Lifting (lift_rate > 0, before step 5): a particle in contact (the same test as step 5) takes back the fraction
+///     1 - exp(-lift_rate dt) of the pigment lying on the map under its own square footprint (edge V^(1/3)) into its
+///     concentration, and the same mass from boundary_set::deposited of the paper particles around it (kernel
+///     neighbours, in proportion to what each holds; never more than they hold), so the map and the record stay equal.
 ///
 /// particle_set::penetrations() of a standing particle is set to the front l_c of the cell under its centre
 /// (a copy of the paper's state, for display); absorbed_volumes() is its running charge, m^3.
@@ -76,9 +82,11 @@
 #include <cstdint>
 #include <limits>
 #include <span>
+#include <string>
 #include <tuple>
 #include <vector>
 
+#include "paintsph/absorption/granulation.hpp"
 #include "paintsph/absorption/paper_map.hpp"
 #include "paintsph/absorption/paper_sheet.hpp"
 #include "paintsph/absorption/washburn.hpp"
@@ -106,11 +114,13 @@ struct absorption_statistics {
   double absorbed_volume = 0;     ///< liquid volume moved into paper, m^3, total
   double residue_volume = 0;      ///< binder volume left on the surface, m^3, total
   double deposited_pigment = 0;   ///< pigment moved onto paper, kg, total over pigments
+  double lifted_pigment = 0;      ///< pigment taken back from the paper into the fluid by lifting, kg, total over pigments
 
   /// Lists the members for save_state() (the struct has padding, which is not saved).
   template <class Archive>
   void state(Archive& a) {
-    a(contacts, absorbing, covered_cells, wet_cells, wicking_cycles, absorbed, absorbed_volume, residue_volume, deposited_pigment);
+    a(contacts, absorbing, covered_cells, wet_cells, wicking_cycles, absorbed, absorbed_volume, residue_volume, deposited_pigment,
+      lifted_pigment);
   }
 };
 
@@ -133,6 +143,13 @@ class lucas_washburn {
     real wet_threshold = real(1e-3);  ///< saturation a cell needs to wet a dry neighbour by wicking, in [0, 1]
     int max_wicking_cycles = 4096;    ///< cap of explicit wicking sub-cycles per sub-step (beyond it wicking lags), in [1, 1e6]
     real map_cell = 0;                ///< paper map cell edge, m, 0 (= the particle spacing) or in [1e-7, 1]
+    /// Granulation: density of each pigment, kg/m^3, each in [0, 1e5]; empty = no granulation (the default). A pigment
+    /// past the end, or no denser than the liquid depositing it, deposits by plain cloud-in-cell (granulation.hpp).
+    std::vector<real> pigment_density;
+    real granulation = 1;                  ///< granulation strength (g_k per unit relative excess density), in [0, 100]; 0 = off
+    real granulation_height = real(5e-5);  ///< height scale h_s of the granulation weights, m, in [1e-7, 1e-2]
+    int granulation_reach = 2;             ///< radius of the granulation tent, map cells, in [1, 4] (1 = the 2 x 2 cloud-in-cell cells)
+    real lift_rate = 0;  ///< lifting: rate at which liquid in contact takes back deposited pigment, 1/s, in [0, 1e4]; 0 = off
 
     /// Throws config_error naming the field when out of range.
     void validate() const {
@@ -146,6 +163,12 @@ class lucas_washburn {
       validate::in_range("absorption.wet_threshold", wet_threshold, real(0), real(1));
       validate::in_range("absorption.max_wicking_cycles", max_wicking_cycles, 1, 1000000);
       validate::in_range("absorption.map_cell", map_cell, real(0), real(1));
+      for (std::size_t k = 0; k < pigment_density.size(); ++k)
+        validate::in_range("absorption.pigment_density[" + std::to_string(k) + "]", pigment_density[k], real(0), real(1e5));
+      validate::in_range("absorption.granulation", granulation, real(0), real(100));
+      validate::in_range("absorption.granulation_height", granulation_height, real(1e-7), real(1e-2));
+      validate::in_range("absorption.granulation_reach", granulation_reach, 1, 4);
+      validate::in_range("absorption.lift_rate", lift_rate, real(0), real(1e4));
       if (map_cell > 0 && map_cell < real(1e-7))  // the paper map's smallest cell (paper_map_spec::cell)
         validate::reject(
             config_error("absorption.map_cell", fmt::format("{}", map_cell), "0 (the particle spacing) or a value in [1e-07, 1] m"));
@@ -340,6 +363,8 @@ class lucas_washburn {
     stats_.wet_cells = sheet_.wet_cells();
     sheet_.sync_boundary(b);
 
+    if (settings.lift_rate > 0) lift_pigment(ctx);  // 6. before the deposit (file comment)
+
     // Pigment and residue onto the paper: serial in particle order (deterministic, no atomics).
     const std::size_t kp = f.pigment_count(), kb = std::min(kp, b.pigment_count);
     const double settle = 1.0 - std::exp(-static_cast<double>(settings.deposition_rate) * dt);
@@ -359,7 +384,7 @@ class lucas_washburn {
         const double mass = mi * (static_cast<double>(before) - static_cast<double>(after));
         if (!(mass > 0)) continue;
         c[k] = after;
-        out.deposit_pigment(x[i].x(), x[i].z(), k, mass);
+        deposit_pigment(ctx, i, k, mass);
         for (std::size_t q = 0; k < kb && q < weights_.size(); ++q) {  // (a boundary built with fewer pigments: map only)
           b.deposited[static_cast<std::size_t>(paper_ids_[q]) * b.pigment_count + k] += mass * weights_[q];
         }
@@ -428,7 +453,81 @@ class lucas_washburn {
     weights_.assign(under.size(), 1.0 / static_cast<double>(std::max<std::size_t>(under.size(), 1)));
   }
 
+  // Deposits `mass` kg of pigment k of fluid particle i onto the map: granulated (granulation.hpp) when on, else
+  // cloud-in-cell.
+  template <class Ctx>
+  void deposit_pigment(const Ctx& ctx, std::size_t i, std::size_t k, double mass) {
+    const vec3 xi = ctx.fluid.positions()[i];
+    const double g = k < settings.pigment_density.size()
+                         ? granulation_exponent(static_cast<double>(settings.granulation), static_cast<double>(settings.pigment_density[k]),
+                                                static_cast<double>(ctx.materials[ctx.fluid.materials()[i]].rest_density))
+                         : 0.0;
+    if (!(g > 0)) {
+      sheet_.map().deposit_pigment(xi.x(), xi.z(), k, mass);
+      return;
+    }
+    granulation_.prepare(sheet_, ctx.papers);
+    granulation_.deposit(sheet_.map(), xi.x(), xi.z(), k, mass, g, static_cast<double>(settings.granulation_height),
+                         settings.granulation_reach);
+  }
+
+  // 6. Lifting: each particle in contact, serially in index order, takes back the fraction 1 - exp(-lift_rate dt) of the
+  // pigment on the map under its footprint (edge V^(1/3)), and the same mass from the deposited record of its paper
+  // neighbours in proportion to what each holds (at most all of it). Conserves map + fluid and record + fluid.
+  template <class Ctx>
+  void lift_pigment(Ctx& ctx) {
+    auto& f = ctx.fluid;
+    auto& b = ctx.boundary;
+    paper_map& map = sheet_.map();
+    const std::size_t kp = std::min(f.pigment_count(), map.pigment_count()), kb = std::min(kp, b.pigment_count);
+    if (kp == 0) return;
+    const double take = 1.0 - std::exp(-static_cast<double>(settings.lift_rate) * static_cast<double>(ctx.dt));
+    const double cell_area = static_cast<double>(map.cell_size()) * static_cast<double>(map.cell_size());
+    const auto x = f.positions();
+    const auto m = f.masses();
+    const auto mat = f.materials();
+    for (std::size_t i = 0; i < f.size(); ++i) {
+      if (target_[i] == none || state_[i] == 2) continue;
+      const double side = std::cbrt(static_cast<double>(m[i]) / static_cast<double>(ctx.materials[mat[i]].rest_density));
+      sheet_.footprint(x[i].x(), x[i].z(), static_cast<real>(side), cells_);
+      if (cells_.empty()) continue;
+      weigh_paper(ctx, i);
+      const double foot = side * side;
+      const auto c = f.concentration(i);
+      for (std::size_t k = 0; k < kp; ++k) {
+        double want = 0;  // kg under the footprint times the fraction taken
+        for (const cell_weight& w : cells_) want += map.cell_pigment(w.cell, k) * std::min(w.weight * foot, cell_area);
+        want *= take;
+        if (!(want > 0)) continue;
+        double held = 0;  // what the record of the paper neighbours holds
+        if (k < kb)
+          for (std::size_t q = 0; q < paper_ids_.size(); ++q)
+            if (weights_[q] > 0) held += b.deposited[static_cast<std::size_t>(paper_ids_[q]) * b.pigment_count + k];
+        // What the concentration can carry in the library scalar (rounded down): the mass moved, exactly.
+        const double mi = static_cast<double>(m[i]);
+        const real before = c[k];
+        real after = static_cast<real>(static_cast<double>(before) + (k < kb ? std::min(want, held) : want) / mi);
+        if (mi * (static_cast<double>(after) - static_cast<double>(before)) > (k < kb ? std::min(want, held) : want))
+          after = std::nextafter(after, before);
+        const double lifted = mi * (static_cast<double>(after) - static_cast<double>(before));
+        if (!(lifted > 0)) continue;
+        const double scale = take * lifted / want;
+        for (const cell_weight& w : cells_)
+          map.add_cell_pigment(w.cell, k, -map.cell_pigment(w.cell, k) * scale * std::min(w.weight * foot / cell_area, 1.0));
+        if (k < kb)
+          for (std::size_t q = 0; q < paper_ids_.size(); ++q) {
+            if (!(weights_[q] > 0)) continue;
+            double& d = b.deposited[static_cast<std::size_t>(paper_ids_[q]) * b.pigment_count + k];
+            d -= d * (lifted / held);
+          }
+        c[k] = after;
+        stats_.lifted_pigment += lifted;
+      }
+    }
+  }
+
   paper_sheet sheet_;
+  granulation granulation_;
   absorption_statistics stats_;
   std::vector<std::uint32_t> target_, paper_ids_;
   std::vector<std::uint8_t> state_;  // 1 = standing on absorbing paper, 2 = absorbed in this sub-step

@@ -93,6 +93,12 @@ class paper_map {
   [[nodiscard]] double cell_pigment(std::size_t c, std::size_t k) const noexcept { return pigment_exact_[c * pigments_ + k]; }
   /// Adds `mass` kg of pigment k around world (x, z) (cloud-in-cell).
   void deposit_pigment(real x, real z, std::size_t k, double mass) noexcept;
+  /// Adds `per_area` kg/m^2 of pigment k to cell c (negative to take it away; no bounds check).
+  void add_cell_pigment(std::size_t c, std::size_t k, double per_area) noexcept {
+    const std::size_t q = c * pigments_ + k;
+    pigment_exact_[q] += per_area;
+    pigment_[q] = static_cast<real>(pigment_exact_[q]);
+  }
   /// Adds `volume` m^3 of binder residue around (x, z).
   void deposit_residue(real x, real z, double volume) noexcept;
   /// Adds `volume` m^3 of absorbed liquid around (x, z) (cloud-in-cell).

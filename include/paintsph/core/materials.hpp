@@ -158,19 +158,22 @@ struct paper_material {
   std::size_t absorbency_columns = 0;  ///< texture cells along x, in [1, 1e6] when the texture is used (its size a multiple of it)
   real absorbency_cell = real(1e-3);   ///< edge of one texture cell, m, in [1e-6, 1]
 
+  /// Optional height texture of the surface grain: the height of the top surface above (> 0, a peak) or below (< 0, a
+  /// valley) the sheet's mean surface, m, each in [-1e-3, 1e-3]. Laid out and tiled like `absorbency` (row-major,
+  /// `height_columns` values per row along +x, period (columns, rows) * height_cell from the world origin), on its
+  /// own grid. Empty = flat. Only granulation reads it (absorption::lucas_washburn, absorption/granulation.hpp); the
+  /// sheet's contact surface stays flat.
+  std::vector<real> height;
+  std::size_t height_columns = 0;  ///< height texture cells along x, in [1, 1e6] when the texture is used (its size a multiple of it)
+  real height_cell = real(1e-3);   ///< edge of one height texture cell, m, in [1e-6, 1]
+
   /// The texture multiplier at world position (x, z), m (1 without a texture; nearest cell, tiled).
   [[nodiscard]] real absorbency_at(real x, real z) const noexcept {
-    if (absorbency.empty() || absorbency_columns == 0) return real(1);
-    const auto cols = static_cast<std::ptrdiff_t>(absorbency_columns);
-    const auto rows = static_cast<std::ptrdiff_t>(absorbency.size() / absorbency_columns);
-    const auto wrap = [](real t, std::ptrdiff_t n) {
-      if (!std::isfinite(t)) return std::ptrdiff_t{0};
-      const auto c = static_cast<std::ptrdiff_t>(std::floor(std::fmod(static_cast<double>(t), static_cast<double>(n))));
-      return ((c % n) + n) % n;
-    };
-    const std::ptrdiff_t iu = wrap(x / absorbency_cell, cols), iv = wrap(z / absorbency_cell, rows);
-    return absorbency[static_cast<std::size_t>(iv * cols + iu)];
+    return tiled_at(absorbency, absorbency_columns, absorbency_cell, x, z, 1);
   }
+  /// The surface height at world position (x, z), m, relative to the mean surface (0 without a texture; nearest cell,
+  /// tiled).
+  [[nodiscard]] real height_at(real x, real z) const noexcept { return tiled_at(height, height_columns, height_cell, x, z, 0); }
 
   /// Throws config_error for any field out of range.
   void validate(const std::string& where) const {
@@ -188,6 +191,32 @@ struct paper_material {
       for (std::size_t k = 0; k < absorbency.size(); ++k)
         validate::in_range(where + ".absorbency[" + std::to_string(k) + "]", absorbency[k], real(0), real(10));
     }
+    validate::in_range(where + ".height_cell", height_cell, real(1e-6), real(1));
+    if (!height.empty()) {
+      validate::in_range(where + ".height_columns", height_columns, std::size_t{1}, std::size_t{1000000});
+      if (height_columns > 0 && height.size() % height_columns != 0)  // (0 was rejected above)
+        validate::reject(config_error(where + ".height", fmt::format("{} values", height.size()),
+                                      fmt::format("a multiple of height_columns = {} values", height_columns)));
+      for (std::size_t k = 0; k < height.size(); ++k)
+        validate::in_range(where + ".height[" + std::to_string(k) + "]", height[k], real(-1e-3), real(1e-3));
+    }
+  }
+
+ private:
+  // The value of a tiled texture (row-major, `columns` per row, cells of edge `cell`) at world (x, z), nearest cell;
+  // `fallback` without a texture.
+  [[nodiscard]] static real tiled_at(const std::vector<real>& values, std::size_t columns, real cell, real x, real z,
+                                     real fallback) noexcept {
+    if (values.empty() || columns == 0) return fallback;
+    const auto cols = static_cast<std::ptrdiff_t>(columns);
+    const auto rows = static_cast<std::ptrdiff_t>(values.size() / columns);
+    const auto wrap = [](real t, std::ptrdiff_t n) {
+      if (!std::isfinite(t)) return std::ptrdiff_t{0};
+      const auto c = static_cast<std::ptrdiff_t>(std::floor(std::fmod(static_cast<double>(t), static_cast<double>(n))));
+      return ((c % n) + n) % n;
+    };
+    const std::ptrdiff_t iu = wrap(x / cell, cols), iv = wrap(z / cell, rows);
+    return values[static_cast<std::size_t>(iv * cols + iu)];
   }
 };
 
