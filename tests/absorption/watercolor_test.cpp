@@ -129,6 +129,17 @@ TEST_CASE("granulation puts a dense pigment into the paper's valleys and conserv
   fmt::print("granulation strength 3: valley/peak dense {:.3f}\n", strong_ratio);
   CHECK(strong_ratio > dense.ratio() * 1.2);
   for (std::size_t c = 0; c < map.cell_count(); ++c) CHECK(p2.map().cell_pigment(c, 1) == map.cell_pigment(c, 1));
+
+  // A tent of one cell is the 2 x 2 cloud-in-cell: a particle over a cell centre has all its weight there and no other
+  // cell to tilt towards, so the grain barely shows (the reason for the default reach of 2 cells).
+  wash_scene narrow(paper);
+  ab::lucas_washburn p3;
+  p3.settings = policy.settings;
+  p3.settings.granulation_reach = 1;
+  narrow.run(p3, 50, real(1e-3));
+  const double narrow_ratio = split(p3.map(), paper, 0).ratio();
+  fmt::print("granulation reach 1 cell: valley/peak dense {:.3f}\n", narrow_ratio);
+  CHECK(narrow_ratio < 1.05);
 }
 
 TEST_CASE("granulation follows a cold-press grain", "[absorption][granulation]") {
