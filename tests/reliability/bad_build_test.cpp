@@ -265,6 +265,15 @@ TEST_CASE("bad input: fluid and paper materials and Table 1") {
          m.absorbency_columns = 2;
        }),
        "paper[0].absorbency[1]", "11", "[0, 10]"},
+      {"height value 2 mm", with_paper([](auto& m) {
+         m.height = {0, real(2e-3)};
+         m.height_columns = 2;
+       }),
+       "paper[0].height[1]", "0.002", "[-0.001, 0.001]"},
+      {"height without columns", with_paper([](auto& m) {
+         m.height = {0, 0};
+       }),
+       "paper[0].height_columns", "= 0 "},
       {"paper sheet thinner than the spacing",
        build_with([](builder& b) { b.add_paper({}, ps::shapes::box(vec3(0, -s, 0), vec3(s, real(-0.005), s))); }), "paper[0].shape (box)",
        "smallest extent"},
