@@ -6,12 +6,15 @@
 #include <cstdint>
 #include <vector>
 
+#include <tbb/global_control.h>
+
 #include <fmt/format.h>
 #include <catch2/catch.hpp>
 
 #include <paintsph/absorption/granulation.hpp>
 #include <paintsph/absorption/lucas_washburn.hpp>
 #include <paintsph/testing/policy_harness.hpp>
+#include "absorption/drop_scene.hpp"
 
 namespace ps = paintsph;
 namespace ab = paintsph::absorption;
@@ -293,4 +296,72 @@ TEST_CASE("granulation and lifting settings and the height texture are validated
   paper_rejects([](auto& q) { q.height_columns = 3; }, "paper[0].height");
   paper_rejects([](auto& q) { q.height_columns = 0; }, "paper[0].height_columns");
   paper_rejects([](auto& q) { q.height_cell = 0; }, "paper[0].height_cell");
+}
+
+// A drop (912 particles, 2 pigments) on cold-press paper in a basic_simulation, granulation and lifting on: pigment is
+// conserved, the dense pigment ends in the valleys more than the light one, and 1 and 2 threads agree bitwise.
+TEST_CASE("granulation and lifting in a simulation conserve pigment and do not depend on the thread count",
+          "[absorption][granulation][lifting]") {
+  ps::paper_material paper = drop_scene::absorbent_paper();
+  ab::cold_press_height(paper, 16, real(1e-3), real(3e-5), 11);
+  ab::lucas_washburn::settings_type a;
+  a.pigment_density = {real(2650), real(1000)};
+  a.lift_rate = real(0.5);
+  struct outcome {
+    std::vector<double> state;
+    double worst_map = 0, worst_record = 0, lifted = 0, dense = 0, light = 0;
+    std::size_t absorbed = 0;
+  };
+  const auto once = [&](std::size_t threads) {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+    ps::fluid_material paint = drop_scene::watercolor();
+    paint.absorbable_fraction = real(0.8);
+    auto sim = drop_scene::build(paper, paint, real(0.006), real(0.009), a);
+    const double pig0[2] = {drop_scene::fluid_pigment(sim, 0), drop_scene::fluid_pigment(sim, 1)};
+    outcome o;
+    for (int frame = 0; frame < 10; ++frame) {
+      REQUIRE_FALSE(sim.advance(real(0.01)).non_finite_state);
+      for (std::size_t k = 0; k < 2; ++k) {
+        const double fluid = drop_scene::fluid_pigment(sim, k);
+        o.worst_map = std::max(o.worst_map, std::abs(fluid + sim.absorption_policy().map().total_pigment(k) - pig0[k]) / pig0[k]);
+        o.worst_record = std::max(o.worst_record, std::abs(fluid + drop_scene::boundary_pigment(sim, k) - pig0[k]) / pig0[k]);
+      }
+    }
+    const auto& map = sim.absorption_policy().map();
+    // Valley/peak of each pigment over the cells holding more than 5% of its peak (the stain).
+    for (std::size_t k = 0; k < 2; ++k) {
+      double peak = 0;
+      for (std::size_t c = 0; c < map.cell_count(); ++c) peak = std::max(peak, map.cell_pigment(c, k));
+      double sv = 0, sp = 0;
+      int nv = 0, np = 0;
+      for (int iv = 0; iv < map.rows(); ++iv)
+        for (int iu = 0; iu < map.columns(); ++iu) {
+          const std::size_t c = map.index(iu, iv);
+          if (!(map.cell_pigment(c, k) > 0.05 * peak)) continue;
+          const real x = map.origin().x() + (real(iu) + real(0.5)) * map.cell_size();
+          const real z = map.origin().y() + (real(iv) + real(0.5)) * map.cell_size();
+          (paper.height_at(x, z) < 0 ? sv : sp) += map.cell_pigment(c, k);
+          ++(paper.height_at(x, z) < 0 ? nv : np);
+        }
+      (k == 0 ? o.dense : o.light) = (sv / nv) / (sp / np);
+    }
+    o.state.assign(map.pigment().begin(), map.pigment().end());
+    o.state.insert(o.state.end(), sim.boundary().deposited.begin(), sim.boundary().deposited.end());
+    for (const real c : sim.particles().concentrations()) o.state.push_back(static_cast<double>(c));
+    o.lifted = sim.absorption_policy().statistics().lifted_pigment;
+    o.absorbed = sim.absorption_policy().statistics().absorbed;
+    return o;
+  };
+  const outcome one = once(1), two = once(2);
+  fmt::print(
+      "drop on cold-press paper, granulation + lifting, 0.1 s: {} absorbed, lifted {:.3e} kg; valley/peak dense {:.3f}, light {:.3f}; "
+      "conservation map {:.1e}, record {:.1e}\n",
+      one.absorbed, one.lifted, one.dense, one.light, one.worst_map, one.worst_record);
+  CHECK(one.absorbed > 0);
+  CHECK(one.lifted > 0);
+  CHECK(one.worst_map < 1e-5);
+  CHECK(one.worst_record < 1e-5);
+  CHECK(one.dense > 1.1 * one.light);
+  REQUIRE(one.state.size() == two.state.size());
+  CHECK(one.state == two.state);
 }
