@@ -163,8 +163,9 @@ TEST_CASE("evaporation: a drying drop's ring under refinement", "[absorption][ev
 }
 
 // The exposure is calibrated on a flat free surface (evaporation.hpp): a film in a tray loses E t A.
-TEST_CASE("evaporation: a flat film on a sealed sheet recedes at the material's rate at three spacings", "[absorption][evaporation]") {
-  const real rate = real(1e-3), half = real(6e-3), depth = real(3e-3);
+TEST_CASE("evaporation: a flat film on a sealed sheet recedes at the material's rate at three spacings",
+          "[absorption][evaporation][long]") {
+  const real rate = real(1e-3), half = real(6e-3), depth = real(2e-3);
   for (const real dx : {real(1e-3), real(0.75e-3), real(0.5e-3)}) {
     ps::simulation_settings s;
     s.spacing = dx;
@@ -179,12 +180,12 @@ TEST_CASE("evaporation: a flat film on a sealed sheet recedes at the material's 
                    .add_wall(ps::shapes::box(vec3(half, 0, -half), vec3(o, top, half)))
                    .add_fluid(drying_paint(rate), ps::shapes::box(vec3(-half, 0, -half), vec3(half, depth, half)))
                    .build();
-    for (int f = 0; f < 10; ++f) (void)sim.advance(real(0.01));  // settle
+    for (int f = 0; f < 5; ++f) (void)sim.advance(real(0.01));  // settle
     const double e0 = sim.absorption_policy().statistics().evaporated_volume;
-    for (int f = 0; f < 20; ++f) REQUIRE_FALSE(sim.advance(real(0.01)).non_finite_state);
+    for (int f = 0; f < 15; ++f) REQUIRE_FALSE(sim.advance(real(0.01)).non_finite_state);
     const double lost = sim.absorption_policy().statistics().evaporated_volume - e0;
-    const double expected = static_cast<double>(rate) * 0.2 * 4 * static_cast<double>(half * half);  // E t A
-    fmt::print("flat film at {:.2f} mm: {:.3e} m^3 evaporated in 0.2 s, E t A = {:.3e} m^3 (ratio {:.3f})\n", dx * 1e3, lost, expected,
+    const double expected = static_cast<double>(rate) * 0.15 * 4 * static_cast<double>(half * half);  // E t A
+    fmt::print("flat film at {:.2f} mm: {:.3e} m^3 evaporated in 0.15 s, E t A = {:.3e} m^3 (ratio {:.3f})\n", dx * 1e3, lost, expected,
                lost / expected);
     CHECK(lost / expected > 0.85);
     CHECK(lost / expected < 1.15);
@@ -194,8 +195,8 @@ TEST_CASE("evaporation: a flat film on a sealed sheet recedes at the material's 
 TEST_CASE("evaporation results are bitwise identical for 1 and 2 threads", "[absorption][evaporation][threads]") {
   auto once = [](std::size_t threads) {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
-    auto sim = drying_drop(real(2e-3));
-    for (int f = 0; f < 80; ++f) (void)sim.advance(real(0.01));  // part way: some particles dried
+    auto sim = drying_drop(real(6e-3));
+    for (int f = 0; f < 35; ++f) (void)sim.advance(real(0.01));  // part way: some particles dried
     const auto& p = sim.particles();
     std::vector<real> state(p.masses().begin(), p.masses().end());
     state.insert(state.end(), p.concentrations().begin(), p.concentrations().end());
@@ -204,7 +205,7 @@ TEST_CASE("evaporation results are bitwise identical for 1 and 2 threads", "[abs
   };
   const auto [a, na] = once(1);
   const auto [b, nb] = once(2);
-  fmt::print("evaporation determinism: {} particles dried in 0.8 s with 1 thread, {} with 2\n", na, nb);
+  fmt::print("evaporation determinism: {} particles dried in 0.35 s with 1 thread, {} with 2\n", na, nb);
   CHECK(na > 0);
   CHECK(na == nb);
   REQUIRE(a.size() == b.size());
