@@ -4,7 +4,8 @@
 // make_flower.py). The flower head is dropped onto a wash of clear solvent laid first (wet-in-wet: its
 // pigment bleeds into the wash), the leaves onto dry paper (crisp edges). The paper drinks both liquids and
 // keeps the pigment: a thin, flat stain. Writes Kubelka-Munk images of the paper seen from above
-// (flower.png at the end, flower_<t>.png every 0.5 s), and summary.json: particle counts, wall time per
+// (flower.png at the end, flower_<t>.png every 0.5 s), the same lit on cold-press paper, 1024 pixels wide
+// (flower_lit.png, flower_lit_<t>.png; render/lit.hpp), and summary.json: particle counts, wall time per
 // frame by stage, solver statistics, conservation errors and standing heights.
 //
 //   flower [--spacing m] [--duration s] [--fps n] [--out folder] [--threads n] [--full]
@@ -76,6 +77,59 @@ ps::image enlarge(const ps::image& in, std::size_t f) {
   return out;
 }
 
+// The lit view, `width` pixels across: the softened maps enlarged bilinearly onto a cold-press paper texture, the
+// pigment composited by Kubelka-Munk over the paper's albedo, the standing liquid (and binder residue) laid on the
+// grain, glossy only where liquid still stands, lit from the upper left at 30 degrees to rake the grain.
+// Display only, like soften(): the pigment settles into the paper's hollows (granulation, +-35% of the amount from
+// the highest to the lowest grain), which the simulation, on one map cell per particle column, cannot resolve.
+ps::image lit_painting(const ps::splat::map2& pigment, const ps::splat::map2& height, const ps::render::km_settings& km, real spacing,
+                       std::size_t width, double& ms) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::size_t w = width,
+                    h = std::max<std::size_t>(
+                        1, static_cast<std::size_t>(std::lround(static_cast<double>(width) * pigment.height() / pigment.width())));
+  const real pixel = pigment.spacing() * static_cast<real>(pigment.width()) / static_cast<real>(w);
+  const auto pw = static_cast<std::size_t>(pigment.width()), ph = static_cast<std::size_t>(pigment.height());
+  std::vector<real> amount = ps::render::resample_bilinear(pigment.values(), pw, ph, pigment.components(), w, h);
+  const std::vector<real> standing = ps::render::resample_bilinear(height.values(), pw, ph, 1, w, h);
+
+  ps::render::paper_settings ps_;  // cold-press watercolor paper: 1 mm grain, 80 um of relief
+  ps_.width = w;
+  ps_.height = h;
+  ps_.pixel_size = pixel;
+  ps_.kind = ps::render::paper_kind::cold_press;
+  ps_.relief = real(8e-5);
+  ps_.grain_size = real(1e-3);
+  ps_.roughness = real(0.6);
+  ps_.albedo = km.paper;
+  ps_.albedo_variation = real(0.05);
+  const ps::render::paper_surface paper = ps::render::paper_texture(ps_);
+  const std::size_t k = pigment.components();
+  for (std::size_t p = 0; p < w * h; ++p) {
+    const real settle = std::max(real(0), 1 + real(0.35) * (1 - 2 * paper.heights[p] / ps_.relief));
+    for (std::size_t q = 0; q < k; ++q) amount[p * k + q] *= settle;
+  }
+  ps::render::km_input in;
+  in.width = w;
+  in.height = h;
+  in.layers.push_back(amount);
+  in.paper_map = paper.albedo;
+  const std::vector<real> colour = ps::render::kubelka_munk_reflectance(in, km);
+  const std::vector<real> surface = ps::render::paint_surface(paper.heights, standing);
+  // Binder residue (about 0.1 spacing) is matte; a standing layer of liquid (a spacing) is wet and glossy.
+  std::vector<real> gloss(w * h);
+  for (std::size_t p = 0; p < gloss.size(); ++p)
+    gloss[p] = std::clamp((standing[p] - real(0.3) * spacing) / (real(0.5) * spacing), real(0), real(1));
+  ps::render::lit_settings ls;
+  ls.pixel_size = pixel;
+  ls.to_light = ps::vec3(-1, -1, real(0.82));  // 30 degrees up
+  ls.shininess = 40;
+  ls.specular = real(0.5);
+  ps::image img = ps::render::lit_image({w, h, surface, colour, gloss}, ls);
+  ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return img;
+}
+
 struct height_stats {
   double max = 0, mean_painted = 0;  // m
   std::size_t painted = 0;           // cells with pigment
@@ -142,6 +196,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> written;
   const auto t0 = std::chrono::steady_clock::now();
   ps::splat::map2 pig, hgt;
+  double lit_ms = 0;
   for (std::size_t f = 1; f <= frames; ++f) {
     ps::step_report r;
     const auto f0 = std::chrono::steady_clock::now();
@@ -163,6 +218,14 @@ int main(int argc, char** argv) {
         ps::io::write_png(png, enlarge(ps::scenes::render_painting(soften(pig), km), zoom));
         written.push_back(png.filename().string());
       });
+      ps::image lit;
+      clock.time("lit render", [&] { lit = lit_painting(soften(pig), soften(hgt), km, scene.spacing, 1024, lit_ms); });
+      clock.time("output", [&] {
+        const std::filesystem::path png =
+            f == frames ? o.out / "flower_lit.png" : o.out / fmt::format("flower_lit_{:.2f}s.png", sim.time());
+        ps::io::write_png(png, lit);
+        written.push_back(png.filename().string());
+      });
     }
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     example::progress(f, frames, sim.time(), r, frame_ms, elapsed, sim.particles().size());
@@ -177,6 +240,7 @@ int main(int argc, char** argv) {
   fmt::print("standing height: max {:.3f} mm, mean over painted cells {:.4f} mm ({:.2f} spacings max)\n", h.max * 1e3, h.mean_painted * 1e3,
              h.max / o.spacing);
   fmt::print("conservation (relative, worst frame): pigment {:.2e}, liquid volume {:.2e}\n", worst.pigment, worst.liquid_volume);
+  fmt::print("lit images (1024 px): {:.0f} ms for the last, with its paper texture\n", lit_ms);
   fmt::print("wall time {:.1f} s ({:.1f} s simulation){}\n", wall, clock.total("simulation"),
              solver.any_flag ? "; some step flags were set" : "");
 
@@ -200,9 +264,11 @@ int main(int argc, char** argv) {
   j["absorbed_volume_m3"] = st.absorbed_volume;
   j["residue_volume_m3"] = st.residue_volume;
   j["images"] = written;
+  j["lit_render_ms_last"] = lit_ms;
   clock.time("output", [&] { example::write_summary(o.out / "summary.json", j); });
 
   fmt::print("painting: {}\n", std::filesystem::absolute(o.out / "flower.png").lexically_normal().string());
+  fmt::print("lit: {}\n", std::filesystem::absolute(o.out / "flower_lit.png").lexically_normal().string());
   if (solver.any_flag) fmt::print("warning: some step reports carried flags (see summary.json, solver.any_flag)\n");
   return 0;
 }

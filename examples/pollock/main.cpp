@@ -6,7 +6,8 @@
 //     defaults: 2.5 mm spacing, 2 s, 30 fps, out/pollock; --full: 1.25 mm, 1.4 s (about 53,000 particles)
 //
 // Writes into --out: canvas_NNNN.png (Kubelka–Munk image of the canvas from above, every frame),
-// paint_NNNN.ply (surface mesh of the paint, every 15th frame and the last), summary.json.
+// canvas_lit.png (the last frame lit, 1024 pixels wide: the paint's relief, gloss and cast shadows on a woven
+// canvas; render/lit.hpp), paint_NNNN.ply (surface mesh of the paint, every 15th frame and the last), summary.json.
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -17,6 +18,7 @@
 #include <example_cli.hpp>
 #include <paintsph/io/ply.hpp>
 #include <paintsph/io/png.hpp>
+#include <paintsph/render/lit.hpp>
 #include <paintsph/render/surface.hpp>
 #include "scenes/pollock.hpp"
 
@@ -32,6 +34,76 @@ ps::image enlarge(const ps::image& in, std::size_t factor) {
   for (std::size_t y = 0; y < out.height(); ++y)
     for (std::size_t x = 0; x < out.width(); ++x) out.at(x, y) = in.at(x / factor, y / factor);
   return out;
+}
+
+// The lit view of the canvas, `width` pixels across the view's extent: the paint's thickness (its rest volume per
+// area, splatted at the render resolution, ending at a contact line half a spacing thick) standing on a woven
+// canvas; its colour is the paint's near the top (opaque acrylic: the rope on top hides the one below), composited
+// by Kubelka-Munk over the canvas's albedo; glossy where it stands thick, lit from the upper left at 40 degrees.
+// `ms` gets the time of the whole lit image: splats, canvas texture, Kubelka-Munk and lighting.
+template <class Sim>
+ps::image lit_canvas(const Sim& sim, const ps::scenes::pollock& scene, const ps::scenes::painting_view& view, std::size_t width,
+                     double& ms) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const real extent = static_cast<real>(view.grid.columns) * view.grid.cell;
+  const ps::scenes::painting_view hires = [&] {
+    ps::scenes::painting_view v = ps::scenes::view_of_paper(sim, extent / static_cast<real>(width));
+    v.support = view.support;
+    v.max_height = view.max_height;
+    return v;
+  }();
+  const auto w = static_cast<std::size_t>(hires.grid.columns), h = static_cast<std::size_t>(hires.grid.rows);
+
+  // The paint on the canvas: rest volumes m / rho0; paint still in flight (above max_height) left out.
+  const ps::particle_set& f = sim.particles();
+  std::vector<real> rest(f.size());
+  std::vector<std::uint8_t> skip(f.size());
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    rest[i] = sim.materials()[f.materials()[i]].rest_density;
+    skip[i] = f.positions()[i].y() - hires.grid.surface_y > hires.max_height ? 1 : 0;
+  }
+  const ps::splat::particle_source paint{f.positions(), f.masses(), rest, 0, skip};
+  ps::splat::splat_settings st;
+  st.support = 2 * scene.spacing;  // the simulation's h: a smooth surface for the normals
+  const ps::splat::map2 thickness = ps::render::paint_thickness(paint, hires.plane(), st, real(0.5) * scene.spacing);
+  st.support = hires.support;
+  const std::size_t k = f.pigment_count();
+  const ps::splat::map2 top =
+      ps::render::top_field(paint, ps::splat::field_view::multi(f.concentrations(), k), thickness, real(0.5) * scene.spacing, st);
+  // Pigment per area, kg/m^2: the top layer's concentrations through the whole thickness (the paint is opaque).
+  std::vector<real> pigment(w * h * k);
+  for (std::size_t p = 0; p < w * h; ++p)
+    for (std::size_t q = 0; q < k; ++q) pigment[p * k + q] = top.values()[p * k + q] * scene.paint(0).rest_density * thickness.values()[p];
+
+  ps::render::paper_settings cs;  // cotton duck canvas: 1 mm threads, 0.15 mm of relief
+  cs.width = w;
+  cs.height = h;
+  cs.pixel_size = hires.grid.cell;
+  cs.kind = ps::render::paper_kind::canvas;
+  cs.relief = real(1.5e-4);
+  cs.grain_size = real(1e-3);
+  cs.roughness = real(0.4);
+  cs.albedo = scene.canvas_colour;
+  cs.albedo_variation = real(0.12);
+  const ps::render::paper_surface canvas = ps::render::paper_texture(cs);
+
+  ps::render::km_input in;
+  in.width = w;
+  in.height = h;
+  in.layers.push_back(pigment);
+  in.paper_map = canvas.albedo;
+  const std::vector<real> colour = ps::render::kubelka_munk_reflectance(in, scene.km());
+  const std::vector<real> surface = ps::render::paint_surface(canvas.heights, thickness.values());
+  // Acrylic is glossy where it stands thick; where it thins out at its edge it is as matte as the canvas.
+  std::vector<real> gloss(w * h);
+  for (std::size_t p = 0; p < gloss.size(); ++p) gloss[p] = std::clamp(thickness.values()[p] / scene.spacing, real(0), real(1));
+  ps::render::lit_settings ls;
+  ls.pixel_size = hires.grid.cell;
+  ls.shininess = 40;
+  ls.specular = real(0.5);
+  ps::image img = ps::render::lit_image({w, h, surface, colour, gloss}, ls);
+  ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return img;
 }
 
 }  // namespace
@@ -73,6 +145,7 @@ int main(int argc, char** argv) {
   surf.kernel_radius = 2 * scene.spacing;
   const ps::render::km_settings km = scene.km();
   std::size_t meshes = 0, flagged_frames = 0;
+  double lit_ms = 0;
   double max_height = 0;
   ps::scenes::conservation_error worst{};
   double worst_mass = 0;
@@ -101,6 +174,11 @@ int main(int argc, char** argv) {
         for (const real h : height.values()) max_height = std::max(max_height, static_cast<double>(h));
       }
     });
+    if (f == frames) {
+      ps::image lit;
+      clock.time("lit render", [&] { lit = lit_canvas(sim, scene, scene.view(sim), 1024, lit_ms); });
+      clock.time("output", [&] { ps::io::write_png(o.out / "canvas_lit.png", lit); });
+    }
     clock.time("output", [&] { ps::io::write_png(o.out / fmt::format("canvas_{:04d}.png", f), img); });
     if (f % 15 == 0 || f == frames) {
       ps::render::triangle_mesh mesh;
@@ -134,6 +212,7 @@ int main(int argc, char** argv) {
   fmt::print("conservation (worst over frames): pigment {:.2e}, liquid volume {:.2e}, liquid mass {:.2e} relative\n", worst.pigment,
              worst.liquid_volume, worst_mass);
   fmt::print("tallest standing paint: {:.2f} mm; {} frames with step flags\n", max_height * 1e3, flagged_frames);
+  fmt::print("lit image (canvas_lit.png, 1024 px): {:.0f} ms with its splats and canvas texture\n", lit_ms);
 
   nlohmann::json j;
   j["scene"] = "pollock";
@@ -158,7 +237,8 @@ int main(int argc, char** argv) {
   j["frames_with_flags"] = flagged_frames;
   j["conservation_relative_error"] = {{"pigment", worst.pigment}, {"liquid_volume", worst.liquid_volume}, {"liquid_mass", worst_mass}};
   j["max_standing_height_m"] = max_height;
+  j["lit_render_ms"] = lit_ms;
   example::write_summary(o.out / "summary.json", j);
-  fmt::print("wrote {} K-M frames, {} meshes and summary.json to {}\n", frames, meshes, o.out.string());
+  fmt::print("wrote {} K-M frames, canvas_lit.png, {} meshes and summary.json to {}\n", frames, meshes, o.out.string());
   return solver.any_flag ? 1 : 0;
 }

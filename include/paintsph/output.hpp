@@ -12,6 +12,7 @@
 #include "paintsph/io/vtk.hpp"
 #include "paintsph/paintsph.hpp"
 #include "paintsph/render/kubelka_munk.hpp"
+#include "paintsph/render/lit.hpp"
 #include "paintsph/render/mesh.hpp"
 #include "paintsph/render/surface.hpp"
 #include "paintsph/splat/grid.hpp"

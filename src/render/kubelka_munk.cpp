@@ -235,20 +235,25 @@ image to_image(std::span<const real> px, std::size_t width, std::size_t height, 
   if (px.size() != width * height * 3)
     throw config_error("to_image rgb_pixels.size()", fmt::format("{}", px.size()),
                        fmt::format("3 * width * height = {}", 3 * width * height));
+  // The first non-finite value in pixel order is reported (checked before the parallel encoding, so the message
+  // does not depend on the thread count).
+  for (std::size_t i = 0; i < px.size(); ++i)
+    if (!std::isfinite(px[i]))
+      throw config_error(fmt::format("to_image rgb_pixels[{}] (pixel ({}, {}))", i, (i / 3) % width, (i / 3) / width),
+                         fmt::format("{}", static_cast<double>(px[i])), "a finite reflectance (values are clamped to [0, 1])");
   image img(width, height);
-  for (std::size_t y = 0; y < height; ++y)
-    for (std::size_t x = 0; x < width; ++x) {
-      const std::size_t p = y * width + x;
-      double v[3];
-      for (std::size_t c = 0; c < 3; ++c) {
-        const double lin = static_cast<double>(px[3 * p + c]);
-        if (!std::isfinite(lin))
-          throw config_error(fmt::format("to_image rgb_pixels[{}] (pixel ({}, {}))", 3 * p + c, x, y), fmt::format("{}", lin),
-                             "a finite reflectance (values are clamped to [0, 1])");
-        v[c] = srgb ? srgb_encode(lin) : lin;
+  parallel_for_ranges(height, 8, [&](std::size_t y0, std::size_t y1) {
+    for (std::size_t y = y0; y < y1; ++y)
+      for (std::size_t x = 0; x < width; ++x) {
+        const std::size_t p = y * width + x;
+        double v[3];
+        for (std::size_t c = 0; c < 3; ++c) {
+          const double lin = static_cast<double>(px[3 * p + c]);
+          v[c] = srgb ? srgb_encode(lin) : lin;
+        }
+        img.at(x, y) = {to_byte(v[0]), to_byte(v[1]), to_byte(v[2]), 255};
       }
-      img.at(x, y) = {to_byte(v[0]), to_byte(v[1]), to_byte(v[2]), 255};
-    }
+  });
   return img;
 }
 
