@@ -148,9 +148,9 @@ TEST_CASE("evaporation: the ring comes from the replenishing flow, and nothing d
   CHECK(drop_scene::fluid_volume(wet) == Approx(v0).epsilon(1e-12));
 }
 
-// The goal of issue 20: the ring at three spacings. Fails today (docs/validation.md "Drying"): the flow that
-// refills the contact line reaches about one support radius in from the edge, so the ring narrows with the spacing;
-// a converged ring needs the drop's shape held by surface tension and a pinned contact line.
+// The goal of issue 20: the ring at three spacings. Fails today (docs/validation.md "Drying": 1.80, 5.35, 1.44):
+// the flow that refills the contact line reaches about one support radius in from the edge, so what arrives there
+// depends on the spacing; a converged ring needs the drop's shape held by surface tension and a pinned contact line.
 TEST_CASE("evaporation: a drying drop's ring under refinement", "[absorption][evaporation][.]") {
   for (const real dx : {real(1e-3), real(0.7e-3), real(0.5e-3)}) {
     auto sim = drying_drop(real(2e-3), {}, dx);

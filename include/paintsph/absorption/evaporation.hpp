@@ -53,7 +53,7 @@ namespace absorption {
 struct evaporation_settings {
   real surface_sum = real(0.72);      ///< c: the surface delta summed across a settled free surface (file comment), in [0.05, 5]
   real contact_distance = real(1);    ///< a particle within this many spacings of a boundary particle is pinned, in [0, 4]
-  real max_draw = real(0.25);         ///< most of a donor's mass drawn per sub-step, in [0, 1] (0: no replenishment)
+  real max_draw = real(0.25);         ///< most of a donor's mass (after its own loss) drawn per sub-step, in [0, 1] (0: no refill)
   real remove_fraction = real(0.05);  ///< solvent left (share of rho0 s^3) at which a particle has dried, in [1e-4, 0.9]
 
   /// Throws config_error naming the field for any value out of range.
@@ -172,7 +172,7 @@ class evaporation_pass {
         real asked = 0;
         for (const std::uint32_t i : ctx.fluid_neighbors.of(j))
           if (norm_[i] > 0) asked += demand_[i] * weight(i, j) / norm_[i];
-        const real can = s.max_draw * m[j] / ctx.materials[mat[j]].rest_density;
+        const real can = s.max_draw * std::max(real(0), m[j] / ctx.materials[mat[j]].rest_density - loss_[j]);  // (mass stays >= 0)
         scale_[j] = asked > can ? can / asked : real(1);
       });
     // 4. New masses and pigment: each particle from its own loss, what it draws and what it gives.
