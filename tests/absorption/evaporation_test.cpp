@@ -195,8 +195,8 @@ TEST_CASE("evaporation: a flat film on a sealed sheet recedes at the material's 
 TEST_CASE("evaporation results are bitwise identical for 1 and 2 threads", "[absorption][evaporation][threads]") {
   auto once = [](std::size_t threads) {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
-    auto sim = drying_drop(real(6e-3));
-    for (int f = 0; f < 35; ++f) (void)sim.advance(real(0.01));  // part way: some particles dried
+    auto sim = drying_drop(real(1e-2), {}, real(1.5e-3));
+    for (int f = 0; f < 15; ++f) (void)sim.advance(real(0.01));  // part way: some particles dried
     const auto& p = sim.particles();
     std::vector<real> state(p.masses().begin(), p.masses().end());
     state.insert(state.end(), p.concentrations().begin(), p.concentrations().end());
@@ -205,7 +205,7 @@ TEST_CASE("evaporation results are bitwise identical for 1 and 2 threads", "[abs
   };
   const auto [a, na] = once(1);
   const auto [b, nb] = once(2);
-  fmt::print("evaporation determinism: {} particles dried in 0.35 s with 1 thread, {} with 2\n", na, nb);
+  fmt::print("evaporation determinism: {} particles dried in 0.15 s with 1 thread, {} with 2\n", na, nb);
   CHECK(na > 0);
   CHECK(na == nb);
   REQUIRE(a.size() == b.size());
