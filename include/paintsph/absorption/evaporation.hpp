@@ -104,6 +104,8 @@ class evaporation_pass {
     const real inv_c = 1 / s.surface_sum;
     skip_.assign(state.begin(), state.end());
     const auto dries = [&](std::size_t i) { return rates_[mat[i]] > 0 && skip_[i] != gone; };
+    // The binder's mass in a particle of material k (the share 1 - absorbable_fraction of rho0 s^3), kg.
+    const auto binder_of = [&](const fluid_material& liquid) { return (1 - liquid.absorbable_fraction) * liquid.rest_density * nominal; };
 
     reserve_growing(exposure_, n);
     reserve_growing(loss_, n);
@@ -139,7 +141,7 @@ class evaporation_pass {
       norm_[i] = pinned ? real(-1) : real(0);  // (-1: pinned, weights summed in pass 2)
       if (!dries(i)) return;
       const fluid_material& liquid = ctx.materials[mat[i]];
-      const real solvent = std::max(real(0), m[i] - (1 - liquid.absorbable_fraction) * liquid.rest_density * nominal) / liquid.rest_density;
+      const real solvent = std::max(real(0), m[i] - binder_of(liquid)) / liquid.rest_density;
       // A particle with no liquid around is a droplet drying by its own surface (SPH walls let a lone particle sink
       // until its density is rho0, where the walls fill its gradient).
       const real surface = ctx.fluid_neighbors.of(i).empty() ? real(2.418) * std::cbrt(vi * vi) : vi * exposure_[i] * inv_c;
@@ -214,8 +216,7 @@ class evaporation_pass {
       const auto ci = f.concentration(i);
       for (std::size_t k = 0; k < kp; ++k) ci[k] = mass > 0 ? static_cast<real>(std::max(in[k + 1], 0.0) / in[0]) : real(0);
       m[i] = mass;
-      const real binder = (1 - liquid.absorbable_fraction) * liquid.rest_density * nominal;
-      if (mass - binder >= s.remove_fraction * liquid.rest_density * nominal) continue;
+      if (mass - binder_of(liquid) >= s.remove_fraction * liquid.rest_density * nominal) continue;
       state[i] = gone;
       ctx.remove[i] = 1;
       ++dried;
@@ -234,7 +235,7 @@ class evaporation_pass {
       if (pinned_[i] == 0)
         for (const std::uint32_t j : ctx.fluid_neighbors.of(i)) sum += share_of(i, j);
       if (!(sum > 0)) {
-        const real binder = (1 - liquid.absorbable_fraction) * liquid.rest_density * nominal;
+        const real binder = binder_of(liquid);
         into_air += static_cast<double>(std::max(m[i] - binder, real(0)) / liquid.rest_density);
         residue[i] = static_cast<double>(std::min(m[i], binder) / liquid.rest_density);
         continue;

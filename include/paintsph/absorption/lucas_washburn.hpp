@@ -365,7 +365,7 @@ class lucas_washburn {
       sheet_.deposit_volumes(cells_, static_cast<double>(liquid.surface_tension) / static_cast<double>(liquid.dynamic_viscosity));
       residue_[i] = volume - soak;
       ctx.remove[i] = 1;
-      state_[i] = 2;
+      state_[i] = gone;
       ++stats_.absorbed;
       stats_.absorbed_volume += soak;
     }
@@ -386,17 +386,17 @@ class lucas_washburn {
     const double settle = 1.0 - std::exp(-static_cast<double>(settings.deposition_rate) * dt);
     paper_map& out = sheet_.map();
     for (std::size_t i = 0; i < n; ++i) {
-      const bool gone = state_[i] == 2;
-      if (target_[i] == none && !gone) continue;
+      const bool left = state_[i] == gone;
+      if (target_[i] == none && !left) continue;
       if (target_[i] != none) ++stats_.contacts;
       const double rate = target_[i] != none ? settle : 0.0;
-      if (!gone && !(rate > 0)) continue;
+      if (!left && !(rate > 0)) continue;
       weigh_paper(ctx, i);
       const auto c = f.concentration(i);
       const double mi = static_cast<double>(m[i]);
       for (std::size_t k = 0; k < kp; ++k) {
         const real before = c[k];
-        const real after = gone ? real(0) : static_cast<real>(static_cast<double>(before) * (1.0 - rate));
+        const real after = left ? real(0) : static_cast<real>(static_cast<double>(before) * (1.0 - rate));
         const double mass = mi * (static_cast<double>(before) - static_cast<double>(after));
         if (!(mass > 0)) continue;
         c[k] = after;
@@ -406,7 +406,7 @@ class lucas_washburn {
         }
         stats_.deposited_pigment += mass;
       }
-      if (!gone) continue;
+      if (!left) continue;
       if (residue_[i] > 0) out.deposit_residue(x[i].x(), x[i].z(), residue_[i]);
       stats_.residue_volume += std::max(residue_[i], 0.0);
     }
@@ -427,6 +427,7 @@ class lucas_washburn {
 
  private:
   static constexpr std::uint32_t none = std::numeric_limits<std::uint32_t>::max();
+  static constexpr std::uint8_t gone = evaporation_pass::gone;  // state_ of a particle absorbed or dried in this sub-step
 
   // What stands over one cell in this sub-step (sums over footprints).
   struct cell_sum {
@@ -503,7 +504,7 @@ class lucas_washburn {
     const auto m = f.masses();
     const auto mat = f.materials();
     for (std::size_t i = 0; i < f.size(); ++i) {
-      if (target_[i] == none || state_[i] == 2) continue;
+      if (target_[i] == none || state_[i] == gone) continue;
       const double side = std::cbrt(static_cast<double>(m[i]) / static_cast<double>(ctx.materials[mat[i]].rest_density));
       sheet_.footprint(x[i].x(), x[i].z(), static_cast<real>(side), cells_);
       if (cells_.empty()) continue;
@@ -547,7 +548,7 @@ class lucas_washburn {
   granulation granulation_;
   absorption_statistics stats_;
   std::vector<std::uint32_t> target_, paper_ids_;
-  std::vector<std::uint8_t> state_;  // 1 = standing on absorbing paper, 2 = absorbed or dried in this sub-step
+  std::vector<std::uint8_t> state_;  // 1 = standing on absorbing paper, gone (2) = absorbed or dried in this sub-step
   std::vector<double> weights_, residue_;
   std::vector<cell_sum> cover_;
   std::vector<double> low_, demand_, offer_;  // per cell: lowest standing particle (m), bottom layer's need and pending (m^3)
