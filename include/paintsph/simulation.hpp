@@ -365,8 +365,9 @@ class basic_simulation {
   }
 
   /// Format of save_state(); restore_state() refuses data of another format.
-  // 2: classes with padding are saved member by member; 3: removed_outside(); 4: absorption_statistics::lifted_pigment
-  static constexpr std::uint32_t state_format = 4;
+  // 2: classes with padding are saved member by member; 3: removed_outside(); 4: absorption_statistics::lifted_pigment;
+  // 5: the paper map's dried layers (glazing)
+  static constexpr std::uint32_t state_format = 5;
 
   /// Appends the state to `out` (a kept buffer's capacity is reused): the fluid and boundary particles (every
   /// field), the clock, the carried time, the sub-step counter, and the state every policy carries from one

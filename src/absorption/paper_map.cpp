@@ -111,6 +111,25 @@ void paper_map::clear() noexcept {
   std::fill(residue_.begin(), residue_.end(), real(0));
   std::fill(wetness_.begin(), wetness_.end(), real(0));
   std::fill(wetness_exact_.begin(), wetness_exact_.end(), 0.0);
+  dried_count_ = 0;
+  dried_.clear();
+  dried_exact_.clear();
+}
+
+void paper_map::seal_layer() {
+  if (dried_count_ >= max_dried_layers)
+    throw config_error("paper_map.dried_layers", std::to_string(dried_count_ + 1),
+                       fmt::format("at most {} dried layers", max_dried_layers));
+  dried_.insert(dried_.end(), pigment_.begin(), pigment_.end());
+  dried_exact_.insert(dried_exact_.end(), pigment_exact_.begin(), pigment_exact_.end());
+  ++dried_count_;
+  std::fill(pigment_.begin(), pigment_.end(), real(0));
+  std::fill(pigment_exact_.begin(), pigment_exact_.end(), 0.0);
+}
+
+std::span<const real> paper_map::dried_layer(std::size_t i) const noexcept {
+  if (i >= dried_count_) return {};
+  return std::span<const real>(dried_).subspan((dried_count_ - 1 - i) * pigment_.size(), pigment_.size());
 }
 
 namespace {
@@ -121,11 +140,18 @@ double layer_total(const std::vector<real>& layer, std::size_t stride, std::size
 }
 }  // namespace
 
-double paper_map::total_pigment(std::size_t k) const noexcept {
+double paper_map::active_pigment(std::size_t k) const noexcept {
   if (k >= pigments_) return 0.0;
   double sum = 0;
   for (std::size_t i = k; i < pigment_exact_.size(); i += pigments_) sum += pigment_exact_[i];
   return sum * static_cast<double>(cell_area());
+}
+
+double paper_map::total_pigment(std::size_t k) const noexcept {
+  if (k >= pigments_) return 0.0;
+  double sum = 0;
+  for (std::size_t i = k; i < dried_exact_.size(); i += pigments_) sum += dried_exact_[i];
+  return active_pigment(k) + sum * static_cast<double>(cell_area());
 }
 double paper_map::total_residue_volume() const noexcept { return layer_total(residue_, 1, 0, cell_area()); }
 double paper_map::total_wetness_volume() const noexcept {

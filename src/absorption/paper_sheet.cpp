@@ -176,8 +176,11 @@ void paper_sheet::deposit_volumes(std::span<const cell_weight> cells, double /*g
   }
 }
 
-int paper_sheet::wick(double dt, double scale, double wet_threshold, int max_cycles) {
+int paper_sheet::wick(double dt, double scale, double wet_threshold, int max_cycles, double transport) {
   if (!(scale > 0) || !(dt > 0) || wet_list_.empty()) return 0;
+  const std::size_t kp = map_.pigment_count();
+  const bool carry = transport > 0 && kp > 0;
+  if (carry && pigment_delta_.size() != map_.cell_count() * kp) pigment_delta_.assign(map_.cell_count() * kp, 0.0);
   // Bound of the face diffusivity alpha * scale * p_f * (gamma/mu) * s_f over the wet cells.
   double mix_max = 0, s_max = 1, p_max = 0;
   for (const std::size_t c : wet_list_) {
@@ -224,6 +227,16 @@ int paper_sheet::wick(double dt, double scale, double wet_threshold, int max_cyc
         delta_[b] += flux;
         mix_delta_[a] -= flux * g;
         mix_delta_[b] += flux * g;
+        if (carry) {
+          // Of the donor's loose pigment; at most a quarter per face, so that a cell never gives more than it holds.
+          const double share = std::min(transport * std::abs(flux) / wd, 0.25);
+          const double sign = ds > 0 ? 1.0 : -1.0;  // + from a to b
+          for (std::size_t j = 0; j < kp; ++j) {
+            const double moved = sign * share * map_.cell_pigment(donor, j);
+            pigment_delta_[a * kp + j] -= moved;
+            pigment_delta_[b * kp + j] += moved;
+          }
+        }
         if (wet_[b] == 0) {
           wet_[b] = 2;  // wet from the next cycle on
           fresh_.push_back(b);
@@ -235,6 +248,12 @@ int paper_sheet::wick(double dt, double scale, double wet_threshold, int max_cyc
       mix_[c] += mix_delta_[c];
       delta_[c] = 0;
       mix_delta_[c] = 0;
+      if (!carry) return;
+      for (std::size_t j = 0; j < kp; ++j) {
+        double& d = pigment_delta_[c * kp + j];
+        if (d != 0) map_.add_cell_pigment(c, j, d);
+        d = 0;
+      }
     };
     for (std::size_t q = 0; q < m; ++q) apply(wet_list_[q]);
     for (const std::size_t c : fresh_) {
@@ -245,6 +264,23 @@ int paper_sheet::wick(double dt, double scale, double wet_threshold, int max_cyc
     fresh_.clear();
   }
   return cycles;
+}
+
+double paper_sheet::dry() {
+  if (!valid()) return 0;
+  const double gone = map_.total_wetness_volume();
+  for (std::size_t c = 0; c < map_.cell_count(); ++c) {
+    const double w = map_.cell_wetness(c);
+    if (w == 0 && wet_[c] == 0) continue;
+    if (w != 0) map_.add_cell_wetness(c, -w);  // exactly 0
+    taken_[c] = 0;
+    pending_[c] = 0;
+    mix_[c] = 0;
+    wet_[c] = 0;
+    mark(c);
+  }
+  wet_list_.clear();
+  return gone;
 }
 
 void paper_sheet::sync_boundary(boundary_set& b) {

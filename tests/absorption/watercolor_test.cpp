@@ -1,6 +1,6 @@
-// Granulation (dense pigment settles into the valleys of the paper's grain) and lifting (water on a dried stain takes
-// some of its pigment back) of absorption::lucas_washburn, on a hand-made step context: a 16 x 16 layer of liquid
-// particles at rest on a 16 x 16 sheet of paper particles, one particle over each paper-map cell.
+// Granulation (dense pigment settles into the valleys of the paper's grain), lifting (water on a dried stain takes
+// some of its pigment back) and glazing (a dried layer under a new wash) of absorption::lucas_washburn, on a hand-made step context: a 16 x
+// 16 layer of liquid particles at rest on a 16 x 16 sheet of paper particles, one particle over each paper-map cell.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -13,6 +13,8 @@
 
 #include <paintsph/absorption/granulation.hpp>
 #include <paintsph/absorption/lucas_washburn.hpp>
+#include <paintsph/core/state_hash.hpp>
+#include <paintsph/render/kubelka_munk.hpp>
 #include <paintsph/testing/policy_harness.hpp>
 #include "absorption/drop_scene.hpp"
 
@@ -364,4 +366,134 @@ TEST_CASE("granulation and lifting in a simulation conserve pigment and do not d
   CHECK(one.dense > 1.1 * one.light);
   REQUIRE(one.state.size() == two.state.size());
   CHECK(one.state == two.state);
+}
+
+// Glazing: a first wash settles, the paper dries (dry_paper seals the stain as a dried layer), a second wash of another
+// pigment lifts nothing from the dried layer and deposits over it; the layers composite with Kubelka-Munk as a glaze,
+// which is not the mix of the two pigments. Without the drying, the same second wash lifts the first stain.
+TEST_CASE("glazing: a dried layer stays under a new wash and composites as a glaze", "[absorption][glazing]") {
+  ps::paper_material paper;
+  paper.capillary_radius = real(1e-6);
+  const auto paint = [&](bool dry, double& lifted_first) {
+    wash_scene sc(paper, real(0.01), real(0));
+    ab::lucas_washburn policy;
+    policy.settings.deposition_rate = real(1e4);  // the first wash settles completely
+    sc.run(policy, 10, real(1e-3));
+    const double stain = policy.map().total_pigment(0);
+    if (dry) {
+      policy.dry_paper();
+      REQUIRE(policy.map().dried_layers() == 1);
+      CHECK(policy.map().active_pigment(0) == 0);
+      CHECK(policy.map().total_pigment(0) == Approx(stain).epsilon(1e-12));
+    }
+    const std::vector<real> dried(policy.map().dried_layer(0).begin(), policy.map().dried_layer(0).end());
+    for (std::size_t i = 0; i < sc.fluid.size(); ++i) {  // the second wash: pigment 1 only
+      sc.fluid.concentration(i)[0] = 0;
+      sc.fluid.concentration(i)[1] = real(0.01);
+    }
+    const double second = sc.pigment_total(1);
+    policy.settings.deposition_rate = 1;
+    policy.settings.lift_rate = 2;
+    sc.run(policy, 2000, real(1e-4));
+    lifted_first = sc.pigment_total(0) / stain;
+    CHECK(std::abs(sc.pigment_total(0) + policy.map().total_pigment(0) - stain) / stain < 1e-6);
+    CHECK(std::abs(sc.pigment_total(1) + policy.map().total_pigment(1) - second) / second < 1e-6);
+    if (dry) {
+      CHECK(std::vector<real>(policy.map().dried_layer(0).begin(), policy.map().dried_layer(0).end()) == dried);
+      CHECK(policy.map().active_pigment(1) > 0.1 * second);
+    }
+    return std::vector<real>(policy.map().pigment().begin(), policy.map().pigment().end());
+  };
+  double lifted_dry = 0, lifted_wet = 0;
+  paint(false, lifted_wet);
+  const std::vector<real> top = paint(true, lifted_dry);
+  fmt::print("glazing: the second wash lifted {:.4f} of the first stain after the paper dried, {:.4f} without drying\n", lifted_dry,
+             lifted_wet);
+  CHECK(lifted_dry == 0);
+  CHECK(lifted_wet > 0.1);
+
+  // The two layers of one cell as Kubelka-Munk sees them: ultramarine glazed over cadmium yellow, its reverse, and the mix.
+  ps::render::km_settings km;
+  km.pigments = {ps::render::pigments::cadmium_yellow(), ps::render::pigments::ultramarine()};
+  km.thickness_scale = real(1e3);  // 1 g/m^2 of pigment: a unit layer
+  const std::vector<real> yellow = {real(1e-3), 0}, blue = {0, real(1e-3)}, both = {real(1e-3), real(1e-3)};
+  const auto colour = [&](std::vector<std::span<const real>> layers) {
+    ps::render::km_input in;
+    in.width = in.height = 1;
+    in.layers = std::move(layers);
+    return ps::render::kubelka_munk_reflectance(in, km);
+  };
+  const std::vector<real> glaze = colour({blue, yellow}), reverse = colour({yellow, blue}), mix = colour({both});
+  double d_mix = 0, d_order = 0;
+  for (std::size_t ch = 0; ch < 3; ++ch) {
+    d_mix = std::max(d_mix, static_cast<double>(std::abs(glaze[ch] - mix[ch])));
+    d_order = std::max(d_order, static_cast<double>(std::abs(glaze[ch] - reverse[ch])));
+  }
+  fmt::print("blue over yellow ({:.3f} {:.3f} {:.3f}), yellow over blue ({:.3f} {:.3f} {:.3f}), mixed ({:.3f} {:.3f} {:.3f})\n", glaze[0],
+             glaze[1], glaze[2], reverse[0], reverse[1], reverse[2], mix[0], mix[1], mix[2]);
+  CHECK(d_mix > 0.01);
+  CHECK(d_order > 0.01);
+  CHECK(top.size() == 2 * wc_n * wc_n);  // the active layer feeds km_input as it is (pixel-major, K per cell)
+}
+
+TEST_CASE("the paper map seals at most max_dried_layers and keeps what it has when refused", "[absorption][glazing]") {
+  ab::paper_map map(ab::paper_map_spec::covering(vec3(0, 0, 0), vec3(real(0.004), 0, real(0.004)), real(1e-3), 0), 2);
+  for (std::size_t i = 0; i < ab::paper_map::max_dried_layers; ++i) {
+    map.deposit_pigment(real(0.002), real(0.002), i % 2, 1e-6 * static_cast<double>(i + 1));
+    map.seal_layer();
+  }
+  CHECK(map.dried_layers() == ab::paper_map::max_dried_layers);
+  CHECK(map.dried_pigment(0, map.cell_of(real(0.0021), real(0.0021)), 1) > 0);  // the last sealed (i = 15, pigment 1) is on top
+  map.deposit_pigment(real(0.002), real(0.002), 0, 1e-6);
+  const double before0 = map.total_pigment(0), before1 = map.total_pigment(1), active = map.active_pigment(0);
+  CHECK(before0 == Approx(1e-6 * (1 + 3 + 5 + 7 + 9 + 11 + 13 + 15 + 1)).epsilon(1e-6));  // (float cell area)
+  try {
+    map.seal_layer();
+    FAIL("sealed a 17th layer");
+  } catch (const ps::config_error& e) {
+    CHECK(std::string(e.what()).find("paper_map.dried_layers") != std::string::npos);
+  }
+  CHECK(map.dried_layers() == ab::paper_map::max_dried_layers);
+  CHECK(map.total_pigment(0) == before0);
+  CHECK(map.total_pigment(1) == before1);
+  CHECK(map.active_pigment(0) == active);
+  map.clear();
+  CHECK(map.dried_layers() == 0);
+  CHECK(map.dried_layer(0).empty());
+}
+
+// dry_paper in a simulation: the wetness goes into the evaporated volume (liquid conserved), and a checkpoint carries
+// the dried layer (restored state hashes equal).
+TEST_CASE("dry_paper conserves the liquid and the checkpoint keeps the dried layer", "[absorption][glazing]") {
+  const auto make = [] {
+    ps::fluid_material paint = drop_scene::watercolor();
+    return drop_scene::build(drop_scene::absorbent_paper(), paint, real(0.004), real(0.006));
+  };
+  auto sim = make();
+  const double v0 = drop_scene::fluid_volume(sim);
+  for (int frame = 0; frame < 5; ++frame) REQUIRE_FALSE(sim.advance(real(0.01)).non_finite_state);
+  const auto& map = sim.absorption_policy().map();
+  const double wet = map.total_wetness_volume(), pigment = map.total_pigment(0);
+  REQUIRE(wet > 0);
+  sim.absorption_policy().dry_paper();
+  const auto& st = sim.absorption_policy().statistics();
+  const double err =
+      std::abs(drop_scene::fluid_volume(sim) + map.total_wetness_volume() + map.total_residue_volume() + st.evaporated_volume - v0) / v0;
+  fmt::print("dry_paper after 0.05 s: {:.3e} m^3 of the sheet's liquid into the air; liquid rel. error {:.1e}\n", wet, err);
+  CHECK(map.total_wetness_volume() == 0);
+  CHECK(st.evaporated_volume == Approx(wet).epsilon(1e-12));
+  CHECK(err < 1e-5);
+  CHECK(map.dried_layers() == 1);
+  CHECK(map.total_pigment(0) == Approx(pigment).epsilon(1e-12));
+  std::vector<std::byte> saved;
+  sim.save_state(saved);
+  auto copy = make();
+  copy.restore_state(std::span<const std::byte>(saved));
+  CHECK(copy.absorption_policy().map().dried_layers() == 1);
+  CHECK(ps::state_hash(copy) == ps::state_hash(sim));
+  for (int frame = 0; frame < 3; ++frame) {
+    REQUIRE_FALSE(sim.advance(real(0.01)).non_finite_state);
+    REQUIRE_FALSE(copy.advance(real(0.01)).non_finite_state);
+  }
+  CHECK(ps::state_hash(copy) == ps::state_hash(sim));
 }

@@ -50,6 +50,8 @@
 ///  4. Sideways wicking. Inside the sheet the liquid spreads from wet to dry cells by the capillary law of the
 ///     same paper and liquid (paper_sheet::wick: nonlinear diffusion of the saturation, matched to the
 ///     Washburn front x^2 = k_cap t), conservative, in explicit sub-cycles; `wicking` scales it (0 = off).
+///     With `wick_transport` > 0 it carries that share of the deposited pigment of the active layer with it: water
+///     reaching a damp wash pushes its pigment outward into a dark rim (backruns, blooms).
 ///     boundary_set::wetness of a paper particle is its share of its cell's wetness.
 ///  5. Contact deposition (§5.2: paper takes on pigment density where liquid touches it). A particle whose
 ///     nearest paper boundary particle (from ctx.boundary_neighbors) within contact_distance * spacing
@@ -66,6 +68,10 @@
 ///     is refilled from inside (carrying pigment outward), and a particle that has dried leaves its pigment on the
 ///     paper (or, off the paper, in the liquid around it). It needs a sheet: a drop drying on canvas stands on a
 ///     paper with r_c = 0.
+///
+/// Glazing: dry_paper(), called between washes, seals the pigment deposited so far as a dried layer of the map (fixed:
+/// lifting and wicking transport act on the active layer only) and dries the sheet; a renderer composites the layers
+/// with Kubelka-Munk, the new wash over the dried one.
 ///
 /// particle_set::penetrations() of a standing particle is set to the front l_c of the cell under its centre
 /// (a copy of the paper's state, for display); absorbed_volumes() is its running charge, m^3.
@@ -159,6 +165,9 @@ class lucas_washburn {
     real granulation_height = real(5e-5);  ///< height scale h_s of the granulation weights, m, in [1e-7, 1e-2]
     int granulation_reach = 2;             ///< radius of the granulation tent, map cells, in [1, 4] (1 = the 2 x 2 cloud-in-cell cells)
     real lift_rate = 0;  ///< lifting: rate at which liquid in contact takes back deposited pigment, 1/s, in [0, 1e4]; 0 = off
+    /// Backruns and blooms: share of the active layer's deposited pigment that the sideways wicking carries with the liquid
+    /// (paper_sheet.hpp), in [0, 1]; 0 = off (the default: the deposit stays where it landed).
+    real wick_transport = 0;
 
     /// Throws config_error naming the field when out of range.
     void validate() const {
@@ -178,6 +187,7 @@ class lucas_washburn {
       validate::in_range("absorption.granulation_height", granulation_height, real(1e-7), real(1e-2));
       validate::in_range("absorption.granulation_reach", granulation_reach, 1, 4);
       validate::in_range("absorption.lift_rate", lift_rate, real(0), real(1e4));
+      validate::in_range("absorption.wick_transport", wick_transport, real(0), real(1));
       if (map_cell > 0 && map_cell < real(1e-7))  // the paper map's smallest cell (paper_map_spec::cell)
         validate::reject(
             config_error("absorption.map_cell", fmt::format("{}", map_cell), "0 (the particle spacing) or a value in [1e-07, 1] m"));
@@ -197,6 +207,17 @@ class lucas_washburn {
   [[nodiscard]] const paper_sheet& sheet() const noexcept { return sheet_; }
   /// Writable paper state.
   [[nodiscard]] paper_sheet& sheet() noexcept { return sheet_; }
+  /// Lets the paper dry between washes (glazing): the pigment deposited so far is sealed as a dried layer under what is
+  /// deposited next (paper_map::seal_layer), and the liquid in the sheet goes into the air (paper_sheet::dry, counted in
+  /// statistics().evaporated_volume). Nothing happens before the first sub-step with paper. Throws config_error, and
+  /// changes nothing, when the map already holds paper_map::max_dried_layers. Meant for paper with no liquid standing on
+  /// it; liquid still standing keeps what it was charged and starts a new front on the dry paper.
+  void dry_paper() {
+    if (!sheet_.valid()) return;
+    sheet_.map().seal_layer();
+    stats_.evaporated_volume += sheet_.dry();
+  }
+
   /// Counters.
   [[nodiscard]] const absorption_statistics& statistics() const noexcept { return stats_; }
   /// Zeroes the totals.
@@ -371,8 +392,8 @@ class lucas_washburn {
     }
 
     // 4. Sideways wicking inside the sheet.
-    stats_.wicking_cycles =
-        sheet_.wick(dt, static_cast<double>(settings.wicking), static_cast<double>(settings.wet_threshold), settings.max_wicking_cycles);
+    stats_.wicking_cycles = sheet_.wick(dt, static_cast<double>(settings.wicking), static_cast<double>(settings.wet_threshold),
+                                        settings.max_wicking_cycles, static_cast<double>(settings.wick_transport));
     stats_.wet_cells = sheet_.wet_cells();
     sheet_.sync_boundary(b);
 

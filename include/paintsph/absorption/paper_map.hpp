@@ -15,6 +15,11 @@
 ///
 /// Deposits use cloud-in-cell weights over the four nearest cell centres (sum 1), so they are smooth and
 /// conserve exactly what is put in; points outside the map are clamped onto its border cells.
+///
+/// Glazing: seal_layer() turns the pigment deposited so far into a dried layer (fixed by its binder) under the pigment
+/// deposited after it. pigment() is always the active, topmost layer (the one deposits, lifting and wicking transport
+/// act on); dried_layer(0) lies just under it, dried_layer(dried_layers() - 1) at the bottom. A renderer composites
+/// them top first with Kubelka-Munk (render/kubelka_munk.hpp): a glaze, not a mix. total_pigment() counts every layer.
 
 #include <cstddef>
 #include <span>
@@ -53,6 +58,8 @@ class paper_map {
   paper_map() = default;
   /// Most pigment layers a map holds (the builder's limit on pigments per particle).
   static constexpr std::size_t max_pigments = 64;
+  /// Most dried layers seal_layer() keeps under the active one.
+  static constexpr std::size_t max_dried_layers = 16;
   /// A zeroed map with `pigments` pigment layers, in [0, max_pigments] (validates the spec and the count).
   paper_map(const paper_map_spec& spec, std::size_t pigments);
 
@@ -110,11 +117,26 @@ class paper_map {
     wetness_exact_[c] += per_area;
     wetness_[c] = static_cast<real>(wetness_exact_[c]);
   }
-  /// Zeroes every layer.
+  /// Zeroes every layer and removes the dried ones.
   void clear() noexcept;
 
-  /// Total pigment k on the map, kg (summed in double).
+  /// Seals the active pigment layer: it becomes dried_layer(0) (the earlier dried layers move one down) and the active
+  /// layer starts empty. Costs one copy of the pigment layer (cell_count() * K values). Throws config_error (and
+  /// changes nothing) when max_dried_layers are already sealed.
+  void seal_layer();
+  /// Number of dried layers under the active one, in [0, max_dried_layers].
+  [[nodiscard]] std::size_t dried_layers() const noexcept { return dried_count_; }
+  /// Dried layer `i` (0 = just under the active layer), kg/m^2, laid out as pigment(), zero copy; empty when i >= dried_layers().
+  [[nodiscard]] std::span<const real> dried_layer(std::size_t i) const noexcept;
+  /// Pigment k of dried layer `i` in cell c, kg/m^2, in double (no bounds check).
+  [[nodiscard]] double dried_pigment(std::size_t i, std::size_t c, std::size_t k) const noexcept {
+    return dried_exact_[(dried_count_ - 1 - i) * pigment_exact_.size() + c * pigments_ + k];
+  }
+
+  /// Total pigment k on the map, every layer, kg (summed in double).
   [[nodiscard]] double total_pigment(std::size_t k) const noexcept;
+  /// Pigment k in the active layer only, kg (summed in double).
+  [[nodiscard]] double active_pigment(std::size_t k) const noexcept;
   /// Total residue volume, m^3.
   [[nodiscard]] double total_residue_volume() const noexcept;
   /// Total absorbed liquid volume, m^3.
@@ -124,7 +146,7 @@ class paper_map {
   /// (core/state_archive.hpp).
   template <class Archive>
   void state(Archive& a) {
-    a(spec_, pigments_, pigment_, pigment_exact_, residue_, wetness_, wetness_exact_);
+    a(spec_, pigments_, pigment_, pigment_exact_, residue_, wetness_, wetness_exact_, dried_count_, dried_, dried_exact_);
   }
 
  private:
@@ -138,6 +160,10 @@ class paper_map {
   std::size_t pigments_ = 0;
   std::vector<real> pigment_, residue_, wetness_;
   std::vector<double> pigment_exact_, wetness_exact_;
+  // Dried layers, bottom (the first sealed) first, each laid out as pigment_: the value and its double.
+  std::size_t dried_count_ = 0;
+  std::vector<real> dried_;
+  std::vector<double> dried_exact_;
 };
 
 }  // namespace absorption

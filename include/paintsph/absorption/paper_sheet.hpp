@@ -40,6 +40,14 @@
 /// no atomics; each face's flux is added to one cell and subtracted from the other, so liquid is conserved
 /// to round-off (double).
 ///
+/// Pigment carried by the wicking (backruns and blooms; Curtis et al. 1997, section 4.5): with a transport fraction
+/// tau_p > 0, a face that carries the volume F (per area) out of its donor d also carries tau_p P_d,k F / tau_d of
+/// every pigment k of the map's active layer (upwind: the loose pigment moves with the liquid that holds it). Water
+/// added to a damp wash pushes the pigment under it outward, where it piles up at the edge of the new water's reach:
+/// a pale centre with a dark, ragged rim. Conservative (each face's pigment is added to one cell and taken from the
+/// other); never negative (a face carries at most a quarter of the donor's pigment per sub-cycle). Dried layers
+/// (paper_map::seal_layer) do not move.
+///
 /// Cells without a paper particle under them neither absorb nor wick. The boundary particles' wetness
 /// (boundary_set::wetness) is each paper particle's share of its cell: w_c A / (paper particles in c).
 
@@ -117,8 +125,14 @@ class paper_sheet {
   /// (m/s) is the liquid's, kept for the interface (the mix follows tau).
   void deposit_volumes(std::span<const cell_weight> cells, double gamma_over_mu);
   /// Lateral wicking over dt (s) with the diffusivity scaled by `scale` (1 = matched to Washburn); at most
-  /// `max_cycles` explicit sub-cycles (if more were needed the wicking lags). Returns the sub-cycles used.
-  int wick(double dt, double scale, double wet_threshold, int max_cycles);
+  /// `max_cycles` explicit sub-cycles (if more were needed the wicking lags). `transport` (in [0, 1]) is the share of
+  /// the active layer's pigment that moves with the liquid (file comment; 0 = none, and nothing is touched). Returns
+  /// the sub-cycles used.
+  int wick(double dt, double scale, double wet_threshold, int max_cycles, double transport = 0);
+  /// The paper dries: every cell's liquid goes into the air (wetness, fronts, pending volume and wicking all start
+  /// again from dry paper). Returns the volume that left, m^3 (the map's total wetness before). The paper particles'
+  /// wetness follows on the next sync_boundary(). Liquid still standing on the paper keeps what it was charged.
+  double dry();
   /// Writes each paper particle's share of its cell's wetness into b.wetness for the cells changed since
   /// the last call.
   void sync_boundary(boundary_set& b);
@@ -151,6 +165,7 @@ class paper_sheet {
   std::vector<paper_props> props_;
   std::vector<std::uint16_t> paper_;
   std::vector<double> factor_, texture_, capacity_, taken_, pending_, mix_, delta_, mix_delta_;
+  std::vector<double> pigment_delta_;  // wicking transport's pigment change per cell and pigment (scratch, zero between calls)
   std::vector<std::uint8_t> wet_, dirty_;
   std::vector<std::size_t> wet_list_, dirty_list_, fresh_;
   std::vector<std::size_t> cell_offsets_;

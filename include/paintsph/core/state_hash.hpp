@@ -140,7 +140,8 @@ inline void hash_append(fnv1a_64& h, const boundary_set& b) {
   hash_append(h, b.wetness);
 }
 
-/// Feeds a paper map: its placement, resolution and its three layers.
+/// Feeds a paper map: its placement, resolution, its three layers and its dried pigment layers (only when there are any,
+/// so a map that was never sealed hashes as before glazing existed).
 inline void hash_append(fnv1a_64& h, const absorption::paper_map& m) {
   h.text("paper_map");
   const absorption::paper_map_spec& s = m.spec();
@@ -153,6 +154,9 @@ inline void hash_append(fnv1a_64& h, const absorption::paper_map& m) {
   hash_append(h, m.pigment());
   hash_append(h, m.residue());
   hash_append(h, m.wetness());
+  if (m.dried_layers() == 0) return;
+  h.integer(m.dried_layers());
+  for (std::size_t i = 0; i < m.dried_layers(); ++i) hash_append(h, m.dried_layer(i));
 }
 
 /// Feeds a simulation's state (see the file comment for what it covers). Sim is a basic_simulation.
