@@ -132,6 +132,12 @@ class simulation_builder {
     fluids_.push_back({std::move(m), std::move(s), v});
     return *this;
   }
+  /// Adds a fluid material with no particles yet, for paint that basic_simulation::add_particles() brings in later
+  /// (a brush, a timed drop). Its index is its place among the add_fluid() and add_material() calls.
+  simulation_builder& add_material(fluid_material m) {
+    fluids_.push_back({std::move(m), shape{}, vec3::Zero(), false});
+    return *this;
+  }
   /// Adds a static wall filling shape s (use shapes::container for a tank). Give walls two or more
   /// spacings of thickness so that the fluid near them sees a full kernel support.
   simulation_builder& add_wall(shape s) {
@@ -234,7 +240,7 @@ class simulation_builder {
       detail::validate_parameter_specs(specs);
       validate::in_range("builder.jitter", jitter_, real(0), real(0.49));
       if (err) return std::nullopt;
-      if (fluids_.empty()) return fail(config_error("builder.fluids", "none", "at least one add_fluid() call"));
+      if (fluids_.empty()) return fail(config_error("builder.fluids", "none", "at least one add_fluid() or add_material() call"));
       if (auto e = simulation_type::periodic_error(s)) return fail(std::move(*e));
 
       if (!pigments_set_)
@@ -264,25 +270,30 @@ class simulation_builder {
 
       // Sample every shape (counting against settings.max_particles before and after each).
       std::size_t total = 0;
-      aabb all = fluids_.front().region.bounds;
+      std::optional<aabb> all;
+      const auto cover = [&](const aabb& b) { all = all ? all->merged(b) : b; };
       for (std::size_t i = 0; i < fluids_.size(); ++i) {
+        if (!fluids_[i].sampled) continue;
         if (!sample_checked("fluid[" + std::to_string(i) + "]", fluids_[i].region, s, jitter_, seed_ + static_cast<std::uint32_t>(i), total,
                             fluid_pts[i], err))
           return std::nullopt;
-        all = all.merged(fluids_[i].region.bounds);
+        cover(fluids_[i].region.bounds);
       }
       for (std::size_t i = 0; i < walls_.size(); ++i) {
         if (!sample_checked("wall[" + std::to_string(i) + "]", walls_[i], s, 0, 0, total, wall_pts[i], err)) return std::nullopt;
-        all = all.merged(walls_[i].bounds);
+        cover(walls_[i].bounds);
       }
       for (std::size_t i = 0; i < papers_.size(); ++i) {
         if (!sample_checked("paper[" + std::to_string(i) + "].shape", papers_[i].region, s, 0, 0, total, paper_pts[i], err))
           return std::nullopt;
-        all = all.merged(papers_[i].region.bounds);
+        cover(papers_[i].region.bounds);
       }
+      if (!domain_set_ && !all)
+        return fail(config_error("settings.domain", "not set, and no shape to size it from",
+                                 "a domain (settings().domain) when every fluid comes from add_material()"));
       if (!domain_set_) {
-        const real margin = std::max(real(4) * s.support(), real(0.25) * all.size().maxCoeff());
-        s.domain = all.inflated(margin);
+        const real margin = std::max(real(4) * s.support(), real(0.25) * all->size().maxCoeff());
+        s.domain = all->inflated(margin);
       }
       validate::finite("settings.domain.lo", s.domain.lo);
       validate::finite("settings.domain.hi", s.domain.hi);
@@ -365,6 +376,7 @@ class simulation_builder {
     fluid_material material;
     paintsph::shape region;
     vec3 velocity;
+    bool sampled = true;  // false: add_material(), no particles at build
   };
   struct paper_entry {
     paper_material material;

@@ -191,6 +191,22 @@ template <class Sim>
   return out;
 }
 
+/// Pigment per area of the paper map's dried layer `layer` (0 = just under the active one; paper_map::seal_layer), kg/m^2,
+/// on the view's grid (zero where the map has no such layer). Throws config_error on a bad view.
+template <class Sim>
+[[nodiscard]] splat::map2 dried_pigment_map(const Sim& sim, const painting_view& view, std::size_t layer) {
+  view.validate();
+  const std::size_t k = sim.particles().pigment_count();
+  splat::map2 out(view.plane(), std::max<std::size_t>(k, 1));
+  if constexpr (detail::has_paper_map<Sim>) {
+    const absorption::paper_map& pm = sim.absorption_policy().map();
+    if (pm.valid() && layer < pm.dried_layers())
+      for (std::size_t q = 0; q < std::min(k, pm.pigment_count()); ++q)
+        detail::add_paper_layer(pm, pm.dried_layer(layer), pm.pigment_count(), q, view, out, q);
+  }
+  return out;
+}
+
 /// Standing height on the sheet, m: binder residue left by absorption + standing liquid volume per area
 /// (m_j / rho0 of the particle's material). Throws config_error on a bad view.
 template <class Sim>
@@ -224,7 +240,7 @@ template <class Sim>
 /// What a painting holds, summed in double over fluid particles and what the paper absorbed.
 struct painting_totals {
   std::vector<double> pigment;  ///< kg per pigment component: fluid m_j c_jk + paper map deposits
-  double liquid_volume = 0;     ///< m^3: fluid m_j / rho0_j + absorbed (wetness) + residue volume
+  double liquid_volume = 0;     ///< m^3: fluid m_j / rho0_j + absorbed (wetness) + residue volume + evaporated volume
   double liquid_mass = 0;       ///< kg: fluid particle masses only (the paper map keeps volumes, not masses; with
                                 ///< absorption::none this is all the liquid)
 };
@@ -260,6 +276,8 @@ template <class Sim>
       t.liquid_volume += pm.total_wetness_volume() + pm.total_residue_volume();
     }
   }
+  if constexpr (requires { sim.absorption_policy().statistics().evaporated_volume; })
+    t.liquid_volume += sim.absorption_policy().statistics().evaporated_volume;
   return t;
 }
 

@@ -283,6 +283,22 @@ double paper_sheet::dry() {
   return gone;
 }
 
+double paper_sheet::evaporate(double depth) {
+  if (!valid() || !(depth > 0)) return 0;
+  double gone = 0;
+  for (const std::size_t c : wet_list_) {
+    const double w = map_.cell_wetness(c), d = std::min({depth, w, taken_[c]});
+    if (!(d > 0)) continue;
+    const double keep = (taken_[c] - d) / taken_[c];
+    map_.add_cell_wetness(c, -d);
+    taken_[c] -= d;
+    mix_[c] *= keep;
+    gone += d;
+    mark(c);
+  }
+  return gone * static_cast<double>(map_.cell_area());
+}
+
 void paper_sheet::sync_boundary(boundary_set& b) {
   const double area = static_cast<double>(map_.cell_area());
   for (const std::size_t c : dirty_list_) {

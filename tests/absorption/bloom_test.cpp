@@ -149,3 +149,24 @@ TEST_CASE("wicking without transport leaves the deposited pigment where it lande
   w.run(0.1, 0.2, 0.0);
   CHECK(std::vector<real>(w.sheet.map().pigment().begin(), w.sheet.map().pigment().end()) == before);
 }
+
+TEST_CASE("the paper dries from its surface at paper_drying_rate and conserves the liquid", "[absorption][bloom]") {
+  damp_wash w(20, 0.6);
+  ab::paper_sheet& sheet = w.sheet;
+  const double area = w.cell * w.cell;
+  // The liquid that has left the fluid: wetness equal to what the fronts took (to the float cell area: 1e-6 below).
+  std::vector<ab::cell_weight> cells;
+  for (std::size_t c = 0; c < sheet.map().cell_count(); ++c) cells.push_back({c, sheet.taken(c) * area});
+  sheet.deposit_volumes(cells, bloom_gamma_over_mu);
+  const double before = sheet.map().total_wetness_volume();
+  const double depth = 0.25 * 0.6 * bloom_capacity;  // a quarter of what each cell holds
+  const double gone = sheet.evaporate(depth);
+  CHECK(gone == Approx(0.25 * before).epsilon(1e-6));
+  CHECK(sheet.map().total_wetness_volume() == Approx(0.75 * before).epsilon(1e-6));
+  CHECK(sheet.taken(0) == Approx(0.75 * 0.6 * bloom_capacity).epsilon(1e-6));
+  // More than is left takes what is there and no more.
+  CHECK(sheet.evaporate(1.0) == Approx(0.75 * before).epsilon(1e-6));
+  CHECK(sheet.map().total_wetness_volume() == 0);
+  CHECK(sheet.taken(0) < 1e-6 * bloom_capacity);  // (the wetness was put in through the float cell area)
+  CHECK(sheet.evaporate(1.0) == 0);
+}

@@ -153,6 +153,31 @@ TEST_CASE("add_particles emits particles at run time with every field set", "[si
   CHECK_FALSE(sim.advance(real(0.01)).non_finite_state);
 }
 
+TEST_CASE("add_material registers paint that add_particles brings in later", "[simulation][emitter]") {
+  ps::fluid_material ink;
+  ink.name = "ink";
+  ink.concentrations = {real(0.5)};
+  const ps::aabb domain{ps::vec3::Constant(real(-0.2)), ps::vec3::Constant(real(0.2))};
+  // No particle at the start: a wall to stand on and the ink's material only.
+  auto sim = ps::simulation_builder<>{}
+                 .spacing(real(0.01))
+                 .domain(domain)
+                 .add_wall(ps::shapes::box(ps::vec3(real(-0.1), real(-0.03), real(-0.1)), ps::vec3(real(0.1), 0, real(0.1))))
+                 .add_material(ink)
+                 .build();
+  CHECK(sim.particles().size() == 0);
+  REQUIRE(sim.materials().size() == 1);
+  CHECK(sim.materials()[0].name == "ink");
+  CHECK_FALSE(sim.advance(real(0.01)).any_flag());
+  const std::vector<ps::vec3> drop{ps::vec3(0, real(0.05), 0), ps::vec3(real(0.01), real(0.05), 0)};
+  sim.add_particles(0, drop);
+  CHECK(sim.particles().size() == 2);
+  CHECK(sim.particles().concentration(0)[0] == real(0.5));
+  CHECK_FALSE(sim.advance(real(0.01)).non_finite_state);
+  // Without a shape to size the domain from, the domain must be given.
+  CHECK_THROWS_WITH(ps::simulation_builder<>{}.spacing(real(0.01)).add_material(ink).build(), Contains("settings.domain"));
+}
+
 namespace {
 // A force policy that is complete but for its settings: the slot's concept must refuse it at the slot, not deep
 // inside the builder.

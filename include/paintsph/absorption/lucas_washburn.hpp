@@ -51,7 +51,9 @@
 ///     same paper and liquid (paper_sheet::wick: nonlinear diffusion of the saturation, matched to the
 ///     Washburn front x^2 = k_cap t), conservative, in explicit sub-cycles; `wicking` scales it (0 = off).
 ///     With `wick_transport` > 0 it carries that share of the deposited pigment of the active layer with it: water
-///     reaching a damp wash pushes its pigment outward into a dark rim (backruns, blooms).
+///     reaching a damp wash pushes its pigment outward into a dark rim (backruns, blooms). With `paper_drying_rate`
+///     > 0 the soaked-in liquid then leaves the sheet's surface into the air (paper_sheet::evaporate): a wash dries
+///     from wet to damp.
 ///     boundary_set::wetness of a paper particle is its share of its cell's wetness.
 ///  5. Contact deposition (§5.2: paper takes on pigment density where liquid touches it). A particle whose
 ///     nearest paper boundary particle (from ctx.boundary_neighbors) within contact_distance * spacing
@@ -168,6 +170,9 @@ class lucas_washburn {
     /// Backruns and blooms: share of the active layer's deposited pigment that the sideways wicking carries with the liquid
     /// (paper_sheet.hpp), in [0, 1]; 0 = off (the default: the deposit stays where it landed).
     real wick_transport = 0;
+    /// The sheet dries: liquid that has soaked into the paper leaves its surface at this rate, m/s (volume per area and
+    /// second), in [0, 0.01]; 0 = the paper stays wet (the default). A wash dries from wet to damp to dry.
+    real paper_drying_rate = 0;
 
     /// Throws config_error naming the field when out of range.
     void validate() const {
@@ -188,6 +193,7 @@ class lucas_washburn {
       validate::in_range("absorption.granulation_reach", granulation_reach, 1, 4);
       validate::in_range("absorption.lift_rate", lift_rate, real(0), real(1e4));
       validate::in_range("absorption.wick_transport", wick_transport, real(0), real(1));
+      validate::in_range("absorption.paper_drying_rate", paper_drying_rate, real(0), real(0.01));
       if (map_cell > 0 && map_cell < real(1e-7))  // the paper map's smallest cell (paper_map_spec::cell)
         validate::reject(
             config_error("absorption.map_cell", fmt::format("{}", map_cell), "0 (the particle spacing) or a value in [1e-07, 1] m"));
@@ -394,6 +400,7 @@ class lucas_washburn {
     // 4. Sideways wicking inside the sheet.
     stats_.wicking_cycles = sheet_.wick(dt, static_cast<double>(settings.wicking), static_cast<double>(settings.wet_threshold),
                                         settings.max_wicking_cycles, static_cast<double>(settings.wick_transport));
+    if (settings.paper_drying_rate > 0) stats_.evaporated_volume += sheet_.evaporate(static_cast<double>(settings.paper_drying_rate) * dt);
     stats_.wet_cells = sheet_.wet_cells();
     sheet_.sync_boundary(b);
 

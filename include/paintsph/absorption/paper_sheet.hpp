@@ -133,6 +133,9 @@ class paper_sheet {
   /// again from dry paper). Returns the volume that left, m^3 (the map's total wetness before). The paper particles'
   /// wetness follows on the next sync_boundary(). Liquid still standing on the paper keeps what it was charged.
   double dry();
+  /// The sheet dries from its surface: every wet cell loses `depth` m (volume / area) of the liquid that has left the
+  /// fluid (its wetness, and the same from its taken volume), at most what it holds. Returns the volume that left, m^3.
+  double evaporate(double depth);
   /// Writes each paper particle's share of its cell's wetness into b.wetness for the cells changed since
   /// the last call.
   void sync_boundary(boundary_set& b);

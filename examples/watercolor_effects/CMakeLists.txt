@@ -1,0 +1,4 @@
+add_executable(watercolor_effects main.cpp)
+target_link_libraries(watercolor_effects PRIVATE paintsph_shared nlohmann_json::nlohmann_json)
+target_include_directories(watercolor_effects PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common)
+paintsph_configure_program(watercolor_effects)
