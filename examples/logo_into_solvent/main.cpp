@@ -11,7 +11,11 @@
 //
 // Writes into the output folder:
 //   side_NNNN.png   side view per frame (looking along -z): pigment by Kubelka-Munk, the solvent as grey
-//   paper_NNNN.png  the paper from above (pigment it took up), every 10th frame and the last
+//   paper_NNNN.png  the paper from above (pigment it took up), one pixel per map cell drawn as a 6 x 6 block,
+//                   every 10th frame and the last
+//   paper_lit.png   the paper at the end, lit (render/lit.hpp), 1024 pixels wide: the same pigment map enlarged
+//                   bilinearly onto a cold-press paper texture, Kubelka-Munk over the sheet's albedo, the binder
+//                   residue standing on the grain; the pool's solvent is left out (seen through, clear)
 //   summary.json    particle counts, wall time per frame by stage, solver statistics, conservation errors
 //
 // The README animation and still (not part of the build or the tests; ffmpeg is the Debian package):
@@ -34,6 +38,7 @@
 #include <fmt/format.h>
 
 #include <paintsph/io/png.hpp>
+#include <paintsph/render/lit.hpp>
 #include "scenes/logo.hpp"
 #include "scenes/painting.hpp"
 
@@ -55,6 +60,50 @@ ps::image upscale(const ps::image& in, std::size_t scale) {
   for (std::size_t y = 0; y < out.height(); ++y)
     for (std::size_t x = 0; x < out.width(); ++x) out.at(x, y) = in.at(x / scale, y / scale);
   return out;
+}
+
+// The paper under the pool at the end, lit, `width` pixels across (see the file comment). The map has one cell
+// per particle spacing (absorption.map_cell = 0) and receives its deposits by cloud-in-cell, so it is a smooth
+// field sampled at the spacing: enlarging it bilinearly shows that field rather than its cells as blocks. Nothing
+// finer than a map cell is invented. Sets `ms` to the render time.
+template <class Sim>
+ps::image lit_paper(const Sim& sim, const ps::render::km_settings& km, std::size_t width, double& ms) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const ps::splat::map2 pigment = ps::scenes::paper_pigment(sim);
+  const auto pw = static_cast<std::size_t>(pigment.width()), ph = static_cast<std::size_t>(pigment.height());
+  const std::size_t w = width, h = std::max<std::size_t>(
+                                   1, static_cast<std::size_t>(std::lround(static_cast<double>(w * ph) / static_cast<double>(pw))));
+  const real pixel = pigment.spacing() * static_cast<real>(pw) / static_cast<real>(w);
+  const std::vector<real> amount = ps::render::resample_bilinear(pigment.values(), pw, ph, pigment.components(), w, h);
+  std::vector<real> residue(pw * ph, real(0));
+  const auto& pm = sim.absorption_policy().map();
+  if (pm.valid() && pm.residue().size() == residue.size()) std::copy(pm.residue().begin(), pm.residue().end(), residue.begin());
+  const std::vector<real> standing = ps::render::resample_bilinear(residue, pw, ph, 1, w, h);
+
+  ps::render::paper_settings sheet;  // cold-press watercolor paper: 1 mm grain, 60 um of relief
+  sheet.width = w;
+  sheet.height = h;
+  sheet.pixel_size = pixel;
+  sheet.kind = ps::render::paper_kind::cold_press;
+  sheet.relief = real(6e-5);
+  sheet.grain_size = real(1e-3);
+  sheet.roughness = real(0.6);
+  sheet.albedo = km.paper;
+  sheet.albedo_variation = real(0.05);
+  const ps::render::paper_surface paper = ps::render::paper_texture(sheet);
+  ps::render::km_input in;
+  in.width = w;
+  in.height = h;
+  in.layers.push_back(amount);
+  in.paper_map = paper.albedo;
+  const std::vector<real> colour = ps::render::kubelka_munk_reflectance(in, km);
+  const std::vector<real> surface = ps::render::paint_surface(paper.heights, standing);
+  ps::render::lit_settings ls;  // a dry, matte stain, lit from the upper left at 30 degrees to rake the grain
+  ls.pixel_size = pixel;
+  ls.to_light = vec3(-1, -1, real(0.82));
+  ps::image img = ps::render::lit_image({w, h, surface, colour, {}}, ls);
+  ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return img;
 }
 
 // Share of pixels that differ from the background colour of the corner pixel (0 = blank).
@@ -110,6 +159,7 @@ int main(int argc, char** argv) {
     paper_km.pigments = scene.km_pigments();
     // A tenth of one particle layer's pigment settled on a cell is a KM layer of thickness ~1.
     paper_km.thickness_scale = real(10) / (scene.binder().rest_density * scene.concentration * s);
+    double lit_ms = 0;
 
     const auto frames = static_cast<std::size_t>(std::ceil(o.duration * o.fps - 1e-9));
     example::solver_totals solver;
@@ -140,6 +190,9 @@ int main(int argc, char** argv) {
         if (paper_frame) ps::io::write_png(o.out / fmt::format("paper_{:04d}.png", f), paper);
       });
       if (f == frames) {
+        ps::image lit;
+        clock.time("lit render", [&] { lit = lit_paper(sim, paper_km, 1024, lit_ms); });
+        clock.time("output", [&] { ps::io::write_png(o.out / "paper_lit.png", lit); });
         side_coverage = coverage(side);
         paper_coverage = coverage(paper);
       }
@@ -187,12 +240,14 @@ int main(int argc, char** argv) {
                          {"liquid_volume_final_relative_error", last_error.liquid_volume}};
     j["pigment_share"] = {{"solvent", in_solvent / all_pigment}, {"paint", in_paint / all_pigment}, {"paper", on_paper / all_pigment}};
     j["absorption"] = {{"absorbed_volume_m3", ab.absorbed_volume}, {"deposited_pigment_kg", ab.deposited_pigment}};
+    j["lit_render_ms"] = lit_ms;
     j["image_coverage"] = {{"side", side_coverage}, {"paper", paper_coverage}};
     example::write_summary(o.out / "summary.json", j);
     fmt::print(
         "pigment: {:.1f}% in solvent, {:.1f}% in paint, {:.2f}% on paper; conservation (max relative error): pigment {:.2e}, liquid "
         "{:.2e}\n",
         100 * in_solvent / all_pigment, 100 * in_paint / all_pigment, 100 * on_paper / all_pigment, max_pigment_error, max_liquid_error);
+    fmt::print("lit paper (paper_lit.png, 1024 px): {:.0f} ms with its paper texture\n", lit_ms);
     fmt::print("{} frames in {:.1f} s ({:.2f} s per frame); {} flagged frames; wrote {}\n", frames, wall_s,
                wall_s / static_cast<double>(frames), flagged_frames, (o.out / "summary.json").string());
     return flagged_frames == 0 ? 0 : 1;
