@@ -1,22 +1,26 @@
 // A watercolor drop on absorbent paper beside an acrylic drop on canvas (Lee et al. 2013, §4.3 and Fig. 7
 // vs Fig. 6): the paper drinks the watercolor and keeps a thin, flat stain; the canvas barely absorbs and
-// the acrylic stands as a thick blob. Writes the paper pigment map and the standing-layer height as a PNG.
+// the acrylic stands as a thick blob. Writes the paper pigment map and the standing-layer height as a PNG
+// (drop_on_paper.png, one 8 x 8 block per map cell) and the same sheets lit (drop_on_paper_lit.png, 1024 px wide,
+// render/lit.hpp; see lit_sheets()).
 // Surface tension (surface_tension::akinci, each material's gamma in N/m) holds both drops round: they spread
 // only as the sheet absorbs and the paper's adhesion wets it, not by slumping like a dam break. The viscosity
 // is implicit: the explicit central operator's limit 0.015 h^2/nu is 29 us for the acrylic at 0.7 mm (681
 // sub-steps per 20 ms frame, against about 90 with viscosity::implicit).
 //
-//   drop_on_paper [--out DIR] [--time SECONDS]      (default out/drop_on_paper/, 0.4 s)
+//   drop_on_paper [--out DIR] [--time SECONDS] [--threads N]   (default out/drop_on_paper/, 0.4 s, all cores)
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <memory>
 #include <random>
 #include <string>
 #include <vector>
 
 #include <fmt/format.h>
+#include <tbb/global_control.h>
 
 #include <paintsph/output.hpp>
 
@@ -28,21 +32,129 @@ using sim_type = ps::basic_simulation<
     ps::policies<ps::neighbor::uniform_grid, ps::pressure::pcisph, ps::viscosity::implicit, ps::elasticity::none, ps::diffusion::none,
                  ps::absorption::lucas_washburn, ps::kernels::cubic_spline, ps::surface_tension::akinci>>;
 
+namespace {
+
+// The two sheets seen from above, lit, `width` pixels across the paper map (+x right, +z up, as drop_on_paper.png).
+// What the paper took (the absorption map's pigment, kg/m^2, and binder residue, m, on its 1 mm cells) is enlarged
+// bilinearly; the liquid still standing is splatted at the pixel size (paint_thickness() of m / rho0 for its height,
+// raw sums of m c for its pigment), so the acrylic's surface is smooth rather than faceted by the map's cells. The
+// sheets are a cold-press paper texture left of x = -gap and a woven canvas right of x = gap (a dark table between),
+// the pigment composited by Kubelka-Munk over the sheet's albedo (ultramarine for the watercolor; an opaque red
+// display paint for the acrylic, whose pigment is unnamed), the standing layer laid on the grain and glossy where it
+// stands a spacing thick. Sets `ms` to the render time.
+ps::image lit_sheets(const sim_type& sim, real gap, std::size_t width, double& ms) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const ps::absorption::paper_map& map = sim.absorption_policy().map();
+  const real s = sim.settings().spacing;
+  const auto mw = static_cast<std::size_t>(map.columns()), mh = static_cast<std::size_t>(map.rows());
+  const std::size_t k = map.pigment_count();
+  std::vector<real> pig(mw * mh * 2, real(0)), residue(mw * mh, real(0));
+  for (std::size_t r = 0; r < mh; ++r)  // image row r = map row mh - 1 - r: +z up
+    for (std::size_t c = 0; c < mw; ++c) {
+      const std::size_t cell = map.index(static_cast<int>(c), static_cast<int>(mh - 1 - r)), p = r * mw + c;
+      for (std::size_t q = 0; q < std::min<std::size_t>(k, 2); ++q) pig[p * 2 + q] = map.pigment()[cell * k + q];
+      residue[p] = map.residue()[cell];
+    }
+  const std::size_t w = width, h = std::max<std::size_t>(
+                                   1, static_cast<std::size_t>(std::lround(static_cast<double>(w * mh) / static_cast<double>(mw))));
+  const real pixel = map.cell_size() * static_cast<real>(mw) / static_cast<real>(w);
+  std::vector<real> amount = ps::render::resample_bilinear(pig, mw, mh, 2, w, h);
+  std::vector<real> standing = ps::render::resample_bilinear(residue, mw, mh, 1, w, h);
+
+  // The standing liquid at the pixel size, on the plane of the pixel centres (u = +x, v = -z: row 0 is the far edge).
+  ps::splat::plane_spec plane;
+  plane.origin = vec3(map.origin().x() + real(0.5) * pixel, map.spec().surface_y,
+                      map.origin().y() + static_cast<real>(mh) * map.cell_size() - real(0.5) * pixel);
+  plane.v_axis = -vec3::UnitZ();
+  plane.spacing = pixel;
+  plane.dims = {static_cast<int>(w), static_cast<int>(h)};
+  const ps::particle_set& f = sim.particles();
+  std::vector<real> rest(f.size()), load(f.size() * 2, real(0));
+  std::vector<std::uint8_t> skip(f.size(), 0);
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    rest[i] = sim.materials()[f.materials()[i]].rest_density;
+    skip[i] = f.positions()[i].y() < map.spec().surface_y - real(0.005) ? 1 : 0;  // fell off the sheet
+    for (std::size_t q = 0; q < std::min<std::size_t>(f.pigment_count(), 2); ++q) load[i * 2 + q] = f.masses()[i] * f.concentration(i)[q];
+  }
+  ps::splat::splat_settings st;
+  st.support = sim.settings().support();
+  const ps::splat::map2 liquid = ps::render::paint_thickness({f.positions(), f.masses(), rest, 0, skip}, plane, st, real(0.5) * s);
+  st.mode = ps::splat::normalization::raw;
+  const ps::splat::map2 carried =
+      ps::splat::splat_to_plane({f.positions(), {}, {}, 1, skip}, ps::splat::field_view::multi(load, 2), plane, st);
+  for (std::size_t p = 0; p < w * h; ++p) {
+    standing[p] += liquid.values()[p];
+    for (std::size_t q = 0; q < 2; ++q) amount[p * 2 + q] += carried.values()[p * 2 + q];
+  }
+
+  ps::render::paper_settings ps_;  // cold-press watercolor paper: 1 mm grain, 60 um of relief
+  ps_.width = w;
+  ps_.height = h;
+  ps_.pixel_size = pixel;
+  ps_.relief = real(6e-5);
+  ps_.grain_size = real(1e-3);
+  ps_.roughness = real(0.6);
+  const ps::render::paper_surface paper = ps::render::paper_texture(ps_);
+  ps::render::paper_settings cs = ps_;  // primed cotton canvas: 0.8 mm threads, 0.1 mm of relief
+  cs.kind = ps::render::paper_kind::canvas;
+  cs.relief = real(1e-4);
+  cs.grain_size = real(8e-4);
+  cs.roughness = real(0.4);
+  cs.albedo = {real(0.90), real(0.89), real(0.86)};
+  cs.albedo_variation = real(0.12);
+  const ps::render::paper_surface canvas = ps::render::paper_texture(cs);
+  std::vector<real> sheet(w * h), albedo(w * h * 3);
+  for (std::size_t p = 0; p < w * h; ++p) {
+    const real x = map.origin().x() + (static_cast<real>(p % w) + real(0.5)) * pixel;
+    const ps::render::paper_surface* src = x < -gap ? &paper : x > gap ? &canvas : nullptr;
+    sheet[p] = src != nullptr ? src->heights[p] : real(0);
+    for (std::size_t q = 0; q < 3; ++q) albedo[p * 3 + q] = src != nullptr ? src->albedo[p * 3 + q] : real(0.2);
+  }
+  ps::render::km_settings km;  // 1 kg/m^2 of pigment is a KM layer of thickness 3
+  km.pigments = {ps::render::pigments::ultramarine(),
+                 ps::render::km_from_appearance("opaque red", {real(0.62), real(0.05), real(0.04)}, {real(0.52), real(0.04), real(0.03)})};
+  km.thickness_scale = 3;
+  ps::render::km_input in;
+  in.width = w;
+  in.height = h;
+  in.layers.push_back(amount);
+  in.paper_map = albedo;
+  const std::vector<real> colour = ps::render::kubelka_munk_reflectance(in, km);
+  const std::vector<real> surface = ps::render::paint_surface(sheet, standing);
+  std::vector<real> gloss(w * h);
+  for (std::size_t p = 0; p < gloss.size(); ++p) gloss[p] = std::clamp(liquid.values()[p] / s, real(0), real(1));
+  ps::render::lit_settings ls;  // the gallery light: upper left, 40 degrees up
+  ls.pixel_size = pixel;
+  ls.shininess = 40;
+  ls.specular = real(0.5);
+  ps::image img = ps::render::lit_image({w, h, surface, colour, gloss}, ls);
+  ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return img;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   std::filesystem::path out = "out/drop_on_paper";
   real duration = real(0.4);
+  int threads = 0;
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
     if (arg == "--out" && a + 1 < argc) {
       out = argv[++a];
     } else if (arg == "--time" && a + 1 < argc) {
       duration = static_cast<real>(std::atof(argv[++a]));
+    } else if (arg == "--threads" && a + 1 < argc) {
+      threads = std::atoi(argv[++a]);
     } else {
-      fmt::print("usage: drop_on_paper [--out DIR] [--time SECONDS]\n");
+      fmt::print("usage: drop_on_paper [--out DIR] [--time SECONDS] [--threads N]\n");
       return arg == "--help" ? 0 : 2;
     }
   }
   if (!(duration > 0)) duration = real(0.4);
+  std::unique_ptr<tbb::global_control> limit;
+  if (threads > 0)
+    limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
 
   const real s = real(7e-4);  // particle spacing, m
 
@@ -185,11 +297,14 @@ int main(int argc, char** argv) {
     }
   const std::filesystem::path png = out / "drop_on_paper.png";
   ps::io::write_png(png, img);
+  double lit_ms = 0;
+  const std::filesystem::path lit_png = out / "drop_on_paper_lit.png";
+  ps::io::write_png(lit_png, lit_sheets(sim, gap, 1024, lit_ms));
   const auto& st = sim.absorption_policy().statistics();
   fmt::print("absorbed {} of {} particles ({:.1f} mm^3 of liquid soaked in, {:.2f} mm^3 of binder residue)\n", st.absorbed, n0,
              st.absorbed_volume * 1e9, st.residue_volume * 1e9);
   fmt::print("tallest standing layer: {:.2f} mm on paper (watercolor), {:.2f} mm on canvas (acrylic)\n", h_paper * 1e3, h_canvas * 1e3);
   fmt::print("top: pigment (blue watercolor, red acrylic); bottom: standing height, 0 .. {:.2f} mm\n", h_max * 1e3);
-  fmt::print("wrote {}\n", png.string());
+  fmt::print("wrote {}, and {} (lit, 1024 px, {:.0f} ms)\n", png.string(), lit_png.string(), lit_ms);
   return 0;
 }
