@@ -57,23 +57,17 @@ ps::simulation_settings scene_settings(const session_settings& st) {
   return out;
 }
 
-// One material per pigment: the builder needs a shape for each, so each gets one particle above the canvas,
-// removed again once the simulation is built.
+// One material per pigment, with no particles yet: the brush brings them in (simulation_builder::add_material).
 template <class P>
 ps::basic_simulation<P> finish(ps::simulation_builder<P>& b, const session_settings& st, ps::fluid_material m) {
-  const real s = static_cast<real>(st.spacing);
   const std::string base = m.name;
   for (std::size_t k = 0; k < pigment_count; ++k) {
     m.name = fmt::format("{} {}", base, pigment_list[k]);
     m.concentrations.assign(pigment_count, real(0));
     m.concentrations[k] = static_cast<real>(st.concentration);
-    const vec3 c(static_cast<real>(k + 2) * 3 * s, 10 * s, 3 * s);
-    b.add_fluid(m, ps::shapes::box(c - vec3::Constant(real(0.55) * s), c + vec3::Constant(real(0.55) * s)));
+    b.add_material(m);
   }
-  auto sim = b.pigments(pigment_count).build();
-  std::vector<std::uint8_t> all(sim.particles().size(), std::uint8_t{1});
-  sim.particles().remove_if(all);
-  return sim;
+  return b.pigments(pigment_count).build();
 }
 
 any_sim make_sim(paint_kind k, const session_settings& st) {
