@@ -8,22 +8,24 @@
 ///     ends in a ring (absorption/evaporation.hpp);
 ///  2. wet-on-wet: a drop of rose paint laid into a wash of clear water still standing on the paper; the pigment
 ///     diffuses into the wash (diffusion::fick) before both soak in: a soft, bleeding edge;
-///  3. a bloom (backrun): a rose wash soaks in and leaves the paper damp; clear water dropped into it later soaks in
-///     and wicks outward, carrying the wash's loose pigment with it (absorption.wick_transport): a pale centre inside
-///     a dark, ragged rim;
+///  3. a bloom (backrun): a rose wash soaks into thin paper, which then dries from wet to damp
+///     (absorption.paper_drying_rate); clear water dropped into it later lifts the wash's loose pigment
+///     (absorption.lift_rate), soaks in and wicks outward, carrying that pigment with it (absorption.wick_transport):
+///     a pale centre inside a dark, ragged rim;
 ///  4. granulation: ultramarine (a dense pigment, 2350 kg/m^3) on cold-press paper settles into the valleys of the
 ///     paper's height texture (absorption/granulation.hpp);
 ///  5. a glaze: a yellow stripe soaks in, the paper dries (lucas_washburn::dry_paper seals it as a dried layer), and
 ///     a rose stripe laid across it later lies on top: the crossing is rose over yellow composited by
 ///     Kubelka-Munk (a glaze, not a mix), and the rose wash moves nothing of the dried yellow.
 ///
-/// Time line (events(), run by step_to()): at 0 the yellow stripe; at `dry_time` the paper dries and panels 1-5
-/// get their paint; at `bloom_time` the clear water of the bloom. The paper is 20 mm per panel, z in [0, 20 mm].
+/// Time line (events(), which the caller runs between frames): at 0 the yellow stripe; at `dry_time` the paper dries
+/// and panels 1-5 get their paint; at `bloom_time` the clear water of the bloom. The paper is 20 mm per panel, z in
+/// [0, 20 mm].
 ///
 /// Liquids are water-like (rho0 1000, gamma 0.0728 N/m, mu 1e-3 Pa s), with a flow viscosity nu raised to 1e-4 m^2/s
-/// (1e-3 for the drying drop, so that it stands as a dome) because these SPH films have no surface tension: at
-/// water's 1e-6 a thin film runs off the sheet. Paper: r_c = 1e-7 m, porosity 0.5, 5 mm thick (scaled, like every
-/// scene's paper, so a film soaks in within 0.3 s and the damp wash stays at about a tenth of saturation).
+/// (1e-3 for the drying drop and the bloom's water, so that they stand as domes) because these SPH films have no
+/// surface tension: at water's 1e-6 a thin film runs off the sheet. Paper: r_c = 1e-7 m, porosity 0.5, 5 mm thick (1
+/// mm in the bloom's panel; scaled, like every scene's paper, so that a film soaks in within 0.3 s).
 ///
 /// Policies (policies_type): PCISPH, implicit viscosity, no elasticity, Fick diffusion, lucas_washburn absorption.
 
