@@ -203,11 +203,7 @@ int main(int argc, char** argv) {
     clock.time("simulation", [&] { r = sim.advance(frame_dt); });
     const double frame_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - f0).count();
     solver.add(r);
-    clock.time("accounting", [&] {
-      const auto e = ps::scenes::compare_totals(ps::scenes::measure_totals(sim), initial);
-      worst.pigment = std::max(worst.pigment, e.pigment);
-      worst.liquid_volume = std::max(worst.liquid_volume, e.liquid_volume);
-    });
+    clock.time("accounting", [&] { worst.keep_worst(ps::scenes::compare_totals(ps::scenes::measure_totals(sim), initial)); });
     if (f % snapshot_every == 0 || f == frames) {
       clock.time("render", [&] {
         pig = ps::scenes::pigment_map(sim, view);

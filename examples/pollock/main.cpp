@@ -186,11 +186,9 @@ int main(int argc, char** argv) {
       clock.time("output", [&] { ps::io::write_mesh_ply(o.out / fmt::format("paint_{:04d}.ply", f), mesh); });
       ++meshes;
     }
-    const auto err = ps::scenes::compare_totals(ps::scenes::measure_totals(sim), scene.budget());
-    worst.pigment = std::max(worst.pigment, err.pigment);
-    worst.liquid_volume = std::max(worst.liquid_volume, err.liquid_volume);
-    const double mass = ps::scenes::measure_totals(sim).liquid_mass;
-    worst_mass = std::max(worst_mass, std::abs(mass - scene.budget().liquid_mass) / scene.budget().liquid_mass);
+    const ps::scenes::painting_totals now = ps::scenes::measure_totals(sim);
+    worst.keep_worst(ps::scenes::compare_totals(now, scene.budget()));
+    worst_mass = std::max(worst_mass, std::abs(now.liquid_mass - scene.budget().liquid_mass) / scene.budget().liquid_mass);
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   const std::size_t paint_particles = sim.particles().size();

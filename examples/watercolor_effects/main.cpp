@@ -118,26 +118,16 @@ int main(int argc, char** argv) {
   const real frame_dt = static_cast<real>(o.duration / static_cast<double>(frames));
   const auto t0 = std::chrono::steady_clock::now();
   std::size_t peak_fluid = sim.particles().size();
-  double events_until = -1;  // the events up to here have run (each runs at the frame boundary nearest its time)
+  double events_until = -1;  // the time line's events up to here have run
   for (std::size_t f = 1; f <= frames; ++f) {
-    clock.time("events", [&] {
-      const std::size_t before = sim.particles().size();
-      const double next = sim.time() + 0.5 * static_cast<double>(frame_dt);
-      scene.events(sim, events_until, next);
-      events_until = next;
-      ps::scenes::add_particles_to(sim, before, sim.particles().size(), expected);
-    });
+    clock.time("events", [&] { scene.before_frame(sim, static_cast<double>(frame_dt), events_until, expected); });
     peak_fluid = std::max(peak_fluid, sim.particles().size());
     ps::step_report r;
     const auto f0 = std::chrono::steady_clock::now();
     clock.time("simulation", [&] { r = sim.advance(frame_dt); });
     const double frame_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - f0).count();
     solver.add(r);
-    clock.time("accounting", [&] {
-      const auto e = ps::scenes::compare_totals(ps::scenes::measure_totals(sim), expected);
-      worst.pigment = std::max(worst.pigment, e.pigment);
-      worst.liquid_volume = std::max(worst.liquid_volume, e.liquid_volume);
-    });
+    clock.time("accounting", [&] { worst.keep_worst(ps::scenes::compare_totals(ps::scenes::measure_totals(sim), expected)); });
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     example::progress(f, frames, sim.time(), r, frame_ms, elapsed, sim.particles().size());
   }

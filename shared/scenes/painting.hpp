@@ -285,6 +285,12 @@ template <class Sim>
 struct conservation_error {
   double pigment = 0;        ///< max over components of |now - expected| / expected (components with expected > 0)
   double liquid_volume = 0;  ///< |now - expected| / expected of the liquid volume
+
+  /// Keeps the larger of each error and e's (the worst over the frames of a run).
+  void keep_worst(const conservation_error& e) noexcept {
+    pigment = std::max(pigment, e.pigment);
+    liquid_volume = std::max(liquid_volume, e.liquid_volume);
+  }
 };
 
 /// Compares two totals (see conservation_error).

@@ -18,7 +18,7 @@
 ///     a rose stripe laid across it later lies on top: the crossing is rose over yellow composited by
 ///     Kubelka-Munk (a glaze, not a mix), and the rose wash moves nothing of the dried yellow.
 ///
-/// Time line (events(), which the caller runs between frames): at 0 the yellow stripe; at `dry_time` the paper dries
+/// Time line (events(), which the caller runs between frames, or before_frame()): at 0 the yellow stripe; at `dry_time` the paper dries
 /// and panels 1-5 get their paint; at `bloom_time` the clear water of the bloom. The paper is 20 mm per panel, z in
 /// [0, 20 mm].
 ///
@@ -45,6 +45,7 @@
 #include "paintsph/neighbor/uniform_grid.hpp"
 #include "paintsph/pressure/pcisph.hpp"
 #include "paintsph/render/kubelka_munk.hpp"
+#include "scenes/painting.hpp"
 
 PAINTSPH_NAMESPACE_BEGIN
 
@@ -196,6 +197,17 @@ struct watercolor_effects {
       add(rose, stripe(centre(glaze), real(0.12) * w, real(0.35) * w, 1));
     }
     if (due(bloom_time)) add(bloom_water, disc(centre(bloom), real(0.2) * w, 6));
+  }
+  /// Before a frame of `frame_dt` s: runs the events due by the frame boundary nearest them, those in
+  /// (until, time + frame_dt / 2] (`until` carries from call to call; -1 before the first), and adds the paint they
+  /// brought in to `expected` (scenes/painting.hpp), so that conservation is checked against it.
+  template <class Sim>
+  void before_frame(Sim& sim, double frame_dt, double& until, painting_totals& expected) const {
+    const std::size_t before = sim.particles().size();
+    const double next = sim.time() + 0.5 * frame_dt;
+    events(sim, until, next);
+    until = next;
+    add_particles_to(sim, before, sim.particles().size(), expected);
   }
 
   /// What each panel shows, measured on the paper map (active and dried layers).

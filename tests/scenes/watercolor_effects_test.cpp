@@ -28,18 +28,12 @@ TEST_CASE("the watercolor effects sheet shows each effect and conserves pigment 
   double events_until = -1;
   const real frame = real(0.1);
   for (int f = 0; f < 35; ++f) {
-    const std::size_t before = sim.particles().size();
-    const double next = sim.time() + 0.5 * static_cast<double>(frame);
-    scene.events(sim, events_until, next);
-    events_until = next;
-    ps::scenes::add_particles_to(sim, before, sim.particles().size(), expected);
+    scene.before_frame(sim, static_cast<double>(frame), events_until, expected);
     const ps::step_report r = sim.advance(frame);
     flagged += r.any_flag() ? 1 : 0;
     non_finite += r.non_finite_state ? 1 : 0;
     left += r.particles_left_domain ? 1 : 0;
-    const auto e = ps::scenes::compare_totals(ps::scenes::measure_totals(sim), expected);
-    worst.pigment = std::max(worst.pigment, e.pigment);
-    worst.liquid_volume = std::max(worst.liquid_volume, e.liquid_volume);
+    worst.keep_worst(ps::scenes::compare_totals(ps::scenes::measure_totals(sim), expected));
   }
   const scene_type::figures fig = scene.measure(sim.absorption_policy().map());
   fmt::print(

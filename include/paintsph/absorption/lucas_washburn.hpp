@@ -549,11 +549,10 @@ class lucas_washburn {
           for (std::size_t q = 0; q < paper_ids_.size(); ++q)
             if (weights_[q] > 0) held += b.deposited[static_cast<std::size_t>(paper_ids_[q]) * b.pigment_count + k];
         // What the concentration can carry in the library scalar (rounded down): the mass moved, exactly.
-        const double mi = static_cast<double>(m[i]);
+        const double mi = static_cast<double>(m[i]), can = k < kb ? std::min(want, held) : want;
         const real before = c[k];
-        real after = static_cast<real>(static_cast<double>(before) + (k < kb ? std::min(want, held) : want) / mi);
-        if (mi * (static_cast<double>(after) - static_cast<double>(before)) > (k < kb ? std::min(want, held) : want))
-          after = std::nextafter(after, before);
+        real after = static_cast<real>(static_cast<double>(before) + can / mi);
+        if (mi * (static_cast<double>(after) - static_cast<double>(before)) > can) after = std::nextafter(after, before);
         const double lifted = mi * (static_cast<double>(after) - static_cast<double>(before));
         if (!(lifted > 0)) continue;
         const double scale = take * lifted / want;
