@@ -10,11 +10,11 @@
 #include <catch2/catch.hpp>
 
 #include <paintsph/absorption/paper_sheet.hpp>
+#include "absorption/sheet_strip.hpp"
 
 namespace ps = paintsph;
 namespace ab = paintsph::absorption;
 using ps::real;
-using ps::vec3;
 
 namespace {
 
@@ -26,20 +26,10 @@ constexpr double bloom_drop = 2e-3;  // radius of the clear water held at satura
 
 // A square sheet of `cells` x `cells` paper particles (one per map cell), at saturation `wetness` everywhere (0.1:
 // damp) and carrying a uniform wash of one pigment.
-struct damp_wash {
-  ps::boundary_set boundary;
-  std::vector<ps::paper_material> papers{1};
-  ab::paper_sheet sheet;
+struct damp_wash : sheet_strip::strip {
   double cell = 0;
-  explicit damp_wash(int cells, double wetness = 0.1) : cell(bloom_width / cells) {
-    papers[0].capillary_radius = real(1e-6);
-    papers[0].porosity = real(0.5);
-    papers[0].thickness = real(2e-4);
-    const real dx = static_cast<real>(cell);
-    for (int z = 0; z < cells; ++z)
-      for (int x = 0; x < cells; ++x)
-        boundary.add(vec3((real(x) + real(0.5)) * dx, -real(0.5) * dx, (real(z) + real(0.5)) * dx), ps::boundary_kind::paper, 0);
-    REQUIRE(sheet.init(boundary, papers, dx, dx, 1));
+  explicit damp_wash(int cells, double wetness = 0.1)
+      : strip(cells, cells, static_cast<real>(bloom_width / cells), real(2e-4)), cell(bloom_width / cells) {
     const double area = cell * cell;
     for (std::size_t c = 0; c < sheet.map().cell_count(); ++c) {
       sheet.add_taken(c, wetness * bloom_capacity * area, bloom_gamma_over_mu);

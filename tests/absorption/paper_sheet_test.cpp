@@ -8,34 +8,15 @@
 #include <catch2/catch.hpp>
 
 #include <paintsph/absorption/paper_sheet.hpp>
+#include "absorption/sheet_strip.hpp"
 
 namespace ps = paintsph;
 namespace ab = paintsph::absorption;
 using ps::real;
-using ps::vec3;
 
 namespace {
 
-// A sheet of `columns` x `rows` paper particles (one layer) of spacing `dx`, cells of one spacing.
-struct strip {
-  ps::boundary_set boundary;
-  std::vector<ps::paper_material> papers{1};
-  ab::paper_sheet sheet;
-  strip(int columns, int rows, real dx, real thickness) {
-    papers[0].capillary_radius = real(1e-6);
-    papers[0].porosity = real(0.5);
-    papers[0].thickness = thickness;
-    for (int z = 0; z < rows; ++z)
-      for (int x = 0; x < columns; ++x)
-        boundary.add(vec3((real(x) + real(0.5)) * dx, -real(0.5) * dx, (real(z) + real(0.5)) * dx), ps::boundary_kind::paper, 0);
-    REQUIRE(sheet.init(boundary, papers, dx, dx, 1));
-  }
-  double total() const {
-    double sum = 0;
-    for (std::size_t c = 0; c < sheet.map().cell_count(); ++c) sum += sheet.taken(c);
-    return sum * static_cast<double>(sheet.map().cell_area());
-  }
-};
+using sheet_strip::strip;
 
 constexpr double water_gamma_over_mu = 0.0728 / 1e-3;  // m/s
 
