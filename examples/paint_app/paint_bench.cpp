@@ -80,7 +80,7 @@ int main(int argc, char** argv) try {
   session.press_paint(0.5 + 0.3 * side, 0.5);
   session.set_pigment(1);
   double sim = 0, render = 0;
-  std::size_t substeps = 0, n_sum = 0, flagged = 0;
+  std::size_t substeps = 0, n_sum = 0, flagged = 0, corrections = 0;
   paintsph::stage_times times;
   const auto t0 = std::chrono::steady_clock::now();
   const std::clock_t c0 = std::clock();
@@ -90,6 +90,7 @@ int main(int argc, char** argv) try {
     const paint_app::frame_report r = session.step(1.0 / 60);
     sim += r.seconds;
     substeps += r.step.substeps;
+    corrections += r.step.pressure_iterations;
     flagged += r.step.pressure_not_converged || r.step.non_finite_state || r.step.dt_at_minimum ? 1 : 0;
     times.neighbors += r.step.times.neighbors;
     times.density += r.step.times.density;
@@ -110,9 +111,11 @@ int main(int argc, char** argv) try {
   const auto fr = static_cast<double>(frames);
   fmt::print(
       "paint_bench: {} with {} threads: {:.1f} frames/s of 1/60 s ({:.1f} ms per frame: simulation {:.1f} ms, render {:.1f} ms), "
-      "{:.1f} sub-steps per frame, {} particles laid, {:.0f} on average over {} frames, {} at the end\n",
+      "{:.1f} sub-steps per frame ({:.2f} pressure corrections each), {} particles laid, {:.0f} on average over {} frames, {} at the end\n",
       paint_app::name(paint), threads > 0 ? std::to_string(threads) : std::string("all"), fr / wall, 1e3 * wall / fr, 1e3 * sim / fr,
-      1e3 * render / fr, static_cast<double>(substeps) / fr, n0, static_cast<double>(n_sum) / fr, frames, session.particle_count());
+      1e3 * render / fr, static_cast<double>(substeps) / fr,
+      static_cast<double>(corrections) / static_cast<double>(std::max<std::size_t>(substeps, 1)), n0, static_cast<double>(n_sum) / fr,
+      frames, session.particle_count());
   fmt::print(
       "  per frame, ms: neighbours {:.1f}, density {:.1f}, pressure {:.1f}, viscosity + elasticity {:.1f}, diffusion {:.1f}, "
       "absorption + removal {:.1f}, integration {:.1f}\n",

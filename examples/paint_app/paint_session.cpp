@@ -100,12 +100,19 @@ any_sim make_sim(paint_kind k, const session_settings& st) {
       paper.thickness = real(0.02);  // scaled thick, so that the pores hold a few layers of paint
       ps::absorption::lucas_washburn::settings_type a;
       a.map_cell = static_cast<real>(st.pixel);
+      // The paper steps once per 1/60 s frame instead of every sub-step (its fronts are exact for any step; a puddle's
+      // soak times stay within 5% of Washburn's plus one interval, docs/validation.md): absorption and removal took
+      // 27 of 94 ms per frame, serially.
+      a.interval = real(1) / 60;
       b.settings(ss).add_paper(paper, plate(st)).absorption(a);
-      // Sub-steps twice the library's default limits (PCISPH's gravity limit 0.1 sqrt(h/g) = 1.7 ms and the force
-      // limit 0.2 sqrt(h/|a|)): the paint is a film two particles thick, far from the deep columns that made 0.05 the
-      // default, and paint_bench's 20k-particle frames ran unflagged at them (10 sub-steps per frame instead of 20).
+      // Sub-steps 2.4 times the library's default gravity limit (0.12 sqrt(h/g) = 2.1 ms) and twice its force limit
+      // (0.2 sqrt(h/|a|)), and a local compression of up to 3% accepted (the mean stays under 1%): the paint is a film
+      // two particles thick, far from the deep columns the defaults are for. paint_bench's frames ran unflagged at these
+      // (300 frames) with 3.3 instead of 4.5 pressure corrections per sub-step; at the library's 1% three of 300 frames
+      // reached the iteration cap.
       ps::pressure::pcisph::settings_type pc;
-      pc.gravity_dt_factor = real(0.1);
+      pc.gravity_dt_factor = real(0.12);
+      pc.max_tolerance = real(0.03);
       b.pressure(pc);
       ss.force_factor = real(0.2);
       b.settings(ss);
@@ -127,7 +134,8 @@ any_sim make_sim(paint_kind k, const session_settings& st) {
       m.name = "acrylic";
       m.kinematic_viscosity = real(0.002);
       m.elasticity = real(0.1);
-      // The watercolor's sub-step limits (see there): 10 sub-steps per frame instead of 25, no flagged frame.
+      // Sub-steps twice the library's default limits (PCISPH's gravity limit 0.1 sqrt(h/g) and the force limit
+      // 0.2 sqrt(h/|a|)): 10 sub-steps per frame instead of 25, no flagged frame.
       ps::pressure::pcisph::settings_type pc;
       pc.gravity_dt_factor = real(0.1);
       b.pressure(pc);

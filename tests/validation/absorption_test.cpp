@@ -240,6 +240,32 @@ TEST_CASE("puddle soak time follows Washburn's law and scales as N^2", "[absorpt
   }
 }
 
+TEST_CASE("puddle soak time with the paper stepping once per interval", "[absorption]") {
+  // The 4-layer puddle of the case above (T = 0.16 s, frames of T / 400, sub-steps of at most 1 ms) with the paper
+  // stepping every T / 40 (absorption settings.interval). The fronts are exact for any step, but between two paper
+  // steps the sheet shows the state of the last one: the soak-in times are those of the case above (within 5% of
+  // Washburn's) plus at most one interval, never earlier.
+  const real dx = real(1e-3);
+  const puddle_run every = soak_puddle(4, 8, dx);
+  ps::absorption::lucas_washburn::settings_type a;
+  a.interval = static_cast<real>(every.analytic / 40);
+  const puddle_run r = soak_puddle(4, 8, dx, a);
+  const double a50 = washburn_time(0.5, r.depth, r.phi, r.l0, r.k), a90 = washburn_time(0.9, r.depth, r.phi, r.l0, r.k);
+  const double e50 = r.drawn50 / a50 - 1, e90 = r.drawn90 / a90 - 1;
+  fmt::print(
+      "puddle 4 layers, paper interval {:.2f} ms (T = {:.4f} s): drawn 50% {:+.3f} (every sub-step {:+.3f}), 90% {:+.3f} ({:+.3f}); last "
+      "particle {:+.3f} T ({:+.3f} T); in intervals: 50% {:+.2f}, 90% {:+.2f}\n",
+      1e3 * static_cast<double>(a.interval), r.analytic, e50, every.drawn50 / a50 - 1, e90, every.drawn90 / a90 - 1,
+      r.last / r.analytic - 1, every.last / every.analytic - 1, (r.drawn50 - a50) / static_cast<double>(a.interval),
+      (r.drawn90 - a90) / static_cast<double>(a.interval));
+  const double iv = static_cast<double>(a.interval);
+  CHECK(e50 > -0.05);
+  CHECK(r.drawn50 - a50 < 0.05 * a50 + iv);
+  CHECK(e90 > -0.05);
+  CHECK(r.drawn90 - a90 < 0.05 * a90 + iv);
+  CHECK(std::abs(r.last - r.analytic) < 0.05 * r.analytic + iv);
+}
+
 TEST_CASE("puddle: the particles leave the fluid at most a layer behind the paper's front; the lag shrinks with the spacing",
           "[absorption]") {
   // A 4 mm deep puddle at 1 mm and 0.5 mm spacing (4 and 8 layers). The liquid leaves the fluid as whole

@@ -173,6 +173,12 @@ class lucas_washburn {
     /// The sheet dries: liquid that has soaked into the paper leaves its surface at this rate, m/s (volume per area and
     /// second), in [0, 0.01]; 0 = the paper stays wet (the default). A wash dries from wet to damp to dry.
     real paper_drying_rate = 0;
+    /// The paper steps at most this often, s, in [0, 1]; 0 = every sub-step (the default). With an interval the policy
+    /// waits until the sub-steps since its last step add up to it (to within 0.1%) and then takes them as one step of
+    /// that length: the l^2 fronts, the settling 1 - exp(-rate dt) and the wicking sub-cycles are exact for any step,
+    /// so what changes is that contact, standing and removal are sampled once per interval. A game or an app that
+    /// runs several sub-steps per frame pays for the paper once per frame (docs/validation.md "Paper interval").
+    real interval = 0;
 
     /// Throws config_error naming the field when out of range.
     void validate() const {
@@ -194,6 +200,7 @@ class lucas_washburn {
       validate::in_range("absorption.lift_rate", lift_rate, real(0), real(1e4));
       validate::in_range("absorption.wick_transport", wick_transport, real(0), real(1));
       validate::in_range("absorption.paper_drying_rate", paper_drying_rate, real(0), real(0.01));
+      validate::in_range("absorption.interval", interval, real(0), real(1));
       if (map_cell > 0 && map_cell < real(1e-7))  // the paper map's smallest cell (paper_map_spec::cell)
         validate::reject(
             config_error("absorption.map_cell", fmt::format("{}", map_cell), "0 (the particle spacing) or a value in [1e-07, 1] m"));
@@ -229,9 +236,45 @@ class lucas_washburn {
   /// Zeroes the totals.
   void reset_statistics() noexcept { stats_ = {}; }
 
-  /// Advances the paper's fronts, absorbs, wicks, deposits pigment and flags absorbed particles (file comment).
+  /// Advances the paper's fronts, absorbs, wicks, deposits pigment and flags absorbed particles (file comment), every
+  /// sub-step or, with settings.interval, once the sub-steps since the last paper step add up to the interval (the
+  /// statistics then describe the last paper step).
   template <class Ctx>
   void apply(Ctx& ctx) {
+    if (!(settings.interval > 0)) {
+      step_paper(ctx);
+      return;
+    }
+    waited_ += static_cast<double>(ctx.dt);
+    if (waited_ < static_cast<double>(settings.interval) * (1 - 1e-3)) return;
+    const real sub = ctx.dt;
+    ctx.dt = static_cast<real>(waited_);
+    waited_ = 0;
+    struct restore {
+      Ctx& c;
+      real dt;
+      ~restore() { c.dt = dt; }
+    } keep{ctx, sub};
+    step_paper(ctx);
+  }
+
+  /// Absorption adds no limit: the l^2 update is exact for any dt and wicking sub-cycles internally.
+  template <class Ctx>
+  [[nodiscard]] real max_dt(const Ctx&) const noexcept {
+    return no_dt_limit;
+  }
+
+  /// Lists what this policy carries from one sub-step to the next, for save_state() and restore_state()
+  /// (core/state_archive.hpp).
+  template <class Archive>
+  void state(Archive& a) {
+    a(sheet_, stats_, target_, state_, residue_, low_, demand_, offer_, waited_);
+  }
+
+ private:
+  // One step of the paper over ctx.dt (the file comment's steps 1-7).
+  template <class Ctx>
+  void step_paper(Ctx& ctx) {
     auto& f = ctx.fluid;
     auto& b = ctx.boundary;
     const std::size_t n = f.size();
@@ -440,20 +483,6 @@ class lucas_washburn {
     }
   }
 
-  /// Absorption adds no limit: the l^2 update is exact for any dt and wicking sub-cycles internally.
-  template <class Ctx>
-  [[nodiscard]] real max_dt(const Ctx&) const noexcept {
-    return no_dt_limit;
-  }
-
-  /// Lists what this policy carries from one sub-step to the next, for save_state() and restore_state()
-  /// (core/state_archive.hpp).
-  template <class Archive>
-  void state(Archive& a) {
-    a(sheet_, stats_, target_, state_, residue_, low_, demand_, offer_);
-  }
-
- private:
   static constexpr std::uint32_t none = std::numeric_limits<std::uint32_t>::max();
   static constexpr std::uint8_t gone = evaporation_pass::gone;  // state_ of a particle absorbed or dried in this sub-step
 
@@ -574,6 +603,7 @@ class lucas_washburn {
   evaporation_pass evaporation_;
   granulation granulation_;
   absorption_statistics stats_;
+  double waited_ = 0;  // s of sub-steps since the last paper step (settings.interval)
   std::vector<std::uint32_t> target_, paper_ids_;
   std::vector<std::uint8_t> state_;  // 1 = standing on absorbing paper, gone (2) = absorbed or dried in this sub-step
   std::vector<double> weights_, residue_;

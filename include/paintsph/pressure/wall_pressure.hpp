@@ -22,6 +22,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "paintsph/core/error.hpp"
@@ -55,12 +56,26 @@ class extrapolated_wall_pressure {
   template <class Ctx>
   void prepare(const Ctx& ctx) {
     const auto& b = ctx.boundary;
+    const auto& lists = ctx.boundary_neighbors;
     const std::size_t n = ctx.fluid.size(), nb = b.size();
     const auto x = ctx.fluid.positions();
     const auto rho = ctx.fluid.densities();
-    count_.assign(nb + 1, 0);
-    for (std::size_t i = 0; i < n; ++i)
-      for (const std::uint32_t k : ctx.boundary_neighbors.of(i)) ++count_[k + 1];
+    // The transpose has one result whatever the partition (each wall's fluid in ascending order), so the wall
+    // range is cut into one part per worker: each part scans every pair in fluid order and keeps its own walls'.
+    const std::size_t parts = std::clamp<std::size_t>(current_task_system().worker_count(), 1, 16);
+    const auto part_of = [&](std::size_t t) { return std::pair{nb * t / parts, nb * (t + 1) / parts}; };
+    const std::span<const std::uint32_t> pairs(lists.indices.data(), n > 0 ? lists.offsets[n] : 0);
+    count_.resize(nb + 1);
+    count_[0] = 0;
+    parallel_for_each(
+        parts,
+        [&](std::size_t t) {
+          const auto [k0, k1] = part_of(t);
+          std::fill(count_.begin() + static_cast<std::ptrdiff_t>(k0) + 1, count_.begin() + static_cast<std::ptrdiff_t>(k1) + 1, 0);
+          for (const std::uint32_t k : pairs)
+            if (k >= k0 && k < k1) ++count_[k + 1];
+        },
+        1);
     active_.clear();
     reserve_growing(active_, nb);
     for (std::size_t k = 0; k < nb; ++k)
@@ -71,16 +86,28 @@ class extrapolated_wall_pressure {
     reserve_growing(hydrostatic_, active_.size());
     fluid_.resize(count_[nb]);
     weight_.resize(count_[nb]);
-    fill_.assign(count_.begin(), count_.end() - 1);
-    for (std::size_t i = 0; i < n; ++i)
-      for (const std::uint32_t k : ctx.boundary_neighbors.of(i)) {
-        const std::uint32_t q = fill_[k]++;
-        fluid_[q] = static_cast<std::uint32_t>(i);
-        weight_[q] = ctx.kernel.value(ctx.separation(b.positions[k], x[i]).norm());
-      }
-    weight_sum_.assign(nb, real(0));
+    fill_.resize(nb);
+    weight_sum_.resize(nb);
+    pressures_.resize(nb);
+    parallel_for_each(
+        parts,
+        [&](std::size_t t) {
+          const auto [k0, k1] = part_of(t);
+          std::copy(count_.begin() + static_cast<std::ptrdiff_t>(k0), count_.begin() + static_cast<std::ptrdiff_t>(k1),
+                    fill_.begin() + static_cast<std::ptrdiff_t>(k0));
+          std::fill(weight_sum_.begin() + static_cast<std::ptrdiff_t>(k0), weight_sum_.begin() + static_cast<std::ptrdiff_t>(k1), real(0));
+          std::fill(pressures_.begin() + static_cast<std::ptrdiff_t>(k0), pressures_.begin() + static_cast<std::ptrdiff_t>(k1), real(0));
+          for (std::size_t i = 0; i < n; ++i)
+            for (std::uint32_t q = lists.offsets[i]; q < lists.offsets[i + 1]; ++q) {
+              const std::uint32_t k = pairs[q];
+              if (k < k0 || k >= k1) continue;
+              const std::uint32_t slot = fill_[k]++;
+              fluid_[slot] = static_cast<std::uint32_t>(i);
+              weight_[slot] = ctx.kernel.value(ctx.separation(b.positions[k], x[i]).norm());
+            }
+        },
+        1);
     hydrostatic_.resize(active_.size());
-    pressures_.assign(nb, real(0));
     parallel_for_each(active_.size(), [&](std::size_t a) {
       const std::uint32_t k = active_[a];
       real sw = 0;
