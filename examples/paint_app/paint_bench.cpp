@@ -81,12 +81,17 @@ int main(int argc, char** argv) try {
   session.set_pigment(1);
   double sim = 0, render = 0;
   std::size_t substeps = 0, n_sum = 0, flagged = 0, corrections = 0;
+  // The frames that start with at least half the particles laid (watercolor soaks in: its count falls), timed alone.
+  std::size_t heavy = 0;
+  double heavy_seconds = 0;
   paintsph::stage_times times;
   const auto t0 = std::chrono::steady_clock::now();
   const std::clock_t c0 = std::clock();
   for (long f = 0; f < frames; ++f) {
     const double phi = 2 * std::numbers::pi * static_cast<double>(f) / 120.0;
     session.move(0.5 + 0.3 * side * std::cos(phi), 0.5 + 0.3 * side * std::sin(phi));
+    const bool full = 2 * session.particle_count() >= n0;
+    const auto f0 = std::chrono::steady_clock::now();
     const paint_app::frame_report r = session.step(1.0 / 60);
     sim += r.seconds;
     substeps += r.step.substeps;
@@ -101,7 +106,12 @@ int main(int argc, char** argv) try {
     times.integrate += r.step.times.integrate;
     const auto r0 = std::chrono::steady_clock::now();
     (void)session.render();
-    render += std::chrono::duration<double>(std::chrono::steady_clock::now() - r0).count();
+    const auto f1 = std::chrono::steady_clock::now();
+    render += std::chrono::duration<double>(f1 - r0).count();
+    if (full) {
+      ++heavy;
+      heavy_seconds += std::chrono::duration<double>(f1 - f0).count();
+    }
     n_sum += session.particle_count();
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -127,6 +137,9 @@ int main(int argc, char** argv) try {
       "  processor time {:.1f} ms per frame: {:.1f} frames/s if each of the {} threads had a core to itself; {} frames flagged (pressure "
       "not converged, non-finite or dt at minimum)\n",
       1e3 * cpu / fr, fr / cpu * workers, workers, flagged);
+  if (heavy > 0)
+    fmt::print("  the {} frames that started with at least half the particles laid ({}): {:.1f} frames/s\n", heavy, (n0 + 1) / 2,
+               static_cast<double>(heavy) / heavy_seconds);
   return 0;
 } catch (const std::exception& e) {
   fmt::print(stderr, "paint_bench: {}\n", e.what());
