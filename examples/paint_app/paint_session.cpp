@@ -101,10 +101,13 @@ any_sim make_sim(paint_kind k, const session_settings& st) {
       ps::absorption::lucas_washburn::settings_type a;
       a.map_cell = static_cast<real>(st.pixel);
       // The paper steps once per 1/60 s frame instead of every sub-step (its fronts are exact for any step; a puddle's
-      // soak times stay within 5% of Washburn's plus one interval, docs/validation.md): absorption and removal took
-      // 27 of 94 ms per frame, serially.
+      // soak times stay within 5% of Washburn's plus one interval, docs/validation.md "Paper interval"): absorption and
+      // removal took 27 of 94 ms per frame, serially.
       a.interval = real(1) / 60;
-      b.settings(ss).add_paper(paper, plate(st)).absorption(a);
+      // Pigment diffusion too (D = 2e-6 m^2/s: over a frame the pigment spreads 0.3 mm, a fifth of a spacing).
+      ps::diffusion::fick::settings_type df;
+      df.interval = real(1) / 60;
+      b.settings(ss).add_paper(paper, plate(st)).absorption(a).diffusion(df);
       // Sub-steps 2.4 times the library's default gravity limit (0.12 sqrt(h/g) = 2.1 ms) and twice its force limit
       // (0.2 sqrt(h/|a|)), and a local compression of up to 3% accepted (the mean stays under 1%): the paint is a film
       // two particles thick, far from the deep columns the defaults are for. paint_bench's frames ran unflagged at these

@@ -18,6 +18,7 @@
 #include "paintsph/core/particle_set.hpp"
 #include "paintsph/core/shapes.hpp"
 #include "paintsph/core/state_hash.hpp"
+#include "paintsph/core/step_interval.hpp"
 #include "paintsph/core/storage.hpp"
 #include "paintsph/core/table1.hpp"
 #include "paintsph/core/task_system.hpp"

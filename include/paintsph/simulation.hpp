@@ -366,7 +366,7 @@ class basic_simulation {
 
   /// Format of save_state(); restore_state() refuses data of another format.
   // 2: classes with padding are saved member by member; 3: removed_outside(); 4: absorption_statistics::lifted_pigment;
-  // 5: the paper map's dried layers (glazing); 6: the absorption policy's interval clock (lucas_washburn settings.interval)
+  // 5: the paper map's dried layers (glazing); 6: the interval clocks of the absorption and diffusion policies (settings.interval)
   static constexpr std::uint32_t state_format = 6;
 
   /// Appends the state to `out` (a kept buffer's capacity is reused): the fluid and boundary particles (every

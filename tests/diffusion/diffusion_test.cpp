@@ -2,6 +2,7 @@
 // diffusion::fick. Known-answer validations are in tests/validation/diffusion_test.cpp.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -61,6 +62,14 @@ TEST_CASE("diffusion settings validation", "[diffusion]") {
   c = {};
   c.gradient_floor = 0;
   CHECK_THROWS_AS(c.validate(), ps::config_error);
+  for (const real bad : {real(-1e-3), real(2), std::nanf("")}) {
+    f = {};
+    f.interval = bad;
+    CHECK_THROWS_WITH(f.validate(), Catch::Contains("diffusion.interval"));
+    c = {};
+    c.interval = bad;
+    CHECK_THROWS_WITH(c.validate(), Catch::Contains("diffusion.interval"));
+  }
 
   // The builder runs validate() on the policy settings.
   using sim_t = ps::policies<ps::neighbor::uniform_grid, ps::pressure::pcisph, ps::viscosity::explicit_laplacian, ps::elasticity::none,
@@ -117,6 +126,40 @@ TEST_CASE("diffusion sub-cycles: ceil(dt / limit), same result as shorter flow s
   CHECK(cf.max_dt(ctx) == ps::no_dt_limit);
   cf.settings.subcycle = false;
   CHECK(cf.max_dt(ctx) == Approx(real(0.1) * h * h / cf.settings.max_diffusivity).epsilon(1e-5));
+}
+
+TEST_CASE("diffusion with an interval steps once per interval, as one step over it", "[diffusion][interval]") {
+  // Ten calls of 0.05 s with an interval of 0.25 s against two calls of 0.25 s: nothing moves between the due
+  // calls, and each due call diffuses over the five sub-steps since the last one (the same sub-cycles).
+  const auto compare = [](auto fa, const char* name) {
+    auto fb = fa;
+    fa.settings.interval = real(0.25);
+    auto a = small_cloud(), b = small_cloud();
+    std::vector<real> before(a.fluid.concentrations().begin(), a.fluid.concentrations().end());
+    for (int call = 1; call <= 10; ++call) {
+      auto ctx = a.context(real(0.05));
+      fa.apply(ctx);
+      const bool due = call % 5 == 0;
+      const std::vector<real> now(a.fluid.concentrations().begin(), a.fluid.concentrations().end());
+      CHECK((now == before) == !due);
+      CHECK(ctx.dt == real(0.05));  // the sub-step is the caller's again
+      before = now;
+    }
+    for (int call = 0; call < 2; ++call) {
+      auto ctx = b.context(real(0.25));
+      fb.apply(ctx);
+    }
+    CHECK(fa.total_subcycles() == fb.total_subcycles());
+    const auto ca = a.fluid.concentrations(), cb = b.fluid.concentrations();
+    real diff = 0;
+    for (std::size_t i = 0; i < ca.size(); ++i) diff = std::max(diff, std::abs(ca[i] - cb[i]));
+    INFO(name << ": largest difference " << diff);
+    CHECK(diff <= real(1e-6));
+  };
+  compare(ps::diffusion::fick{}, "fick");
+  ps::diffusion::curvature_fick cf;
+  cf.settings.max_diffusivity = real(1e-4);
+  compare(cf, "curvature_fick");
 }
 
 TEST_CASE("diffusion with no pigments, zero diffusivity, or zero dt does nothing", "[diffusion]") {
@@ -276,6 +319,13 @@ void two_blocks(const char* name, const typename Diffusion::settings_type& setti
 
 TEST_CASE("simulation with diffusion::fick: two touching blocks exchange pigment and conserve it", "[diffusion][simulation]") {
   two_blocks<ps::diffusion::fick>("fick", {});
+}
+
+TEST_CASE("simulation with diffusion::fick every frame: two touching blocks exchange pigment and conserve it",
+          "[diffusion][simulation][interval]") {
+  ps::diffusion::fick::settings_type st;
+  st.interval = real(0.01);  // one diffusion step per 0.01 s frame
+  two_blocks<ps::diffusion::fick>("fick, interval 0.01 s", st);
 }
 
 TEST_CASE("simulation with diffusion::curvature_fick: two touching blocks exchange pigment and conserve it", "[diffusion][simulation]") {

@@ -105,6 +105,7 @@
 #include "paintsph/absorption/paper_sheet.hpp"
 #include "paintsph/absorption/washburn.hpp"
 #include "paintsph/core/parallel.hpp"
+#include "paintsph/core/step_interval.hpp"
 #include "paintsph/policies.hpp"
 
 PAINTSPH_NAMESPACE_BEGIN
@@ -241,21 +242,7 @@ class lucas_washburn {
   /// statistics then describe the last paper step).
   template <class Ctx>
   void apply(Ctx& ctx) {
-    if (!(settings.interval > 0)) {
-      step_paper(ctx);
-      return;
-    }
-    waited_ += static_cast<double>(ctx.dt);
-    if (waited_ < static_cast<double>(settings.interval) * (1 - 1e-3)) return;
-    const real sub = ctx.dt;
-    ctx.dt = static_cast<real>(waited_);
-    waited_ = 0;
-    struct restore {
-      Ctx& c;
-      real dt;
-      ~restore() { c.dt = dt; }
-    } keep{ctx, sub};
-    step_paper(ctx);
+    run_at_interval(clock_, settings.interval, ctx, [&] { step_paper(ctx); });
   }
 
   /// Absorption adds no limit: the l^2 update is exact for any dt and wicking sub-cycles internally.
@@ -268,7 +255,7 @@ class lucas_washburn {
   /// (core/state_archive.hpp).
   template <class Archive>
   void state(Archive& a) {
-    a(sheet_, stats_, target_, state_, residue_, low_, demand_, offer_, waited_);
+    a(sheet_, stats_, target_, state_, residue_, low_, demand_, offer_, clock_);
   }
 
  private:
@@ -603,7 +590,7 @@ class lucas_washburn {
   evaporation_pass evaporation_;
   granulation granulation_;
   absorption_statistics stats_;
-  double waited_ = 0;  // s of sub-steps since the last paper step (settings.interval)
+  step_interval clock_;  // sub-steps since the last paper step (settings.interval)
   std::vector<std::uint32_t> target_, paper_ids_;
   std::vector<std::uint8_t> state_;  // 1 = standing on absorbing paper, gone (2) = absorbed or dried in this sub-step
   std::vector<double> weights_, residue_;

@@ -21,6 +21,7 @@
 #include <cstddef>
 #include <vector>
 
+#include "paintsph/core/step_interval.hpp"
 #include "paintsph/core/validate.hpp"
 #include "paintsph/diffusion/pairwise.hpp"
 #include "paintsph/policies.hpp"
@@ -38,14 +39,57 @@ class fick {
     real dt_factor = real(0.1);  ///< explicit limit dt <= dt_factor h^2 / D_max (h = support), dimensionless, in [1e-4, 0.5]
     bool renormalize = true;     ///< scale the Laplacian so that it is exact for quadratic fields (pairwise.hpp); off = plain Brookshaw sum
     bool subcycle = true;        ///< true: sub-cycle inside apply(); false: limit the flow step through max_dt()
+    /// Diffusion steps at most this often, s, in [0, 1]; 0 = every sub-step (the default). With an interval it waits
+    /// until the sub-steps since its last step add up to it and then diffuses over their sum (sub-cycled to the
+    /// explicit limit as always): the particles carry their pigment meanwhile (core/step_interval.hpp).
+    real interval = 0;
     /// Throws config_error when out of range.
-    void validate() const { validate::in_range("diffusion.dt_factor", dt_factor, real(1e-4), real(0.5)); }
+    void validate() const {
+      validate::in_range("diffusion.dt_factor", dt_factor, real(1e-4), real(0.5));
+      validate::in_range("diffusion.interval", interval, real(0), real(1));
+    }
   };
   settings_type settings;  ///< settings
 
-  /// Diffuses ctx.fluid's concentrations over ctx.dt seconds.
+  /// Diffuses ctx.fluid's concentrations over ctx.dt seconds (or, with settings.interval, over the sub-steps since the
+  /// last diffusion step once they add up to the interval).
   template <class Ctx>
   void apply(Ctx& ctx) {
+    run_at_interval(clock_, settings.interval, ctx, [&] { diffuse(ctx); });
+  }
+
+  /// In float builds, adds the particle field "diffusion.remainder" (one real per pigment) that carries each
+  /// update's rounding error to the next (add_carried); double builds need none. The builder calls it.
+  void add_fields(particle_set& f) { remainder_field_ = add_remainder_field(f); }
+
+  /// no_dt_limit when sub-cycling, else dt_factor h^2 / D_max, s.
+  template <class Ctx>
+  [[nodiscard]] real max_dt(const Ctx& ctx) const {
+    if (settings.subcycle || ctx.fluid.pigment_count() == 0) return no_dt_limit;
+    const real d_max = largest_diffusivity(ctx);
+    if (!(d_max > real(0))) return no_dt_limit;
+    const real h = ctx.kernel.support();
+    return settings.dt_factor * h * h / d_max;
+  }
+
+  /// The sub-cycle length limit dt_limit of the last diffusion step (0 when nothing diffused), s.
+  [[nodiscard]] real last_limit() const noexcept { return last_limit_; }
+  /// Sub-cycles taken by the last diffusion step (0 when nothing diffused).
+  [[nodiscard]] std::size_t last_subcycles() const noexcept { return last_subcycles_; }
+  /// Sub-cycles taken since construction.
+  [[nodiscard]] std::size_t total_subcycles() const noexcept { return total_subcycles_; }
+
+  /// Lists what this policy carries from one sub-step to the next, for save_state() and restore_state()
+  /// (core/state_archive.hpp).
+  template <class Archive>
+  void state(Archive& a) {
+    a(last_subcycles_, total_subcycles_, last_limit_, clock_);
+  }
+
+ private:
+  // One diffusion step over ctx.dt.
+  template <class Ctx>
+  void diffuse(Ctx& ctx) {
     auto& f = ctx.fluid;
     const std::size_t k = f.pigment_count();
     last_subcycles_ = 0;
@@ -67,35 +111,6 @@ class fick {
     run_subcycles(f.concentrations(), remainder_values(f, remainder_field_), nl, k, ctx.dt, limit);
   }
 
-  /// In float builds, adds the particle field "diffusion.remainder" (one real per pigment) that carries each
-  /// update's rounding error to the next (add_carried); double builds need none. The builder calls it.
-  void add_fields(particle_set& f) { remainder_field_ = add_remainder_field(f); }
-
-  /// no_dt_limit when sub-cycling, else dt_factor h^2 / D_max, s.
-  template <class Ctx>
-  [[nodiscard]] real max_dt(const Ctx& ctx) const {
-    if (settings.subcycle || ctx.fluid.pigment_count() == 0) return no_dt_limit;
-    const real d_max = largest_diffusivity(ctx);
-    if (!(d_max > real(0))) return no_dt_limit;
-    const real h = ctx.kernel.support();
-    return settings.dt_factor * h * h / d_max;
-  }
-
-  /// The sub-cycle length limit dt_limit of the last apply() (0 when nothing diffused), s.
-  [[nodiscard]] real last_limit() const noexcept { return last_limit_; }
-  /// Sub-cycles taken by the last apply() (0 when nothing diffused).
-  [[nodiscard]] std::size_t last_subcycles() const noexcept { return last_subcycles_; }
-  /// Sub-cycles taken since construction.
-  [[nodiscard]] std::size_t total_subcycles() const noexcept { return total_subcycles_; }
-
-  /// Lists what this policy carries from one sub-step to the next, for save_state() and restore_state()
-  /// (core/state_archive.hpp).
-  template <class Archive>
-  void state(Archive& a) {
-    a(last_subcycles_, total_subcycles_, last_limit_);
-  }
-
- private:
   template <class Ctx>
   static real largest_diffusivity(const Ctx& ctx) {
     real d = 0;
@@ -121,6 +136,7 @@ class fick {
   std::vector<real> diffusivity_, coef_, scratch_;
   std::size_t last_subcycles_ = 0, total_subcycles_ = 0;
   real last_limit_ = 0;
+  step_interval clock_;                                   // sub-steps since the last diffusion step (settings.interval)
   std::size_t remainder_field_ = particle_set::no_field;  // add_fields()
 };
 
