@@ -10,6 +10,7 @@
 #include <mutex>
 #include <span>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "paintsph/paintsph.hpp"
@@ -93,6 +94,7 @@ template <class P>
 std::unique_ptr<world_base> make_world(const psph_world_def& d) {
   const real s = static_cast<real>(d.spacing);
   ps::validate::in_range("psph_world_def.spacing", s, real(1e-4), real(1));
+  ps::validate::in_range("psph_world_def.slow_interval", d.slow_interval, 0.0f, 1.0f);
   ps::simulation_settings settings;
   settings.spacing = s;
   settings.gravity = v3(d.gravity);
@@ -115,6 +117,14 @@ std::unique_ptr<world_base> make_world(const psph_world_def& d) {
     ps::paper_material paper;
     paper.capillary_radius = real(1e-6);
     b.add_paper(paper, ps::shapes::box(vec3(lo.x(), lo.y() - 3 * s, lo.z()), vec3(hi.x(), lo.y(), hi.z())));
+    if constexpr (std::is_same_v<P, watercolor_bundle>) {
+      ps::absorption::lucas_washburn::settings_type a;
+      a.interval = static_cast<real>(d.slow_interval);
+      b.absorption(a);
+      ps::diffusion::fick::settings_type df;
+      df.interval = static_cast<real>(d.slow_interval);
+      b.diffusion(df);
+    }
   } else {
     if (d.preset == PSPH_PRESET_VISCOELASTIC) m.elasticity = static_cast<real>(d.elasticity);
     b.add_wall(ps::shapes::container(lo, hi, 3 * s));
@@ -182,6 +192,7 @@ psph_world_def psph_default_world_def(void) {
   d.run_tasks = nullptr;
   d.user_task_context = nullptr;
   d.worker_count = 1;
+  d.slow_interval = 0;
   return d;
 }
 

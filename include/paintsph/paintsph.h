@@ -54,6 +54,8 @@ typedef struct psph_world_def {
   psph_run_tasks_fn* run_tasks; /**< the host's task system; NULL (the default) = the library's oneTBB pool */
   void* user_task_context;      /**< passed to run_tasks */
   uint32_t worker_count;        /**< threads run_tasks may use at once, the caller's included (informational; 0 reads as 1) */
+  float slow_interval;          /**< watercolor preset: absorption and pigment diffusion step at most this often, s, in [0, 1];
+                                     0 (the default) = every sub-step, 1/60 = once per frame of a 60 Hz game */
 } psph_world_def;
 
 /** Flags of psph_step (bits of psph_step_result::flags). */

@@ -144,7 +144,54 @@ int main(void) {
     psph_destroy_world(a);
     psph_destroy_world(b);
   }
+  /* Watercolor with its paper and diffusion stepping once per frame: the same frames, unflagged, and the slow steps'
+     clock survives a checkpoint (a world restored between two of them steps on as the original does). */
+  {
+    psph_world_id a, b;
+    psph_step_result r;
+    void* state;
+    size_t size, n, i;
+    float *xa, *xb;
+    int same = 1;
+    def = psph_default_world_def();
+    def.preset = PSPH_PRESET_WATERCOLOR;
+    def.spacing = 0.02f;
+    def.slow_interval = 1.0f / 30;
+    a = psph_create_world(&def);
+    b = psph_create_world(&def);
+    CHECK(psph_world_is_valid(a) && psph_world_is_valid(b));
+    for (i = 0; i < 5; ++i) {
+      r = psph_step(a, 1.0 / 60, 0);
+      CHECK((r.flags & (PSPH_FLAG_NON_FINITE_STATE | PSPH_FLAG_PRESSURE_NOT_CONVERGED)) == 0);
+    }
+    size = psph_save_state(a, NULL, 0);
+    state = malloc(size);
+    CHECK(psph_save_state(a, state, size) == size);
+    CHECK(psph_restore_state(b, state, size));
+    for (i = 0; i < 5; ++i) {
+      psph_step(a, 1.0 / 60, 0);
+      psph_step(b, 1.0 / 60, 0);
+    }
+    n = psph_particle_count(a);
+    CHECK(n == psph_particle_count(b));
+    xa = malloc(3 * n * sizeof(float));
+    xb = malloc(3 * n * sizeof(float));
+    positions(a, xa, n);
+    positions(b, xb, n);
+    for (i = 0; i < 3 * n; ++i)
+      if (xa[i] != xb[i]) same = 0;
+    CHECK(same);
+    free(xa);
+    free(xb);
+    free(state);
+    psph_destroy_world(a);
+    psph_destroy_world(b);
+  }
   /* Bad definitions. */
+  def = psph_default_world_def();
+  def.slow_interval = -1.0f;
+  CHECK(!psph_world_is_valid(psph_create_world(&def)));
+  CHECK(strstr(psph_last_error(), "psph_world_def.slow_interval") != NULL);
   def = psph_default_world_def();
   def.spacing = -1.0f;
   CHECK(!psph_world_is_valid(psph_create_world(&def)));
