@@ -26,8 +26,6 @@ class step_interval {
     waited_ = 0;
     return step;
   }
-  /// Sub-step time since the last step, s.
-  [[nodiscard]] double waited() const noexcept { return waited_; }
 
   /// Lists the clock for save_state() and restore_state() (core/state_archive.hpp).
   template <class Archive>

@@ -37,7 +37,20 @@ static void run_tasks(size_t count, psph_task_body* body, void* body_context, vo
   if (half > 0) body(body_context, 0, half);
 }
 
-static void positions(psph_world_id w, float* out, size_t n) { CHECK(psph_get_positions(w, out, n) == n); }
+/* 1 when the two worlds hold the same number of particles at bitwise the same positions. */
+static int same_positions(psph_world_id a, psph_world_id b) {
+  size_t n = psph_particle_count(a), i;
+  float *xa, *xb;
+  int same = n == psph_particle_count(b);
+  xa = malloc(3 * n * sizeof(float));
+  xb = malloc(3 * n * sizeof(float));
+  if (psph_get_positions(a, xa, n) != n || psph_get_positions(b, xb, n) != n) same = 0;
+  for (i = 0; same && i < 3 * n; ++i)
+    if (xa[i] != xb[i]) same = 0;
+  free(xa);
+  free(xb);
+  return same;
+}
 
 int main(void) {
   psph_world_def def = psph_default_world_def();
@@ -114,9 +127,7 @@ int main(void) {
   /* A host task system gives the same particles as the default one. */
   {
     psph_world_id a, b;
-    size_t n, i;
-    float *xa, *xb;
-    int same = 1;
+    size_t i;
     def = psph_default_world_def();
     def.spacing = 0.01f;
     a = psph_create_world(&def);
@@ -130,17 +141,7 @@ int main(void) {
       psph_step(b, 1.0 / 60, 0);
     }
     CHECK(task_runs > 0);
-    n = psph_particle_count(a);
-    CHECK(n == psph_particle_count(b));
-    xa = malloc(3 * n * sizeof(float));
-    xb = malloc(3 * n * sizeof(float));
-    positions(a, xa, n);
-    positions(b, xb, n);
-    for (i = 0; i < 3 * n; ++i)
-      if (xa[i] != xb[i]) same = 0;
-    CHECK(same);
-    free(xa);
-    free(xb);
+    CHECK(same_positions(a, b));
     psph_destroy_world(a);
     psph_destroy_world(b);
   }
@@ -150,9 +151,7 @@ int main(void) {
     psph_world_id a, b;
     psph_step_result r;
     void* state;
-    size_t size, n, i;
-    float *xa, *xb;
-    int same = 1;
+    size_t size, i;
     def = psph_default_world_def();
     def.preset = PSPH_PRESET_WATERCOLOR;
     def.spacing = 0.02f;
@@ -172,17 +171,7 @@ int main(void) {
       psph_step(a, 1.0 / 60, 0);
       psph_step(b, 1.0 / 60, 0);
     }
-    n = psph_particle_count(a);
-    CHECK(n == psph_particle_count(b));
-    xa = malloc(3 * n * sizeof(float));
-    xb = malloc(3 * n * sizeof(float));
-    positions(a, xa, n);
-    positions(b, xb, n);
-    for (i = 0; i < 3 * n; ++i)
-      if (xa[i] != xb[i]) same = 0;
-    CHECK(same);
-    free(xa);
-    free(xb);
+    CHECK(same_positions(a, b));
     free(state);
     psph_destroy_world(a);
     psph_destroy_world(b);
