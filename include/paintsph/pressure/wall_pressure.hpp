@@ -71,7 +71,7 @@ class extrapolated_wall_pressure {
         parts,
         [&](std::size_t t) {
           const auto [k0, k1] = part_of(t);
-          std::fill(count_.begin() + static_cast<std::ptrdiff_t>(k0) + 1, count_.begin() + static_cast<std::ptrdiff_t>(k1) + 1, 0);
+          std::fill(count_.data() + k0 + 1, count_.data() + k1 + 1, 0);
           for (const std::uint32_t k : pairs)
             if (k >= k0 && k < k1) ++count_[k + 1];
         },
@@ -93,10 +93,9 @@ class extrapolated_wall_pressure {
         parts,
         [&](std::size_t t) {
           const auto [k0, k1] = part_of(t);
-          std::copy(count_.begin() + static_cast<std::ptrdiff_t>(k0), count_.begin() + static_cast<std::ptrdiff_t>(k1),
-                    fill_.begin() + static_cast<std::ptrdiff_t>(k0));
-          std::fill(weight_sum_.begin() + static_cast<std::ptrdiff_t>(k0), weight_sum_.begin() + static_cast<std::ptrdiff_t>(k1), real(0));
-          std::fill(pressures_.begin() + static_cast<std::ptrdiff_t>(k0), pressures_.begin() + static_cast<std::ptrdiff_t>(k1), real(0));
+          std::copy(count_.data() + k0, count_.data() + k1, fill_.data() + k0);
+          std::fill(weight_sum_.data() + k0, weight_sum_.data() + k1, real(0));
+          std::fill(pressures_.data() + k0, pressures_.data() + k1, real(0));
           for (std::size_t i = 0; i < n; ++i)
             for (std::uint32_t q = lists.offsets[i]; q < lists.offsets[i + 1]; ++q) {
               const std::uint32_t k = pairs[q];
