@@ -111,8 +111,9 @@ TEST_CASE("evaporation: a drying drop leaves a ring of pigment", "[absorption][e
   const auto& map = sim.absorption_policy().map();
   const ring r = measure_ring(map);
   fmt::print(
-      "drying drop: {} particles dried in {:.2f} s, deposit radius {:.2f} mm, pigment outer 20% / centre {:.2f} ({:.3e} / {:.3e} kg/m^2)\n",
-      st.dried, t, r.radius * 1e3, r.ratio(), r.outer, r.centre);
+      "drying drop: {} particles dried in {:.2f} s, deposit radius {:.2f} mm, pigment outer 20% / centre {:.2f} ({:.3e} / {:.3e} kg/m^2), "
+      "pigment on the map / in the drop - 1: {:.2e}, {:.2e}\n",
+      st.dried, t, r.radius * 1e3, r.ratio(), r.outer, r.centre, map.total_pigment(0) / p0 - 1, map.total_pigment(1) / q0 - 1);
   CHECK(sim.particles().size() == 0);
   CHECK(st.dried == n0);
   CHECK(st.absorbed == 0);

@@ -214,7 +214,11 @@ class evaporation_pass {
       const auto mass = static_cast<real>(std::max(in[0], 0.0));
       into_air += static_cast<double>(loss_[i]);
       const auto ci = f.concentration(i);
-      for (std::size_t k = 0; k < kp; ++k) ci[k] = mass > 0 ? static_cast<real>(std::max(in[k + 1], 0.0) / in[0]) : real(0);
+      // Over the stored (rounded) mass, so that mass x concentration keeps the pigment: over the exact one, the
+      // float rounding of every mass update moved every pigment of the particle the same way (a drying drop's
+      // pigment drifted 1.1e-5 over 2 s in the float build, 7e-15 in the double one).
+      for (std::size_t k = 0; k < kp; ++k)
+        ci[k] = mass > 0 ? static_cast<real>(std::max(in[k + 1], 0.0) / static_cast<double>(mass)) : real(0);
       m[i] = mass;
       if (mass - binder_of(liquid) >= s.remove_fraction * liquid.rest_density * nominal) continue;
       state[i] = gone;
@@ -246,9 +250,11 @@ class evaporation_pass {
         if (!(share > 0)) continue;
         const auto cj = f.concentration(j);
         const double mj = static_cast<double>(m[j]), dm = static_cast<double>(share * m[i]);
+        const auto merged = static_cast<real>(mj + dm);  // the concentration is over this stored mass, as above
+        if (!(merged > 0)) continue;                     // nothing to mix (both massless)
         for (std::size_t k = 0; k < kp; ++k)
-          cj[k] = static_cast<real>((static_cast<double>(cj[k]) * mj + static_cast<double>(ci[k]) * dm) / (mj + dm));
-        m[j] = static_cast<real>(mj + dm);
+          cj[k] = static_cast<real>((static_cast<double>(cj[k]) * mj + static_cast<double>(ci[k]) * dm) / static_cast<double>(merged));
+        m[j] = merged;
       }
       for (std::size_t k = 0; k < kp; ++k) ci[k] = 0;
       m[i] = 0;
