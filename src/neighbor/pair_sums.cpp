@@ -21,6 +21,10 @@
 #include <cmath>
 #include <vector>
 
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
+
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && defined(__linux__) && !defined(__AVX2__)
 #define PAINTSPH_PAIR_SUMS_X86 1
 #else
@@ -50,6 +54,7 @@ struct density_view {
   const std::uint16_t* material;
   const fluid_material* table;
   real inv_h, sigma, w0;
+  int fluid_count, boundary_count;  // particles in x and xb
 };
 
 struct pressure_view {
@@ -218,27 +223,370 @@ template <pressure_term Term>
   }
 }
 
+// What a variant needs of a viscosity sum.
+struct viscosity_view {
+  density_view d;
+  const real* u;    // fluid velocities, 3 per particle
+  const real* rho;  // densities
+  const real* nu;   // kinematic viscosity of every fluid particle, or null when every material has nu0
+  const real* ub;   // boundary velocities, 3 per particle
+  real nu0;         // the common viscosity (nu null), m^2/s
+  real wall;        // wall friction (0: no wall term)
+  real neg_factor;  // -K
+  real eta2;        // 0.01 h^2, m^2
+  real h2;          // h^2, m^2
+};
+
+// The scalars of particle i that its pair terms read.
+struct viscous_particle {
+  real x, y, z, ux, uy, uz;
+  real rho;   // rho_i
+  real nu;    // nu_i (fluid pairs average it with nu_j unless the viscosity is uniform)
+  real wall;  // wall friction nu_i (wall pairs)
+};
+
+// Kinds of viscous pair: fluid with per-particle viscosities, fluid with one viscosity, wall.
+enum class viscous_term { fluid, uniform_fluid, wall };
+
+// One neighbour's central viscous term (viscosity_acceleration() in pair_sums.hpp), subtracted from (ax, ay, az).
+template <viscous_term Term>
+[[gnu::always_inline]] inline void viscous_pair(real& ax, real& ay, real& az, const viscosity_view& v, const real* xs, const real* us,
+                                                const real* w, const viscous_particle& pi, int j, real inv_h, real dw_scale) {
+  const int j3 = 3 * j;
+  const real dx = pi.x - xs[j3], dy = pi.y - xs[j3 + 1], dz = pi.z - xs[j3 + 2];
+  const real r2 = dx * dx + dy * dy + dz * dz;
+  const bool inside = r2 > real(0) && r2 < v.h2;
+  const real r = std::sqrt(r2);
+  const real q = r * inv_h;
+  const real t = clamp_positive(real(1) - q), s = clamp_positive(real(0.5) - q);
+  const real dw = dw_scale * (real(24) * s * s - real(6) * t * t);
+  const real dot = dx * (pi.ux - us[j3]) + dy * (pi.uy - us[j3 + 1]) + dz * (pi.uz - us[j3 + 2]);
+  real num, den;
+  if constexpr (Term == viscous_term::wall) {
+    num = pi.wall * w[j] * (v.neg_factor * dw) * dot;
+    den = r * (r2 + v.eta2);
+  } else {
+    const real nu = Term == viscous_term::fluid ? real(0.5) * (pi.nu + v.nu[j]) : v.nu0;
+    num = nu * (real(2) * w[j]) * (v.neg_factor * dw) * dot;
+    den = (pi.rho + v.rho[j]) * (r * (r2 + v.eta2));
+  }
+  const real c_inside = num / (inside ? den : real(1));  // computed in every lane, as in gradient_term
+  const real c = inside ? c_inside : real(0);
+  ax -= c * dx;
+  ay -= c * dy;
+  az -= c * dz;
+}
+
+template <viscous_term Term>
+[[gnu::always_inline]] inline void viscous_lanes(real (&px)[lanes], real (&py)[lanes], real (&pz)[lanes], const viscosity_view& v,
+                                                 const real* xs, int /*xs_count*/, const real* us, const real* w,
+                                                 const viscous_particle& pi, const std::uint32_t* nb, std::size_t count) {
+  const real inv_h = v.d.inv_h, dw_scale = v.d.sigma * v.d.inv_h;
+  std::size_t t = 0;
+  for (; t + lanes <= count; t += lanes)
+    for (std::size_t u = 0; u < lanes; ++u)
+      viscous_pair<Term>(px[u], py[u], pz[u], v, xs, us, w, pi, static_cast<int>(nb[t + u]), inv_h, dw_scale);
+  for (std::size_t u = 0; t < count; ++t, ++u)
+    viscous_pair<Term>(px[u], py[u], pz[u], v, xs, us, w, pi, static_cast<int>(nb[t]), inv_h, dw_scale);
+}
+
+[[gnu::always_inline]] inline viscous_particle viscous_particle_of(const viscosity_view& v, std::size_t i) {
+  const real nu = v.nu != nullptr ? v.nu[i] : v.nu0;
+  return viscous_particle{v.d.x[3 * i], v.d.x[3 * i + 1], v.d.x[3 * i + 2], v.u[3 * i], v.u[3 * i + 1], v.u[3 * i + 2], v.rho[i],
+                          nu,           v.wall * nu};
+}
+
+// out_i += (fluid lanes) + (wall lanes), each set of lanes pairwise. Lanes<Term>::run is the lane loop
+// (viscous_lanes, or a variant's own with the same operations); it is a macro argument so that each variant's
+// loop is compiled inside the variant's function, for its instruction set.
+#define PAINTSPH_VISCOSITY_BODY(LANES)                                                                                 \
+  const density_view& d = v.d;                                                                                         \
+  for (std::size_t i = b; i != e; ++i) {                                                                               \
+    const viscous_particle pi = viscous_particle_of(v, i);                                                             \
+    real fx[lanes] = {}, fy[lanes] = {}, fz[lanes] = {};                                                               \
+    real wx[lanes] = {}, wy[lanes] = {}, wz[lanes] = {};                                                               \
+    const std::uint32_t* nf = d.ff_indices + d.ff_offsets[i];                                                          \
+    const std::size_t nf_count = d.ff_offsets[i + 1] - d.ff_offsets[i];                                                \
+    if (v.nu != nullptr) {                                                                                             \
+      LANES<viscous_term::fluid>(fx, fy, fz, v, d.x, d.fluid_count, v.u, d.m, pi, nf, nf_count);                       \
+    } else {                                                                                                           \
+      LANES<viscous_term::uniform_fluid>(fx, fy, fz, v, d.x, d.fluid_count, v.u, d.m, pi, nf, nf_count);               \
+    }                                                                                                                  \
+    if (v.wall > real(0))                                                                                              \
+      LANES<viscous_term::wall>(wx, wy, wz, v, d.xb, d.boundary_count, v.ub, d.vb, pi, d.fb_indices + d.fb_offsets[i], \
+                                d.fb_offsets[i + 1] - d.fb_offsets[i]);                                                \
+    real* o = out + 3 * i;                                                                                             \
+    o[0] += lane_total(fx) + lane_total(wx);                                                                           \
+    o[1] += lane_total(fy) + lane_total(wy);                                                                           \
+    o[2] += lane_total(fz) + lane_total(wz);                                                                           \
+  }
+
+[[gnu::always_inline]] inline void viscosity_body(const viscosity_view& v, real* out, std::size_t b, std::size_t e) {
+  PAINTSPH_VISCOSITY_BODY(viscous_lanes)
+}
+
 using density_fn = void (*)(const density_view&, real*, bool, std::size_t, std::size_t);
 using pressure_fn = void (*)(const pressure_view&, real*, bool, std::size_t, std::size_t);
+using viscosity_fn = void (*)(const viscosity_view&, real*, std::size_t, std::size_t);
 
 void density_baseline(const density_view& v, real* out, bool subtract, std::size_t b, std::size_t e) {
   density_body(v, out, subtract, b, e);
 }
 void pressure_baseline(const pressure_view& v, real* out, bool add, std::size_t b, std::size_t e) { pressure_body(v, out, add, b, e); }
+void viscosity_baseline(const viscosity_view& v, real* out, std::size_t b, std::size_t e) { viscosity_body(v, out, b, e); }
 
-#if PAINTSPH_PAIR_SUMS_X86
+#if PAINTSPH_PAIR_SUMS_X86 && !PAINTSPH_DOUBLE
+// The AVX2 variant of the float build, in intrinsics: the same operations as the bodies above, lane for lane (no fused multiply-add,
+// the same order, the same selects), so its results are the baseline's bits. What differs is how a block of eight
+// neighbours is read: each position is one unaligned 16-byte load (x, y, z and a fourth value that is not used),
+// and the eight are transposed into x, y and z vectors with shuffles, where the auto-vectorised loop gathered x, y
+// and z separately. Only the per-neighbour scalars (mass, volume, p / rho^2, wall pressure) are gathered.
+namespace avx2 {
+
+// (x, y, z, -) of particle j; the last particle's 16 bytes would pass the array's end, so its fourth value is 0.
+__attribute__((target("avx2"), always_inline)) inline __m128 position(const real* xs, int j, int count) {
+  const real* p = xs + 3 * j;
+  return j + 1 < count ? _mm_loadu_ps(p) : _mm_setr_ps(p[0], p[1], p[2], real(0));
+}
+
+struct triple {
+  __m256 x, y, z;
+};
+
+// The vec3s xs[nb[u]] of eight neighbours, neighbour u in lane u: four pairs of 16-byte loads transposed.
+__attribute__((target("avx2"), always_inline)) inline triple load8(const real* xs, int count, const std::uint32_t* nb) {
+  const auto at = [&](int u) { return position(xs, static_cast<int>(nb[u]), count); };
+  const __m256 r0 = _mm256_set_m128(at(4), at(0)), r1 = _mm256_set_m128(at(5), at(1));
+  const __m256 r2 = _mm256_set_m128(at(6), at(2)), r3 = _mm256_set_m128(at(7), at(3));
+  const __m256 t0 = _mm256_unpacklo_ps(r0, r1), t1 = _mm256_unpacklo_ps(r2, r3);  // x0 x1 y0 y1 | x4 x5 y4 y5, ...
+  const __m256 t2 = _mm256_unpackhi_ps(r0, r1), t3 = _mm256_unpackhi_ps(r2, r3);  // z0 z1 - - | z4 z5 - -, ...
+  return triple{_mm256_shuffle_ps(t0, t1, _MM_SHUFFLE(1, 0, 1, 0)), _mm256_shuffle_ps(t0, t1, _MM_SHUFFLE(3, 2, 3, 2)),
+                _mm256_shuffle_ps(t2, t3, _MM_SHUFFLE(1, 0, 1, 0))};
+}
+
+struct block {
+  __m256 dx, dy, dz;  // x_i - x_j of the eight neighbours
+  __m256i j;          // their indices
+};
+
+// The separations of neighbours nb[0 .. 8) from (xi, yi, zi), neighbour u in lane u.
+__attribute__((target("avx2"), always_inline)) inline block separations(const real* xs, int count, const std::uint32_t* nb, __m256 xi,
+                                                                        __m256 yi, __m256 zi) {
+  const triple x = load8(xs, count, nb);
+  return block{_mm256_sub_ps(xi, x.x), _mm256_sub_ps(yi, x.y), _mm256_sub_ps(zi, x.z),
+               _mm256_loadu_si256(reinterpret_cast<const __m256i*>(nb))};
+}
+
+// clamp_positive(a): a < 0 ? 0 : a is max(0, a) with 0 as the first operand (vmaxps returns the second operand
+// unless the first is greater, as the select does for -0 and NaN).
+__attribute__((target("avx2"), always_inline)) inline __m256 positive(__m256 a) { return _mm256_max_ps(_mm256_setzero_ps(), a); }
+
+// ((dx dx + dy dy) + dz dz)
+__attribute__((target("avx2"), always_inline)) inline __m256 squared_norm(const block& b) {
+  return _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(b.dx, b.dx), _mm256_mul_ps(b.dy, b.dy)), _mm256_mul_ps(b.dz, b.dz));
+}
+
+// part += weight(j) W(|x_i - x_j|) over whole blocks of eight, then the rest as density_lanes does it.
+template <bool Boundary>
+__attribute__((target("avx2"), always_inline)) inline void density_lanes(real (&part)[lanes], const real* xs, int xs_count, const real* w,
+                                                                         real scale, const std::uint32_t* nb, std::size_t count, real xi,
+                                                                         real yi, real zi, real inv_h, real sigma) {
+  const __m256 vx = _mm256_set1_ps(xi), vy = _mm256_set1_ps(yi), vz = _mm256_set1_ps(zi);
+  const __m256 vinv_h = _mm256_set1_ps(inv_h), vsigma = _mm256_set1_ps(sigma), vscale = _mm256_set1_ps(scale);
+  const __m256 one = _mm256_set1_ps(1), half = _mm256_set1_ps(0.5F), two = _mm256_set1_ps(2), eight = _mm256_set1_ps(8);
+  __m256 acc = _mm256_loadu_ps(part);
+  std::size_t t = 0;
+  for (; t + lanes <= count; t += lanes) {
+    const block b = separations(xs, xs_count, nb + t, vx, vy, vz);
+    const __m256 q = _mm256_mul_ps(_mm256_sqrt_ps(squared_norm(b)), vinv_h);
+    const __m256 a = positive(_mm256_sub_ps(one, q)), u = positive(_mm256_sub_ps(half, q));
+    const __m256 kernel = _mm256_mul_ps(vsigma, _mm256_sub_ps(_mm256_mul_ps(_mm256_mul_ps(_mm256_mul_ps(two, a), a), a),
+                                                              _mm256_mul_ps(_mm256_mul_ps(_mm256_mul_ps(eight, u), u), u)));
+    __m256 weight = _mm256_i32gather_ps(w, b.j, 4);
+    if constexpr (Boundary) weight = _mm256_mul_ps(vscale, weight);
+    acc = _mm256_add_ps(acc, _mm256_mul_ps(weight, kernel));
+  }
+  _mm256_storeu_ps(part, acc);
+  neighbor::density_lanes<Boundary>(part, xs, w, scale, nb + t, count - t, xi, yi, zi, inv_h, sigma);
+}
+
+__attribute__((target("avx2"))) void density(const density_view& v, real* out, bool subtract, std::size_t b, std::size_t e) {
+  for (std::size_t i = b; i != e; ++i) {
+    const real xi = v.x[3 * i], yi = v.x[3 * i + 1], zi = v.x[3 * i + 2];
+    const real r0 = v.table[v.material[i]].rest_density;
+    real fluid[lanes] = {}, wall[lanes] = {};
+    density_lanes<false>(fluid, v.x, v.fluid_count, v.m, real(1), v.ff_indices + v.ff_offsets[i], v.ff_offsets[i + 1] - v.ff_offsets[i], xi,
+                         yi, zi, v.inv_h, v.sigma);
+    density_lanes<true>(wall, v.xb, v.boundary_count, v.vb, r0, v.fb_indices + v.fb_offsets[i], v.fb_offsets[i + 1] - v.fb_offsets[i], xi,
+                        yi, zi, v.inv_h, v.sigma);
+    const real d = v.m[i] * v.w0 + lane_total(fluid) + lane_total(wall);
+    out[i] = subtract ? d - r0 : d;
+  }
+}
+
+// px -= coefficient grad W over whole blocks of eight (gradient_term's operations), then the rest as
+// gradient_lanes does it.
+template <pressure_term Term>
+__attribute__((target("avx2"), always_inline)) inline void gradient_lanes(real (&px)[lanes], real (&py)[lanes], real (&pz)[lanes],
+                                                                          const real* xs, int xs_count, const pressure_coefficients& c,
+                                                                          const std::uint32_t* nb, std::size_t count, real xi, real yi,
+                                                                          real zi, real inv_h, real sigma, real h2) {
+  const __m256 vx = _mm256_set1_ps(xi), vy = _mm256_set1_ps(yi), vz = _mm256_set1_ps(zi);
+  const __m256 vinv_h = _mm256_set1_ps(inv_h), vdw = _mm256_set1_ps(sigma * inv_h), vh2 = _mm256_set1_ps(h2);
+  const __m256 zero = _mm256_setzero_ps(), one = _mm256_set1_ps(1), half = _mm256_set1_ps(0.5F);
+  const __m256 c24 = _mm256_set1_ps(24), c6 = _mm256_set1_ps(6);
+  const __m256 pi = _mm256_set1_ps(c.pi), r0 = _mm256_set1_ps(c.r0), inv_r02 = _mm256_set1_ps(c.inv_r02);
+  __m256 ax = _mm256_loadu_ps(px), ay = _mm256_loadu_ps(py), az = _mm256_loadu_ps(pz);
+  std::size_t t = 0;
+  for (; t + lanes <= count; t += lanes) {
+    const block b = separations(xs, xs_count, nb + t, vx, vy, vz);
+    const __m256 r2 = squared_norm(b);
+    const __m256 inside = _mm256_and_ps(_mm256_cmp_ps(r2, zero, _CMP_GT_OQ), _mm256_cmp_ps(r2, vh2, _CMP_LT_OQ));
+    const __m256 r = _mm256_sqrt_ps(r2);
+    const __m256 q = _mm256_mul_ps(r, vinv_h);
+    const __m256 a = positive(_mm256_sub_ps(one, q)), s = positive(_mm256_sub_ps(half, q));
+    const __m256 dw = _mm256_mul_ps(vdw, _mm256_sub_ps(_mm256_mul_ps(_mm256_mul_ps(c24, s), s), _mm256_mul_ps(_mm256_mul_ps(c6, a), a)));
+    const __m256 f = _mm256_and_ps(inside, _mm256_div_ps(dw, _mm256_blendv_ps(one, r, inside)));
+    const __m256 wa = _mm256_i32gather_ps(c.a, b.j, 4);
+    __m256 k;
+    if constexpr (Term == pressure_term::fluid) {
+      k = _mm256_mul_ps(wa, _mm256_add_ps(pi, _mm256_i32gather_ps(c.b, b.j, 4)));
+    } else if constexpr (Term == pressure_term::mirrored_wall) {
+      k = _mm256_mul_ps(_mm256_mul_ps(r0, wa), pi);
+    } else {
+      k = _mm256_mul_ps(_mm256_mul_ps(r0, wa), _mm256_add_ps(pi, _mm256_mul_ps(_mm256_i32gather_ps(c.b, b.j, 4), inv_r02)));
+    }
+    ax = _mm256_sub_ps(ax, _mm256_mul_ps(k, _mm256_mul_ps(b.dx, f)));
+    ay = _mm256_sub_ps(ay, _mm256_mul_ps(k, _mm256_mul_ps(b.dy, f)));
+    az = _mm256_sub_ps(az, _mm256_mul_ps(k, _mm256_mul_ps(b.dz, f)));
+  }
+  _mm256_storeu_ps(px, ax);
+  _mm256_storeu_ps(py, ay);
+  _mm256_storeu_ps(pz, az);
+  neighbor::gradient_lanes<Term>(px, py, pz, xs, c, nb + t, count - t, xi, yi, zi, inv_h, sigma, h2);
+}
+
+__attribute__((target("avx2"))) void pressure(const pressure_view& v, real* out, bool add, std::size_t b, std::size_t e) {
+  const density_view& d = v.d;
+  for (std::size_t i = b; i != e; ++i) {
+    const real xi = d.x[3 * i], yi = d.x[3 * i + 1], zi = d.x[3 * i + 2];
+    const real pi = v.p[i] / (v.rho[i] * v.rho[i]);
+    const real r0 = d.table[d.material[i]].rest_density;
+    real fx[lanes] = {}, fy[lanes] = {}, fz[lanes] = {};
+    real wx[lanes] = {}, wy[lanes] = {}, wz[lanes] = {};
+    const pressure_coefficients fc{d.m, v.p_rho2, pi, real(0), real(0)};
+    gradient_lanes<pressure_term::fluid>(fx, fy, fz, d.x, d.fluid_count, fc, d.ff_indices + d.ff_offsets[i],
+                                         d.ff_offsets[i + 1] - d.ff_offsets[i], xi, yi, zi, d.inv_h, d.sigma, v.h2);
+    const std::uint32_t* nb = d.fb_indices + d.fb_offsets[i];
+    const std::size_t nb_count = d.fb_offsets[i + 1] - d.fb_offsets[i];
+    if (v.pw != nullptr) {
+      const pressure_coefficients wc{d.vb, v.pw, pi, r0, real(1) / (r0 * r0)};
+      gradient_lanes<pressure_term::extrapolated_wall>(wx, wy, wz, d.xb, d.boundary_count, wc, nb, nb_count, xi, yi, zi, d.inv_h, d.sigma,
+                                                       v.h2);
+    } else {
+      const pressure_coefficients wc{d.vb, nullptr, pi, real(2) * r0, real(0)};
+      gradient_lanes<pressure_term::mirrored_wall>(wx, wy, wz, d.xb, d.boundary_count, wc, nb, nb_count, xi, yi, zi, d.inv_h, d.sigma,
+                                                   v.h2);
+    }
+    const real ax = lane_total(fx) + lane_total(wx), ay = lane_total(fy) + lane_total(wy), az = lane_total(fz) + lane_total(wz);
+    real* o = out + 3 * i;
+    if (add) {
+      o[0] += ax;
+      o[1] += ay;
+      o[2] += az;
+    } else {
+      o[0] = ax;
+      o[1] = ay;
+      o[2] = az;
+    }
+  }
+}
+
+// The central viscous terms over whole blocks of eight (viscous_pair's operations), then the rest as
+// viscous_lanes does it.
+template <viscous_term Term>
+__attribute__((target("avx2"), always_inline)) inline void viscous_lanes(real (&px)[lanes], real (&py)[lanes], real (&pz)[lanes],
+                                                                         const viscosity_view& v, const real* xs, int xs_count,
+                                                                         const real* us, const real* w, const viscous_particle& pi,
+                                                                         const std::uint32_t* nb, std::size_t count) {
+  const __m256 vx = _mm256_set1_ps(pi.x), vy = _mm256_set1_ps(pi.y), vz = _mm256_set1_ps(pi.z);
+  const __m256 ux = _mm256_set1_ps(pi.ux), uy = _mm256_set1_ps(pi.uy), uz = _mm256_set1_ps(pi.uz);
+  const __m256 vinv_h = _mm256_set1_ps(v.d.inv_h), vdw = _mm256_set1_ps(v.d.sigma * v.d.inv_h), vh2 = _mm256_set1_ps(v.h2);
+  const __m256 zero = _mm256_setzero_ps(), one = _mm256_set1_ps(1), half = _mm256_set1_ps(0.5F), two = _mm256_set1_ps(2);
+  const __m256 c24 = _mm256_set1_ps(24), c6 = _mm256_set1_ps(6), eta2 = _mm256_set1_ps(v.eta2), nf = _mm256_set1_ps(v.neg_factor);
+  const __m256 rho_i = _mm256_set1_ps(pi.rho), nu_i = _mm256_set1_ps(pi.nu), nu0 = _mm256_set1_ps(v.nu0), wall = _mm256_set1_ps(pi.wall);
+  __m256 ax = _mm256_loadu_ps(px), ay = _mm256_loadu_ps(py), az = _mm256_loadu_ps(pz);
+  std::size_t t = 0;
+  for (; t + lanes <= count; t += lanes) {
+    const block b = separations(xs, xs_count, nb + t, vx, vy, vz);
+    const triple u = load8(us, xs_count, nb + t);
+    const __m256 r2 = squared_norm(b);
+    const __m256 inside = _mm256_and_ps(_mm256_cmp_ps(r2, zero, _CMP_GT_OQ), _mm256_cmp_ps(r2, vh2, _CMP_LT_OQ));
+    const __m256 r = _mm256_sqrt_ps(r2);
+    const __m256 q = _mm256_mul_ps(r, vinv_h);
+    const __m256 a = positive(_mm256_sub_ps(one, q)), s = positive(_mm256_sub_ps(half, q));
+    const __m256 dw = _mm256_mul_ps(vdw, _mm256_sub_ps(_mm256_mul_ps(_mm256_mul_ps(c24, s), s), _mm256_mul_ps(_mm256_mul_ps(c6, a), a)));
+    const __m256 dot =
+        _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(b.dx, _mm256_sub_ps(ux, u.x)), _mm256_mul_ps(b.dy, _mm256_sub_ps(uy, u.y))),
+                      _mm256_mul_ps(b.dz, _mm256_sub_ps(uz, u.z)));
+    const __m256 wj = _mm256_i32gather_ps(w, b.j, 4);
+    __m256 num, den;
+    if constexpr (Term == viscous_term::wall) {
+      num = _mm256_mul_ps(_mm256_mul_ps(_mm256_mul_ps(wall, wj), _mm256_mul_ps(nf, dw)), dot);
+      den = _mm256_mul_ps(r, _mm256_add_ps(r2, eta2));
+    } else {
+      __m256 nu = nu0;
+      if constexpr (Term == viscous_term::fluid) nu = _mm256_mul_ps(half, _mm256_add_ps(nu_i, _mm256_i32gather_ps(v.nu, b.j, 4)));
+      num = _mm256_mul_ps(_mm256_mul_ps(_mm256_mul_ps(nu, _mm256_mul_ps(two, wj)), _mm256_mul_ps(nf, dw)), dot);
+      den = _mm256_mul_ps(_mm256_add_ps(rho_i, _mm256_i32gather_ps(v.rho, b.j, 4)), _mm256_mul_ps(r, _mm256_add_ps(r2, eta2)));
+    }
+    const __m256 c = _mm256_and_ps(inside, _mm256_div_ps(num, _mm256_blendv_ps(one, den, inside)));
+    ax = _mm256_sub_ps(ax, _mm256_mul_ps(c, b.dx));
+    ay = _mm256_sub_ps(ay, _mm256_mul_ps(c, b.dy));
+    az = _mm256_sub_ps(az, _mm256_mul_ps(c, b.dz));
+  }
+  _mm256_storeu_ps(px, ax);
+  _mm256_storeu_ps(py, ay);
+  _mm256_storeu_ps(pz, az);
+  neighbor::viscous_lanes<Term>(px, py, pz, v, xs, xs_count, us, w, pi, nb + t, count - t);
+}
+
+__attribute__((target("avx2"))) void viscosity(const viscosity_view& v, real* out, std::size_t b, std::size_t e) {
+  PAINTSPH_VISCOSITY_BODY(avx2::viscous_lanes)
+}
+
+}  // namespace avx2
+
+__attribute__((target("avx2"))) void density_avx2(const density_view& v, real* out, bool subtract, std::size_t b, std::size_t e) {
+  avx2::density(v, out, subtract, b, e);
+}
+__attribute__((target("avx2"))) void pressure_avx2(const pressure_view& v, real* out, bool add, std::size_t b, std::size_t e) {
+  avx2::pressure(v, out, add, b, e);
+}
+__attribute__((target("avx2"))) void viscosity_avx2(const viscosity_view& v, real* out, std::size_t b, std::size_t e) {
+  avx2::viscosity(v, out, b, e);
+}
+#elif PAINTSPH_PAIR_SUMS_X86
 __attribute__((target("avx2"))) void density_avx2(const density_view& v, real* out, bool subtract, std::size_t b, std::size_t e) {
   density_body(v, out, subtract, b, e);
 }
 __attribute__((target("avx2"))) void pressure_avx2(const pressure_view& v, real* out, bool add, std::size_t b, std::size_t e) {
   pressure_body(v, out, add, b, e);
 }
+__attribute__((target("avx2"))) void viscosity_avx2(const viscosity_view& v, real* out, std::size_t b, std::size_t e) {
+  viscosity_body(v, out, b, e);
+}
+#endif
+#if PAINTSPH_PAIR_SUMS_X86
 __attribute__((target("arch=x86-64-v4"))) void density_avx512(const density_view& v, real* out, bool subtract, std::size_t b,
                                                               std::size_t e) {
   density_body(v, out, subtract, b, e);
 }
 __attribute__((target("arch=x86-64-v4"))) void pressure_avx512(const pressure_view& v, real* out, bool add, std::size_t b, std::size_t e) {
   pressure_body(v, out, add, b, e);
+}
+__attribute__((target("arch=x86-64-v4"))) void viscosity_avx512(const viscosity_view& v, real* out, std::size_t b, std::size_t e) {
+  viscosity_body(v, out, b, e);
 }
 #endif
 
@@ -300,6 +648,20 @@ pressure_fn pressure_variant() noexcept {
   return pressure_baseline;
 }
 
+viscosity_fn viscosity_variant() noexcept {
+#if PAINTSPH_PAIR_SUMS_X86
+  switch (isa_choice().load(std::memory_order_relaxed)) {
+    case pair_sum_isa::avx512:
+      return viscosity_avx512;
+    case pair_sum_isa::avx2:
+      return viscosity_avx2;
+    default:
+      break;
+  }
+#endif
+  return viscosity_baseline;
+}
+
 density_view view_of(const kernels::cubic_spline& w, const density_inputs& in) {
   const neighbor_lists& ff = *in.fluid_neighbors;
   const neighbor_lists& fb = *in.boundary_neighbors;
@@ -317,7 +679,9 @@ density_view view_of(const kernels::cubic_spline& w, const density_inputs& in) {
                       in.material_table.data(),
                       w.inverse_support(),
                       w.normalisation(),
-                      w.value(0)};
+                      w.value(0),
+                      static_cast<int>(in.positions.size()),
+                      static_cast<int>(in.boundary_positions.size())};
 }
 
 void run_density(const kernels::cubic_spline& w, const density_inputs& in, std::span<real> out, bool subtract) {
@@ -328,6 +692,8 @@ void run_density(const kernels::cubic_spline& w, const density_inputs& in, std::
   real* o = out.data();
   parallel_for_ranges(n, parallel_block, [&](std::size_t b, std::size_t e) { f(v, o, subtract, b, e); });
 }
+
+#undef PAINTSPH_VISCOSITY_BODY
 
 }  // namespace
 
@@ -352,6 +718,40 @@ void pressure_acceleration(const kernels::cubic_spline& w, const pressure_inputs
   const pressure_fn f = pressure_variant();
   real* o = out.data()->data();
   parallel_for_ranges(n, parallel_block, [&](std::size_t b, std::size_t e) { f(v, o, add, b, e); });
+}
+
+void viscosity_acceleration(const kernels::cubic_spline& w, const viscosity_inputs& in, std::span<vec3> acc) {
+  const density_inputs& d = in.particles;
+  const std::size_t n = d.positions.size();
+  if (n == 0) return;
+  PAINTSPH_ASSERT(in.velocities.size() == n && in.densities.size() == n && acc.size() == n &&
+                  in.boundary_velocities.size() == d.boundary_positions.size());
+  // nu_j per particle, unless every material has the same viscosity ((nu + nu) / 2 = nu exactly, so the uniform
+  // form is the same sum).
+  const auto table = d.material_table;
+  const real nu0 = table.empty() ? real(0) : table[0].kinematic_viscosity;
+  const bool uniform = std::all_of(table.begin(), table.end(), [&](const fluid_material& m) { return m.kinematic_viscosity == nu0; });
+  thread_local std::vector<real> nu_scratch;  // per calling thread, as pressure_acceleration()'s
+  if (!uniform) {
+    nu_scratch.resize(n);
+    real* const nu = nu_scratch.data();
+    const auto mat = d.materials;
+    parallel_for_each(n, [&](std::size_t j) { nu[j] = table[mat[j]].kinematic_viscosity; });
+  }
+  const real h = w.support();
+  const viscosity_view v{view_of(w, d),
+                         in.velocities.data()->data(),
+                         in.densities.data(),
+                         uniform ? nullptr : nu_scratch.data(),
+                         in.boundary_velocities.empty() ? nullptr : in.boundary_velocities.data()->data(),
+                         nu0,
+                         in.wall_friction,
+                         -in.factor,
+                         real(0.01) * h * h,
+                         h * h};
+  const viscosity_fn f = viscosity_variant();
+  real* o = acc.data()->data();
+  parallel_for_ranges(n, parallel_block, [&](std::size_t b, std::size_t e) { f(v, o, b, e); });
 }
 
 pair_sum_isa current_pair_sum_isa() noexcept { return isa_choice().load(std::memory_order_relaxed); }

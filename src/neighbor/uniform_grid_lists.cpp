@@ -27,6 +27,11 @@
 #elif !PAINTSPH_DOUBLE && defined(__SSE2__)
 #include <emmintrin.h>
 #define PAINTSPH_GRID_SSE2 1
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && defined(__linux__)
+// A default x86-64 build also compiles the AVX2 filter (target attribute) and runs it on CPUs that have AVX2.
+#include <immintrin.h>
+#define PAINTSPH_GRID_AVX2_VARIANT 1
+#endif
 #endif
 
 PAINTSPH_NAMESPACE_BEGIN
@@ -65,7 +70,7 @@ void reserve_output(chunk_scratch& c, std::size_t need) {
   c.out.resize(std::max(need, 2 * c.out.size()));
 }
 
-#if PAINTSPH_GRID_AVX2
+#if PAINTSPH_GRID_AVX2 || PAINTSPH_GRID_AVX2_VARIANT
 // For each 8-bit mask, the lanes to keep packed to the front (3 bits each), for _mm256_permutevar8x32_epi32.
 struct compress_table {
   std::uint32_t lanes[256];
@@ -80,6 +85,35 @@ struct compress_table {
   }
 };
 constexpr compress_table compress_lut{};
+#endif
+
+#if PAINTSPH_GRID_AVX2 || PAINTSPH_GRID_AVX2_VARIANT
+// filter() with 8 lanes and a permute compaction. Its distance test is the SSE2 one's, operation for operation
+// (no fused multiply-add), so both keep the same candidates.
+#if PAINTSPH_GRID_AVX2_VARIANT
+__attribute__((target("avx2")))
+#endif
+std::size_t
+filter_avx2(const chunk_scratch& c, real px, real py, real pz, real r2, std::uint32_t* out) noexcept {
+  const std::size_t m = c.size;
+  std::size_t cnt = 0;
+  const __m256 qx = _mm256_set1_ps(px), qy = _mm256_set1_ps(py), qz = _mm256_set1_ps(pz), rr = _mm256_set1_ps(r2);
+  const __m256i shifts = _mm256_setr_epi32(0, 3, 6, 9, 12, 15, 18, 21);
+  for (std::size_t j = 0; j < m; j += 8) {
+    const __m256 dx = _mm256_sub_ps(_mm256_loadu_ps(c.x.data() + j), qx);
+    const __m256 dy = _mm256_sub_ps(_mm256_loadu_ps(c.y.data() + j), qy);
+    const __m256 dz = _mm256_sub_ps(_mm256_loadu_ps(c.z.data() + j), qz);
+    const __m256 d2 = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(dx, dx), _mm256_mul_ps(dy, dy)), _mm256_mul_ps(dz, dz));
+    unsigned k = static_cast<unsigned>(_mm256_movemask_ps(_mm256_cmp_ps(d2, rr, _CMP_LT_OQ)));
+    if (m - j < 8) k &= (1u << (m - j)) - 1u;
+    const __m256i perm =
+        _mm256_and_si256(_mm256_srlv_epi32(_mm256_set1_epi32(static_cast<int>(compress_lut.lanes[k])), shifts), _mm256_set1_epi32(7));
+    const __m256i ids = _mm256_permutevar8x32_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(c.id.data() + j)), perm);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + cnt), ids);
+    cnt += static_cast<std::size_t>(__builtin_popcount(k));
+  }
+  return cnt;
+}
 #endif
 
 // Writes the ids of the candidates with squared distance < r2 from p to out (which has m + pad slack);
@@ -101,22 +135,12 @@ std::size_t filter(const chunk_scratch& c, real px, real py, real pz, real r2, s
     cnt += static_cast<std::size_t>(__builtin_popcount(k));
   }
 #elif PAINTSPH_GRID_AVX2
-  const __m256 qx = _mm256_set1_ps(px), qy = _mm256_set1_ps(py), qz = _mm256_set1_ps(pz), rr = _mm256_set1_ps(r2);
-  const __m256i shifts = _mm256_setr_epi32(0, 3, 6, 9, 12, 15, 18, 21);
-  for (std::size_t j = 0; j < m; j += 8) {
-    const __m256 dx = _mm256_sub_ps(_mm256_loadu_ps(c.x.data() + j), qx);
-    const __m256 dy = _mm256_sub_ps(_mm256_loadu_ps(c.y.data() + j), qy);
-    const __m256 dz = _mm256_sub_ps(_mm256_loadu_ps(c.z.data() + j), qz);
-    const __m256 d2 = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(dx, dx), _mm256_mul_ps(dy, dy)), _mm256_mul_ps(dz, dz));
-    unsigned k = static_cast<unsigned>(_mm256_movemask_ps(_mm256_cmp_ps(d2, rr, _CMP_LT_OQ)));
-    if (m - j < 8) k &= (1u << (m - j)) - 1u;
-    const __m256i perm =
-        _mm256_and_si256(_mm256_srlv_epi32(_mm256_set1_epi32(static_cast<int>(compress_lut.lanes[k])), shifts), _mm256_set1_epi32(7));
-    const __m256i ids = _mm256_permutevar8x32_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(c.id.data() + j)), perm);
-    _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + cnt), ids);
-    cnt += static_cast<std::size_t>(__builtin_popcount(k));
-  }
+  cnt = filter_avx2(c, px, py, pz, r2, out);
 #elif PAINTSPH_GRID_SSE2
+#if PAINTSPH_GRID_AVX2_VARIANT
+  static const bool has_avx2 = __builtin_cpu_supports("avx2") != 0;
+  if (has_avx2) return filter_avx2(c, px, py, pz, r2, out);
+#endif
   // 4-lane tests packed into a 64-bit mask per 64 candidates, then one step per hit (about 15% of them).
   const __m128 qx = _mm_set1_ps(px), qy = _mm_set1_ps(py), qz = _mm_set1_ps(pz), rr = _mm_set1_ps(r2);
   for (std::size_t j0 = 0; j0 < m; j0 += 64) {

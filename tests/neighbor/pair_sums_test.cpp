@@ -13,6 +13,7 @@
 #include "paintsph/core/parallel.hpp"
 #include "paintsph/core/particle_set.hpp"
 #include "paintsph/core/task_system.hpp"
+#include "paintsph/forces/viscosity.hpp"
 #include "paintsph/neighbor/pair_sums.hpp"
 #include "paintsph/neighbor/uniform_grid.hpp"
 #include "paintsph/pressure/pressure_force.hpp"
@@ -94,6 +95,34 @@ bool pair_sums_same_bits(const std::vector<T>& a, const std::vector<T>& b) {
 
 const real pair_sums_tolerance = ps::is_double_precision ? real(1e-12) : real(2e-6);
 
+// The cubic spline under another type: a context with it runs the policies' generic loops.
+struct generic_spline : ps::kernels::cubic_spline {
+  using cubic_spline::cubic_spline;
+};
+
+// explicit_laplacian's acceleration (walls no-slip) of the scene's fluid, whose velocities are random, with
+// the kernel type K (cubic_spline: the compiled loop; generic_spline: the generic one); viscosities nu0 and nu1.
+template <class K>
+std::vector<vec3> pair_sums_viscosity(const pair_sums_scene& s, real nu0, real nu1) {
+  auto& fluid = const_cast<ps::particle_set&>(s.fluid);
+  auto& boundary = const_cast<ps::boundary_set&>(s.boundary);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<real> speed(real(-0.1), real(0.1));
+  for (vec3& v : fluid.velocities()) v = vec3(speed(rng), speed(rng), speed(rng));
+  for (vec3& v : boundary.velocities) v = vec3(speed(rng), 0, speed(rng));
+  std::vector<ps::fluid_material> table = s.table;
+  table[0].kinematic_viscosity = nu0;
+  table[1].kinematic_viscosity = nu1;
+  const K kernel(s.kernel.support());
+  std::vector<vec3> accel(s.fluid.size(), vec3::Zero());
+  std::vector<std::uint8_t> remove(s.fluid.size(), 0);
+  ps::step_report report;
+  ps::step_context<K> ctx{fluid, boundary, s.ff,       s.fb,      table,   {},           kernel,
+                          accel, remove,   real(1e-4), s.spacing, real(0), vec3::Zero(), report};
+  ps::viscosity::explicit_laplacian{}.apply(ctx);
+  return accel;
+}
+
 // Restores the variant the library picked when a test ends.
 struct pair_sums_isa_guard {
   pair_sum_isa saved = ps::neighbor::current_pair_sum_isa();
@@ -154,6 +183,51 @@ TEST_CASE("compiled pressure acceleration equals the generic loop", "[neighbor][
   }
 }
 
+TEST_CASE("compiled central viscosity equals the generic loop and conserves momentum", "[neighbor][pair_sums]") {
+  const pair_sums_scene s;
+  for (const auto& [nu0, nu1] : {std::pair{real(0.01), real(0.01)}, std::pair{real(0.01), real(0.03)}}) {
+    CAPTURE(nu0, nu1);
+    const auto a = pair_sums_viscosity<ps::kernels::cubic_spline>(s, nu0, nu1);
+    const auto generic = pair_sums_viscosity<generic_spline>(s, nu0, nu1);
+    real scale = 0;
+    for (const vec3& g : generic) scale = std::max(scale, g.norm());
+    REQUIRE(scale > 0);
+    for (std::size_t i = 0; i < a.size(); ++i) REQUIRE((a[i] - generic[i]).norm() <= real(50) * pair_sums_tolerance * scale);
+    // Without the walls every pair force is equal and opposite: sum m_i a_i = 0 up to rounding.
+    const auto m = s.fluid.masses();
+    auto& boundary = const_cast<ps::boundary_set&>(s.boundary);
+    ps::viscosity::explicit_laplacian no_walls;
+    no_walls.settings.wall_friction = 0;
+    std::vector<ps::fluid_material> table = s.table;
+    table[0].kinematic_viscosity = nu0;
+    table[1].kinematic_viscosity = nu1;
+    std::vector<vec3> accel(s.fluid.size(), vec3::Zero());
+    std::vector<std::uint8_t> remove(s.fluid.size(), 0);
+    ps::step_report report;
+    ps::step_context<ps::kernels::cubic_spline> ctx{const_cast<ps::particle_set&>(s.fluid),
+                                                    boundary,
+                                                    s.ff,
+                                                    s.fb,
+                                                    table,
+                                                    {},
+                                                    s.kernel,
+                                                    accel,
+                                                    remove,
+                                                    real(1e-4),
+                                                    s.spacing,
+                                                    real(0),
+                                                    vec3::Zero(),
+                                                    report};
+    no_walls.apply(ctx);
+    Eigen::Vector3d momentum = Eigen::Vector3d::Zero(), magnitude = Eigen::Vector3d::Zero();
+    for (std::size_t i = 0; i < accel.size(); ++i) {
+      momentum += (m[i] * accel[i]).cast<double>();
+      magnitude += (m[i] * accel[i]).cwiseAbs().cast<double>();
+    }
+    CHECK(momentum.norm() <= 1e-5 * magnitude.norm());
+  }
+}
+
 TEST_CASE("compiled pair sums are bitwise identical for every variant and thread count", "[neighbor][pair_sums]") {
   const pair_sums_scene s;
   const pair_sums_isa_guard guard;
@@ -162,6 +236,8 @@ TEST_CASE("compiled pair sums are bitwise identical for every variant and thread
   const auto err = pair_sums_density(s, true);
   const auto a_mirrored = pair_sums_pressure(s, false);
   const auto a_walls = pair_sums_pressure(s, true);
+  const auto visc = pair_sums_viscosity<ps::kernels::cubic_spline>(s, real(0.01), real(0.03));
+  const auto visc_uniform = pair_sums_viscosity<ps::kernels::cubic_spline>(s, real(0.02), real(0.02));
   int variants = 0;
   for (const pair_sum_isa isa : {pair_sum_isa::baseline, pair_sum_isa::avx2, pair_sum_isa::avx512}) {
     if (!ps::neighbor::set_pair_sum_isa(isa)) continue;
@@ -174,10 +250,13 @@ TEST_CASE("compiled pair sums are bitwise identical for every variant and thread
       CHECK(pair_sums_same_bits(pair_sums_density(s, true), err));
       CHECK(pair_sums_same_bits(pair_sums_pressure(s, false), a_mirrored));
       CHECK(pair_sums_same_bits(pair_sums_pressure(s, true), a_walls));
+      CHECK(pair_sums_same_bits(pair_sums_viscosity<ps::kernels::cubic_spline>(s, real(0.01), real(0.03)), visc));
+      CHECK(pair_sums_same_bits(pair_sums_viscosity<ps::kernels::cubic_spline>(s, real(0.02), real(0.02)), visc_uniform));
     }
     const ps::task_scope serial(ps::serial_task_system());
     CHECK(pair_sums_same_bits(pair_sums_density(s), rho));
     CHECK(pair_sums_same_bits(pair_sums_pressure(s, true), a_walls));
+    CHECK(pair_sums_same_bits(pair_sums_viscosity<ps::kernels::cubic_spline>(s, real(0.01), real(0.03)), visc));
   }
   REQUIRE(variants >= 1);
   WARN("compiled pair-sum variants checked on this CPU: " << variants);

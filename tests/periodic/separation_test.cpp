@@ -1,6 +1,8 @@
 // step_context::separation() on a scene without periodic axes is the plain x_i - x_j: the explicit viscosity
 // (a pair loop that does little besides reading the separation) gives bitwise the accelerations of a copy of
-// the same loop written with x[i] - x[j], on a 40 x 40 x 12 block.
+// the same loop written with x[i] - x[j], on a 40 x 40 x 12 block. The kernel is the cubic spline under another
+// type, so that the policy runs its generic header loop (with the cubic spline itself it runs the compiled loop of
+// neighbor/pair_sums.hpp, which reads no separation()).
 #include <catch2/catch.hpp>
 
 #include "forces/force_fixture.hpp"
@@ -8,6 +10,18 @@
 using namespace forces_test;
 
 namespace {
+
+struct generic_spline : ps::kernels::cubic_spline {
+  using cubic_spline::cubic_spline;
+};
+
+struct generic_fixture : ps::testing::policy_harness<generic_spline> {
+  generic_fixture(const std::vector<vec3>& x, real spacing_m, const ps::fluid_material& mat) : policy_harness(spacing_m) {
+    add_material(mat);
+    for (const auto& p : x) add_fluid(p, 0);
+    refresh();
+  }
+};
 
 // viscosity::explicit_laplacian::apply with x[i] - x[j] in place of ctx.separation() (fluid pairs only).
 template <class Ctx>
@@ -36,7 +50,7 @@ void plain_viscosity(Ctx& ctx, real factor) {
 TEST_CASE("separation() without periodic axes is bitwise the plain pair vector", "[periodic]") {
   ps::fluid_material mat;
   mat.kinematic_viscosity = real(0.01);
-  fixture f(block(40, 40, 12, real(0.01), real(0.1)), real(0.01), mat);
+  generic_fixture f(block(40, 40, 12, real(0.01), real(0.1)), real(0.01), mat);
   for (std::size_t i = 0; i < f.fluid.size(); ++i) f.fluid.velocities()[i] = vec3(f.fluid.positions()[i].y(), 0, 0);
   ps::viscosity::explicit_laplacian visc;
   visc.settings.wall_friction = 0;  // fluid pairs only, as in the copy

@@ -32,22 +32,28 @@ TEST_CASE("surface tension: a cube of water in zero gravity becomes a sphere", "
   const shape_measure before = asphericity(sim.particles(), sim.fluid_neighbors());
   double worst_p = 0, p_scale = 0;
   real at_03 = 0;
+  // The measure of one frame is noisy (the surface particles' jitter): frame to frame it ranged 2.3-5.3% over
+  // 0.25-0.5 s. The settled shape is its mean over the last 0.1 s.
+  double settled = 0;
   for (int f = 0; f < 50; ++f) {
     sim.advance(0.01);
     if (f == 29) at_03 = asphericity(sim.particles(), sim.fluid_neighbors()).asphericity;
+    if (f >= 40) settled += static_cast<double>(asphericity(sim.particles(), sim.fluid_neighbors()).asphericity) / 10;
     const momentum p = linear_momentum(sim.particles());
     worst_p = std::max(worst_p, static_cast<double>(p.total.norm()));
     p_scale = std::max(p_scale, static_cast<double>(p.magnitude));
   }
   const shape_measure after = asphericity(sim.particles(), sim.fluid_neighbors());
   std::printf(
-      "cube -> sphere (%zu particles): asphericity %.4f -> %.4f at 0.3 s -> %.4f at 0.5 s (raw spread of all surface particles %.3f -> "
+      "cube -> sphere (%zu particles): asphericity %.4f -> %.4f at 0.3 s -> %.4f at 0.5 s, mean %.4f over 0.4-0.5 s (raw spread of all "
+      "surface particles %.3f -> "
       "%.3f, "
       "%zu surface particles), |P| %.3g of sum |m v| %.3g kg m/s, %.1f s\n",
       sim.particles().size(), static_cast<double>(before.asphericity), static_cast<double>(at_03), static_cast<double>(after.asphericity),
-      static_cast<double>(before.raw_spread), static_cast<double>(after.raw_spread), after.surface, worst_p, p_scale, seconds_since(t0));
+      settled, static_cast<double>(before.raw_spread), static_cast<double>(after.raw_spread), after.surface, worst_p, p_scale,
+      seconds_since(t0));
   CHECK(before.asphericity > real(0.3));  // the measure sees the cube
-  CHECK(after.asphericity < real(0.05));
+  CHECK(settled < 0.05);
   CHECK(worst_p < 1e-5 * p_scale);
 }
 

@@ -21,8 +21,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 #include "paintsph/core/parallel.hpp"
+#include "paintsph/neighbor/pair_sums.hpp"
 #include "paintsph/policies.hpp"
 
 PAINTSPH_NAMESPACE_BEGIN
@@ -121,6 +123,14 @@ class explicit_laplacian {
     const real eta2 = real(0.01) * h * h;
     const real wall = settings.wall_friction;
     const real factor = settings.lattice_calibrated ? lattice_central_factor(ctx.kernel, ctx.spacing) : isotropic_central_factor;
+    // The cubic spline without periodic axes: the library's compiled loop (neighbor/pair_sums.hpp).
+    if constexpr (std::is_same_v<std::remove_cvref_t<decltype(ctx.kernel)>, kernels::cubic_spline>) {
+      if (neighbor::uses_compiled_pair_sums(ctx)) {
+        neighbor::viscosity_acceleration(ctx.kernel, {neighbor::density_inputs_of(ctx, x), v, rho, b.velocities, wall, factor},
+                                         ctx.acceleration);
+        return;
+      }
+    }
     parallel_for_each(f.size(), [&](std::size_t i) {
       const real nu_i = ctx.materials[mat[i]].kinematic_viscosity;
       vec3 acc = vec3::Zero();

@@ -1,9 +1,10 @@
 #pragma once
 /// @file
-/// The hot neighbour sums of the density family, compiled inside the library for the default kernel
-/// (kernels::cubic_spline) on a non-periodic domain: the SPH density, PCISPH's predicted density error and the
-/// symmetric pressure acceleration (pressure_force.hpp). The simulation and the pressure solvers call them
-/// instead of their generic header loops when the kernel is the cubic spline and no axis is periodic.
+/// The hot neighbour sums, compiled inside the library for the default kernel (kernels::cubic_spline) on a
+/// non-periodic domain: the SPH density, PCISPH's predicted density error, the symmetric pressure acceleration
+/// (pressure_force.hpp) and the central viscosity of viscosity::explicit_laplacian. The simulation, the pressure
+/// solvers and the viscosity call them instead of their generic header loops when the kernel is the cubic spline
+/// and no axis is periodic.
 ///
 /// Why compiled: the generic loops are header templates compiled in the user's own files at the user's flags,
 /// with one scalar accumulator, and they do not vectorise (about 5.4-7 ns per neighbour pair per core at default
@@ -12,7 +13,9 @@
 /// (((0 + 1) + (2 + 3)) + ((4 + 5) + (6 + 7))) to the particle's own term, fluid lanes before boundary lanes, so
 /// a compiler can vectorise without reassociating. On x86-64 with g++ the loops are compiled three times
 /// (baseline SSE2, AVX2, and x86-64-v4 with AVX-512); AVX2 is used when the CPU has it (it measured fastest,
-/// src/neighbor/pair_sums.cpp), the baseline otherwise (a build with -march=native, e.g. PAINTSPH_NATIVE,
+/// src/neighbor/pair_sums.cpp; in the float build it is written in intrinsics that read each neighbour's position
+/// and velocity with one load and transpose eight of them, where the vectorised loops gather every component),
+/// the baseline otherwise (a build with -march=native, e.g. PAINTSPH_NATIVE,
 /// compiles only its own flags' loop). Every variant performs the same IEEE operations in the same order (no
 /// fused multiply-add: the file is compiled with fp-contract off; the square root is the exact one), so the
 /// results are bitwise identical on any x86-64 CPU, for any thread count and any task system (the loops run on
@@ -61,6 +64,16 @@ struct pressure_inputs {
   std::span<const real> wall_pressures;  ///< per boundary particle, Pa (extrapolated walls); empty: p_b = p_i (mirrored)
 };
 
+/// What the central viscosity (forces/viscosity.hpp, explicit_laplacian) reads beside the density inputs.
+struct viscosity_inputs {
+  density_inputs particles;                   ///< positions (current), masses, neighbour lists, boundary, materials
+  std::span<const vec3> velocities;           ///< fluid velocities v_i, m/s
+  std::span<const real> densities;            ///< fluid densities rho_i, kg/m^3 (> 0)
+  std::span<const vec3> boundary_velocities;  ///< boundary velocities v_b, m/s
+  real wall_friction = 1;                     ///< scale of the wall term, dimensionless (0: the walls are skipped)
+  real factor = 10;                           ///< K of the central term (viscosity::lattice_central_factor()), dimensionless
+};
+
 /// The density inputs of a step context (step_context.hpp), with fluid positions `x`, m.
 template <class Ctx>
 [[nodiscard]] neighbor::density_inputs density_inputs_of(const Ctx& ctx, std::span<const vec3> x) noexcept {
@@ -101,6 +114,16 @@ void density_error_sum(const kernels::cubic_spline& w, const density_inputs& in,
 /// wall_pressures is empty. Written into `out` (assigned), or added to it when `add` is true.
 void pressure_acceleration(const kernels::cubic_spline& w, const pressure_inputs& in, std::span<vec3> out, bool add = false);
 
+/// The central viscous acceleration of every fluid particle (viscosity::explicit_laplacian), m/s^2, added to `acc`,
+/// with the cubic spline `w` and no periodic axis:
+///   a_i -= sum_j nu_ij (2 m_j / (rho_i + rho_j)) c_ij ((v_i - v_j) . x_ij) x_ij
+///          + sum_b wall_friction nu_i V_b c_ib ((v_i - v_b) . x_ib) x_ib,
+///   c = -K (dW/dr / r) / (r^2 + 0.01 h^2) inside 0 < r < h,
+/// with nu_ij = (nu_i + nu_j) / 2 from the materials' kinematic viscosities. Each pair's coefficient is one
+/// division, (nu_ij 2 m_j (-K dW/dr) (v_ij . x_ij)) / ((rho_i + rho_j) r (r^2 + 0.01 h^2)), where the generic
+/// loop divides twice, so the two differ in the last bits.
+void viscosity_acceleration(const kernels::cubic_spline& w, const viscosity_inputs& in, std::span<vec3> acc);
+
 /// The generic single-accumulator density loop (any kernel, periodic axes through `box`), kg/m^3, into `out`;
 /// with `subtract_rest_density` it writes rho_i - rho0_i. Terms are summed in neighbour-list order, the
 /// particle's own term first, then the fluid, then the boundary neighbours.
@@ -138,7 +161,7 @@ void sph_density(const Kernel& w, const periodic_box& box, const density_inputs&
 /// Instruction sets of the compiled sums' variants (x86-64 with g++; elsewhere only `baseline` exists).
 enum class pair_sum_isa : std::uint8_t {
   baseline,  ///< the build's own flags (SSE2 on a default x86-64 build)
-  avx2,      ///< AVX2 (gathers), no FMA
+  avx2,      ///< AVX2, no FMA (float: transposed loads; double: the vectorised loops' gathers)
   avx512,    ///< x86-64-v4 (AVX-512 F/BW/CD/DQ/VL), no FMA contraction
 };
 
