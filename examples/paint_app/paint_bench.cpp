@@ -81,6 +81,7 @@ int main(int argc, char** argv) try {
   session.set_pigment(1);
   double sim = 0, render = 0;
   std::size_t substeps = 0, n_sum = 0, flagged = 0, corrections = 0;
+  double worst_mean = 0, worst_max = 0;  // compression (rho - rho0) / rho0: largest sub-step mean, largest particle's
   // The frames that start with at least half the particles laid (watercolor soaks in: its count falls), timed alone.
   std::size_t heavy = 0;
   double heavy_seconds = 0;
@@ -97,6 +98,8 @@ int main(int argc, char** argv) try {
     substeps += r.step.substeps;
     corrections += r.step.pressure_iterations;
     flagged += r.step.pressure_not_converged || r.step.non_finite_state || r.step.dt_at_minimum ? 1 : 0;
+    worst_mean = std::max(worst_mean, static_cast<double>(r.step.mean_density_error));
+    worst_max = std::max(worst_max, static_cast<double>(r.step.max_density_error));
     times.neighbors += r.step.times.neighbors;
     times.density += r.step.times.density;
     times.pressure += r.step.times.pressure;
@@ -135,8 +138,8 @@ int main(int argc, char** argv) try {
       static_cast<double>(threads > 0 ? static_cast<unsigned>(threads) : std::max(1u, std::thread::hardware_concurrency()));
   fmt::print(
       "  processor time {:.1f} ms per frame: {:.1f} frames/s if each of the {} threads had a core to itself; {} frames flagged (pressure "
-      "not converged, non-finite or dt at minimum)\n",
-      1e3 * cpu / fr, fr / cpu * workers, workers, flagged);
+      "not converged, non-finite or dt at minimum); compression at most {:.2f}% as a sub-step's mean, {:.2f}% at a particle\n",
+      1e3 * cpu / fr, fr / cpu * workers, workers, flagged, 100 * worst_mean, 100 * worst_max);
   if (heavy > 0)
     fmt::print("  the {} frames that started with at least half the particles laid ({}): {:.1f} frames/s\n", heavy, (n0 + 1) / 2,
                static_cast<double>(heavy) / heavy_seconds);

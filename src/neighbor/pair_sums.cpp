@@ -30,6 +30,13 @@
 #else
 #define PAINTSPH_PAIR_SUMS_X86 0
 #endif
+// The AVX2 intrinsics below: the float build's run-time AVX2 variant, or the only loop of a float build whose own
+// flags have AVX2 (-march=native, PAINTSPH_NATIVE).
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !PAINTSPH_DOUBLE && (PAINTSPH_PAIR_SUMS_X86 || defined(__AVX2__))
+#define PAINTSPH_PAIR_SUMS_INTRINSICS 1
+#else
+#define PAINTSPH_PAIR_SUMS_INTRINSICS 0
+#endif
 
 PAINTSPH_NAMESPACE_BEGIN
 
@@ -55,6 +62,7 @@ struct density_view {
   const fluid_material* table;
   real inv_h, sigma, w0;
   int fluid_count, boundary_count;  // particles in x and xb
+  const real* xm = nullptr;         // (x, y, z, m) of every fluid particle: only the AVX2 density intrinsics read it (set then)
 };
 
 struct pressure_view {
@@ -329,13 +337,7 @@ using density_fn = void (*)(const density_view&, real*, bool, std::size_t, std::
 using pressure_fn = void (*)(const pressure_view&, real*, bool, std::size_t, std::size_t);
 using viscosity_fn = void (*)(const viscosity_view&, real*, std::size_t, std::size_t);
 
-void density_baseline(const density_view& v, real* out, bool subtract, std::size_t b, std::size_t e) {
-  density_body(v, out, subtract, b, e);
-}
-void pressure_baseline(const pressure_view& v, real* out, bool add, std::size_t b, std::size_t e) { pressure_body(v, out, add, b, e); }
-void viscosity_baseline(const viscosity_view& v, real* out, std::size_t b, std::size_t e) { viscosity_body(v, out, b, e); }
-
-#if PAINTSPH_PAIR_SUMS_X86 && !PAINTSPH_DOUBLE
+#if PAINTSPH_PAIR_SUMS_INTRINSICS
 // The AVX2 variant of the float build, in intrinsics: the same operations as the bodies above, lane for lane (no fused multiply-add,
 // the same order, the same selects), so its results are the baseline's bits. What differs is how a block of eight
 // neighbours is read: each position is one unaligned 16-byte load (x, y, z and a fourth value that is not used),
@@ -364,6 +366,21 @@ __attribute__((target("avx2"), always_inline)) inline triple load8(const real* x
                 _mm256_shuffle_ps(t2, t3, _MM_SHUFFLE(1, 0, 1, 0))};
 }
 
+struct quad {
+  __m256 x, y, z, w;
+};
+
+// The (x, y, z, w) rows xm[4 nb[u] ..] of eight neighbours, neighbour u in lane u (16 bytes each, no guard).
+__attribute__((target("avx2"), always_inline)) inline quad load8x4(const real* xm, const std::uint32_t* nb) {
+  const auto at = [&](int u) { return _mm_loadu_ps(xm + 4 * static_cast<std::size_t>(nb[u])); };
+  const __m256 r0 = _mm256_set_m128(at(4), at(0)), r1 = _mm256_set_m128(at(5), at(1));
+  const __m256 r2 = _mm256_set_m128(at(6), at(2)), r3 = _mm256_set_m128(at(7), at(3));
+  const __m256 t0 = _mm256_unpacklo_ps(r0, r1), t1 = _mm256_unpacklo_ps(r2, r3);
+  const __m256 t2 = _mm256_unpackhi_ps(r0, r1), t3 = _mm256_unpackhi_ps(r2, r3);
+  return quad{_mm256_shuffle_ps(t0, t1, _MM_SHUFFLE(1, 0, 1, 0)), _mm256_shuffle_ps(t0, t1, _MM_SHUFFLE(3, 2, 3, 2)),
+              _mm256_shuffle_ps(t2, t3, _MM_SHUFFLE(1, 0, 1, 0)), _mm256_shuffle_ps(t2, t3, _MM_SHUFFLE(3, 2, 3, 2))};
+}
+
 struct block {
   __m256 dx, dy, dz;  // x_i - x_j of the eight neighbours
   __m256i j;          // their indices
@@ -387,22 +404,33 @@ __attribute__((target("avx2"), always_inline)) inline __m256 squared_norm(const 
 }
 
 // part += weight(j) W(|x_i - x_j|) over whole blocks of eight, then the rest as density_lanes does it.
+// Fluid neighbours are read from the packed (x, y, z, m) array xm (their masses too, where the boundary's
+// volumes are gathered); boundary neighbours from xs (xm unused).
 template <bool Boundary>
-__attribute__((target("avx2"), always_inline)) inline void density_lanes(real (&part)[lanes], const real* xs, int xs_count, const real* w,
-                                                                         real scale, const std::uint32_t* nb, std::size_t count, real xi,
-                                                                         real yi, real zi, real inv_h, real sigma) {
+__attribute__((target("avx2"), always_inline)) inline void density_lanes(real (&part)[lanes], const real* xm, const real* xs, int xs_count,
+                                                                         const real* w, real scale, const std::uint32_t* nb,
+                                                                         std::size_t count, real xi, real yi, real zi, real inv_h,
+                                                                         real sigma) {
   const __m256 vx = _mm256_set1_ps(xi), vy = _mm256_set1_ps(yi), vz = _mm256_set1_ps(zi);
   const __m256 vinv_h = _mm256_set1_ps(inv_h), vsigma = _mm256_set1_ps(sigma), vscale = _mm256_set1_ps(scale);
   const __m256 one = _mm256_set1_ps(1), half = _mm256_set1_ps(0.5F), two = _mm256_set1_ps(2), eight = _mm256_set1_ps(8);
   __m256 acc = _mm256_loadu_ps(part);
   std::size_t t = 0;
   for (; t + lanes <= count; t += lanes) {
-    const block b = separations(xs, xs_count, nb + t, vx, vy, vz);
+    block b;
+    __m256 weight;
+    if constexpr (!Boundary) {
+      const quad p = load8x4(xm, nb + t);
+      b = block{_mm256_sub_ps(vx, p.x), _mm256_sub_ps(vy, p.y), _mm256_sub_ps(vz, p.z), _mm256_setzero_si256()};
+      weight = p.w;
+    } else {
+      b = separations(xs, xs_count, nb + t, vx, vy, vz);
+      weight = _mm256_i32gather_ps(w, b.j, 4);
+    }
     const __m256 q = _mm256_mul_ps(_mm256_sqrt_ps(squared_norm(b)), vinv_h);
     const __m256 a = positive(_mm256_sub_ps(one, q)), u = positive(_mm256_sub_ps(half, q));
     const __m256 kernel = _mm256_mul_ps(vsigma, _mm256_sub_ps(_mm256_mul_ps(_mm256_mul_ps(_mm256_mul_ps(two, a), a), a),
                                                               _mm256_mul_ps(_mm256_mul_ps(_mm256_mul_ps(eight, u), u), u)));
-    __m256 weight = _mm256_i32gather_ps(w, b.j, 4);
     if constexpr (Boundary) weight = _mm256_mul_ps(vscale, weight);
     acc = _mm256_add_ps(acc, _mm256_mul_ps(weight, kernel));
   }
@@ -415,10 +443,10 @@ __attribute__((target("avx2"))) void density(const density_view& v, real* out, b
     const real xi = v.x[3 * i], yi = v.x[3 * i + 1], zi = v.x[3 * i + 2];
     const real r0 = v.table[v.material[i]].rest_density;
     real fluid[lanes] = {}, wall[lanes] = {};
-    density_lanes<false>(fluid, v.x, v.fluid_count, v.m, real(1), v.ff_indices + v.ff_offsets[i], v.ff_offsets[i + 1] - v.ff_offsets[i], xi,
-                         yi, zi, v.inv_h, v.sigma);
-    density_lanes<true>(wall, v.xb, v.boundary_count, v.vb, r0, v.fb_indices + v.fb_offsets[i], v.fb_offsets[i + 1] - v.fb_offsets[i], xi,
-                        yi, zi, v.inv_h, v.sigma);
+    density_lanes<false>(fluid, v.xm, v.x, v.fluid_count, v.m, real(1), v.ff_indices + v.ff_offsets[i],
+                         v.ff_offsets[i + 1] - v.ff_offsets[i], xi, yi, zi, v.inv_h, v.sigma);
+    density_lanes<true>(wall, nullptr, v.xb, v.boundary_count, v.vb, r0, v.fb_indices + v.fb_offsets[i],
+                        v.fb_offsets[i + 1] - v.fb_offsets[i], xi, yi, zi, v.inv_h, v.sigma);
     const real d = v.m[i] * v.w0 + lane_total(fluid) + lane_total(wall);
     out[i] = subtract ? d - r0 : d;
   }
@@ -557,9 +585,29 @@ __attribute__((target("avx2"))) void viscosity(const viscosity_view& v, real* ou
 
 }  // namespace avx2
 
+#endif
+
+#if PAINTSPH_PAIR_SUMS_INTRINSICS && !PAINTSPH_PAIR_SUMS_X86
+// The build's own flags have AVX2: its one loop is the intrinsics.
+void density_baseline(const density_view& v, real* out, bool subtract, std::size_t b, std::size_t e) {
+  avx2::density(v, out, subtract, b, e);
+}
+void pressure_baseline(const pressure_view& v, real* out, bool add, std::size_t b, std::size_t e) { avx2::pressure(v, out, add, b, e); }
+void viscosity_baseline(const viscosity_view& v, real* out, std::size_t b, std::size_t e) { avx2::viscosity(v, out, b, e); }
+constexpr density_fn density_intrinsics = density_baseline;  // the variant that reads density_view::xm
+#else
+void density_baseline(const density_view& v, real* out, bool subtract, std::size_t b, std::size_t e) {
+  density_body(v, out, subtract, b, e);
+}
+void pressure_baseline(const pressure_view& v, real* out, bool add, std::size_t b, std::size_t e) { pressure_body(v, out, add, b, e); }
+void viscosity_baseline(const viscosity_view& v, real* out, std::size_t b, std::size_t e) { viscosity_body(v, out, b, e); }
+#endif
+
+#if PAINTSPH_PAIR_SUMS_X86 && PAINTSPH_PAIR_SUMS_INTRINSICS
 __attribute__((target("avx2"))) void density_avx2(const density_view& v, real* out, bool subtract, std::size_t b, std::size_t e) {
   avx2::density(v, out, subtract, b, e);
 }
+constexpr density_fn density_intrinsics = density_avx2;  // the variant that reads density_view::xm
 __attribute__((target("avx2"))) void pressure_avx2(const pressure_view& v, real* out, bool add, std::size_t b, std::size_t e) {
   avx2::pressure(v, out, add, b, e);
 }
@@ -576,6 +624,9 @@ __attribute__((target("avx2"))) void pressure_avx2(const pressure_view& v, real*
 __attribute__((target("avx2"))) void viscosity_avx2(const viscosity_view& v, real* out, std::size_t b, std::size_t e) {
   viscosity_body(v, out, b, e);
 }
+#endif
+#if !PAINTSPH_PAIR_SUMS_INTRINSICS
+constexpr density_fn density_intrinsics = nullptr;  // no variant reads density_view::xm
 #endif
 #if PAINTSPH_PAIR_SUMS_X86
 __attribute__((target("arch=x86-64-v4"))) void density_avx512(const density_view& v, real* out, bool subtract, std::size_t b,
@@ -662,6 +713,24 @@ viscosity_fn viscosity_variant() noexcept {
   return viscosity_baseline;
 }
 
+// The fluid's (x, y, z, m) in one array, for the AVX2 intrinsics (`wanted`), else null. Kept per calling thread.
+const real* packed_positions_masses(bool wanted, const density_inputs& in) {
+  if (!wanted) return nullptr;
+  thread_local std::vector<real> scratch;
+  const std::size_t n = in.positions.size();
+  scratch.resize(4 * n);
+  real* const xm = scratch.data();
+  const auto x = in.positions;
+  const auto m = in.masses;
+  parallel_for_each(n, [&](std::size_t j) {
+    xm[4 * j] = x[j].x();
+    xm[4 * j + 1] = x[j].y();
+    xm[4 * j + 2] = x[j].z();
+    xm[4 * j + 3] = m[j];
+  });
+  return xm;
+}
+
 density_view view_of(const kernels::cubic_spline& w, const density_inputs& in) {
   const neighbor_lists& ff = *in.fluid_neighbors;
   const neighbor_lists& fb = *in.boundary_neighbors;
@@ -687,8 +756,9 @@ density_view view_of(const kernels::cubic_spline& w, const density_inputs& in) {
 void run_density(const kernels::cubic_spline& w, const density_inputs& in, std::span<real> out, bool subtract) {
   const std::size_t n = in.positions.size();
   if (n == 0) return;
-  const density_view v = view_of(w, in);
+  density_view v = view_of(w, in);
   const density_fn f = density_variant();
+  v.xm = packed_positions_masses(f == density_intrinsics, in);
   real* o = out.data();
   parallel_for_ranges(n, parallel_block, [&](std::size_t b, std::size_t e) { f(v, o, subtract, b, e); });
 }
@@ -713,9 +783,9 @@ void pressure_acceleration(const kernels::cubic_spline& w, const pressure_inputs
   const auto rho = in.densities;
   parallel_for_each(n, [&](std::size_t j) { p_rho2[j] = p[j] / (rho[j] * rho[j]); });
   const real h = w.support();
+  const pressure_fn f = pressure_variant();
   const pressure_view v{
       view_of(w, in.particles), p.data(), rho.data(), p_rho2, in.wall_pressures.empty() ? nullptr : in.wall_pressures.data(), h * h};
-  const pressure_fn f = pressure_variant();
   real* o = out.data()->data();
   parallel_for_ranges(n, parallel_block, [&](std::size_t b, std::size_t e) { f(v, o, add, b, e); });
 }
