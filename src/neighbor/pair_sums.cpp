@@ -106,9 +106,11 @@ template <bool Boundary>
 }
 
 // part[u] += weight(j) W(|x_i - x_j|) over the list nb[0 .. count), neighbour t in lane t mod lanes.
+// (xm and xs_count are the AVX2 intrinsics' arguments, unused here.)
 template <bool Boundary>
-[[gnu::always_inline]] inline void density_lanes(real (&part)[lanes], const real* xs, const real* w, real scale, const std::uint32_t* nb,
-                                                 std::size_t count, real xi, real yi, real zi, real inv_h, real sigma) {
+[[gnu::always_inline]] inline void density_lanes(real (&part)[lanes], const real* /*xm*/, const real* xs, int /*xs_count*/, const real* w,
+                                                 real scale, const std::uint32_t* nb, std::size_t count, real xi, real yi, real zi,
+                                                 real inv_h, real sigma) {
   std::size_t t = 0;
   for (; t + lanes <= count; t += lanes) {
     for (std::size_t u = 0; u < lanes; ++u) {
@@ -127,18 +129,24 @@ template <bool Boundary>
 }
 
 // rho_i (or rho_i - rho0_i) of particles [b, e): (own term + fluid lanes) + boundary lanes, each set of lanes pairwise.
-[[gnu::always_inline]] inline void density_body(const density_view& v, real* out, bool subtract, std::size_t b, std::size_t e) {
-  for (std::size_t i = b; i != e; ++i) {
-    const real xi = v.x[3 * i], yi = v.x[3 * i + 1], zi = v.x[3 * i + 2];
-    const real r0 = v.table[v.material[i]].rest_density;
-    real fluid[lanes] = {}, wall[lanes] = {};
-    density_lanes<false>(fluid, v.x, v.m, real(1), v.ff_indices + v.ff_offsets[i], v.ff_offsets[i + 1] - v.ff_offsets[i], xi, yi, zi,
-                         v.inv_h, v.sigma);
-    density_lanes<true>(wall, v.xb, v.vb, r0, v.fb_indices + v.fb_offsets[i], v.fb_offsets[i + 1] - v.fb_offsets[i], xi, yi, zi, v.inv_h,
-                        v.sigma);
-    const real d = v.m[i] * v.w0 + lane_total(fluid) + lane_total(wall);
-    out[i] = subtract ? d - r0 : d;
+// The bodies below are macros of their lane loop (LANES: the generic one, or a variant's own with the same
+// operations) so that each variant's loop is compiled inside that variant's function, for its instruction set
+// (g++ will not inline a target("avx2") function into one without the attribute).
+#define PAINTSPH_DENSITY_BODY(LANES)                                                                                                       \
+  for (std::size_t i = b; i != e; ++i) {                                                                                                   \
+    const real xi = v.x[3 * i], yi = v.x[3 * i + 1], zi = v.x[3 * i + 2];                                                                  \
+    const real r0 = v.table[v.material[i]].rest_density;                                                                                   \
+    real fluid[lanes] = {}, wall[lanes] = {};                                                                                              \
+    LANES<false>(fluid, v.xm, v.x, v.fluid_count, v.m, real(1), v.ff_indices + v.ff_offsets[i], v.ff_offsets[i + 1] - v.ff_offsets[i], xi, \
+                 yi, zi, v.inv_h, v.sigma);                                                                                                \
+    LANES<true>(wall, nullptr, v.xb, v.boundary_count, v.vb, r0, v.fb_indices + v.fb_offsets[i], v.fb_offsets[i + 1] - v.fb_offsets[i],    \
+                xi, yi, zi, v.inv_h, v.sigma);                                                                                             \
+    const real d = v.m[i] * v.w0 + lane_total(fluid) + lane_total(wall);                                                                   \
+    out[i] = subtract ? d - r0 : d;                                                                                                        \
   }
+
+[[gnu::always_inline]] inline void density_body(const density_view& v, real* out, bool subtract, std::size_t b, std::size_t e) {
+  PAINTSPH_DENSITY_BODY(density_lanes)
 }
 
 // The coefficient of grad W for neighbour j of particle i in the pressure acceleration (pressure_force.hpp).
@@ -185,7 +193,7 @@ template <pressure_term Term>
 }
 
 template <pressure_term Term>
-[[gnu::always_inline]] inline void gradient_lanes(real (&px)[lanes], real (&py)[lanes], real (&pz)[lanes], const real* xs,
+[[gnu::always_inline]] inline void gradient_lanes(real (&px)[lanes], real (&py)[lanes], real (&pz)[lanes], const real* xs, int /*xs_count*/,
                                                   const pressure_coefficients& c, const std::uint32_t* nb, std::size_t count, real xi,
                                                   real yi, real zi, real inv_h, real sigma, real h2) {
   const real dw_scale = sigma * inv_h;
@@ -197,38 +205,41 @@ template <pressure_term Term>
     gradient_term<Term>(px[u], py[u], pz[u], xs, c, static_cast<int>(nb[t]), xi, yi, zi, inv_h, dw_scale, h2);
 }
 
-[[gnu::always_inline]] inline void pressure_body(const pressure_view& v, real* out, bool add, std::size_t b, std::size_t e) {
-  const density_view& d = v.d;
-  for (std::size_t i = b; i != e; ++i) {
-    const real xi = d.x[3 * i], yi = d.x[3 * i + 1], zi = d.x[3 * i + 2];
-    const real pi = v.p[i] / (v.rho[i] * v.rho[i]);
-    const real r0 = d.table[d.material[i]].rest_density;
-    real fx[lanes] = {}, fy[lanes] = {}, fz[lanes] = {};
-    real wx[lanes] = {}, wy[lanes] = {}, wz[lanes] = {};
-    const pressure_coefficients fc{d.m, v.p_rho2, pi, real(0), real(0)};
-    gradient_lanes<pressure_term::fluid>(fx, fy, fz, d.x, fc, d.ff_indices + d.ff_offsets[i], d.ff_offsets[i + 1] - d.ff_offsets[i], xi, yi,
-                                         zi, d.inv_h, d.sigma, v.h2);
-    const std::uint32_t* nb = d.fb_indices + d.fb_offsets[i];
-    const std::size_t nb_count = d.fb_offsets[i + 1] - d.fb_offsets[i];
-    if (v.pw != nullptr) {
-      const pressure_coefficients wc{d.vb, v.pw, pi, r0, real(1) / (r0 * r0)};
-      gradient_lanes<pressure_term::extrapolated_wall>(wx, wy, wz, d.xb, wc, nb, nb_count, xi, yi, zi, d.inv_h, d.sigma, v.h2);
-    } else {
-      const pressure_coefficients wc{d.vb, nullptr, pi, real(2) * r0, real(0)};
-      gradient_lanes<pressure_term::mirrored_wall>(wx, wy, wz, d.xb, wc, nb, nb_count, xi, yi, zi, d.inv_h, d.sigma, v.h2);
-    }
-    const real ax = lane_total(fx) + lane_total(wx), ay = lane_total(fy) + lane_total(wy), az = lane_total(fz) + lane_total(wz);
-    real* o = out + 3 * i;
-    if (add) {
-      o[0] += ax;
-      o[1] += ay;
-      o[2] += az;
-    } else {
-      o[0] = ax;
-      o[1] = ay;
-      o[2] = az;
-    }
+#define PAINTSPH_PRESSURE_BODY(LANES)                                                                                                      \
+  const density_view& d = v.d;                                                                                                             \
+  for (std::size_t i = b; i != e; ++i) {                                                                                                   \
+    const real xi = d.x[3 * i], yi = d.x[3 * i + 1], zi = d.x[3 * i + 2];                                                                  \
+    const real pi = v.p[i] / (v.rho[i] * v.rho[i]);                                                                                        \
+    const real r0 = d.table[d.material[i]].rest_density;                                                                                   \
+    real fx[lanes] = {}, fy[lanes] = {}, fz[lanes] = {};                                                                                   \
+    real wx[lanes] = {}, wy[lanes] = {}, wz[lanes] = {};                                                                                   \
+    const pressure_coefficients fc{d.m, v.p_rho2, pi, real(0), real(0)};                                                                   \
+    LANES<pressure_term::fluid>(fx, fy, fz, d.x, d.fluid_count, fc, d.ff_indices + d.ff_offsets[i], d.ff_offsets[i + 1] - d.ff_offsets[i], \
+                                xi, yi, zi, d.inv_h, d.sigma, v.h2);                                                                       \
+    const std::uint32_t* nb = d.fb_indices + d.fb_offsets[i];                                                                              \
+    const std::size_t nb_count = d.fb_offsets[i + 1] - d.fb_offsets[i];                                                                    \
+    if (v.pw != nullptr) {                                                                                                                 \
+      const pressure_coefficients wc{d.vb, v.pw, pi, r0, real(1) / (r0 * r0)};                                                             \
+      LANES<pressure_term::extrapolated_wall>(wx, wy, wz, d.xb, d.boundary_count, wc, nb, nb_count, xi, yi, zi, d.inv_h, d.sigma, v.h2);   \
+    } else {                                                                                                                               \
+      const pressure_coefficients wc{d.vb, nullptr, pi, real(2) * r0, real(0)};                                                            \
+      LANES<pressure_term::mirrored_wall>(wx, wy, wz, d.xb, d.boundary_count, wc, nb, nb_count, xi, yi, zi, d.inv_h, d.sigma, v.h2);       \
+    }                                                                                                                                      \
+    const real ax = lane_total(fx) + lane_total(wx), ay = lane_total(fy) + lane_total(wy), az = lane_total(fz) + lane_total(wz);           \
+    real* o = out + 3 * i;                                                                                                                 \
+    if (add) {                                                                                                                             \
+      o[0] += ax;                                                                                                                          \
+      o[1] += ay;                                                                                                                          \
+      o[2] += az;                                                                                                                          \
+    } else {                                                                                                                               \
+      o[0] = ax;                                                                                                                           \
+      o[1] = ay;                                                                                                                           \
+      o[2] = az;                                                                                                                           \
+    }                                                                                                                                      \
   }
+
+[[gnu::always_inline]] inline void pressure_body(const pressure_view& v, real* out, bool add, std::size_t b, std::size_t e) {
+  PAINTSPH_PRESSURE_BODY(gradient_lanes)
 }
 
 // What a variant needs of a viscosity sum.
@@ -304,9 +315,7 @@ template <viscous_term Term>
                           nu,           v.wall * nu};
 }
 
-// out_i += (fluid lanes) + (wall lanes), each set of lanes pairwise. Lanes<Term>::run is the lane loop
-// (viscous_lanes, or a variant's own with the same operations); it is a macro argument so that each variant's
-// loop is compiled inside the variant's function, for its instruction set.
+// out_i += (fluid lanes) + (wall lanes), each set of lanes pairwise (a macro of its lane loop, as the density body).
 #define PAINTSPH_VISCOSITY_BODY(LANES)                                                                                 \
   const density_view& d = v.d;                                                                                         \
   for (std::size_t i = b; i != e; ++i) {                                                                               \
@@ -403,6 +412,21 @@ __attribute__((target("avx2"), always_inline)) inline __m256 squared_norm(const 
   return _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(b.dx, b.dx), _mm256_mul_ps(b.dy, b.dy)), _mm256_mul_ps(b.dz, b.dz));
 }
 
+// dW/dr of kernels::cubic_spline::derivative() at r = sqrt(r2) (dw_scale = sigma / h), and the lanes inside
+// 0 < r2 < h2, as gradient_term computes them.
+struct slope {
+  __m256 inside, r, dw;
+};
+__attribute__((target("avx2"), always_inline)) inline slope spline_slope(__m256 r2, __m256 h2, __m256 inv_h, __m256 dw_scale) {
+  const __m256 one = _mm256_set1_ps(1), half = _mm256_set1_ps(0.5F), c24 = _mm256_set1_ps(24), c6 = _mm256_set1_ps(6);
+  const __m256 inside = _mm256_and_ps(_mm256_cmp_ps(r2, _mm256_setzero_ps(), _CMP_GT_OQ), _mm256_cmp_ps(r2, h2, _CMP_LT_OQ));
+  const __m256 r = _mm256_sqrt_ps(r2);
+  const __m256 q = _mm256_mul_ps(r, inv_h);
+  const __m256 a = positive(_mm256_sub_ps(one, q)), s = positive(_mm256_sub_ps(half, q));
+  return slope{inside, r,
+               _mm256_mul_ps(dw_scale, _mm256_sub_ps(_mm256_mul_ps(_mm256_mul_ps(c24, s), s), _mm256_mul_ps(_mm256_mul_ps(c6, a), a)))};
+}
+
 // part += weight(j) W(|x_i - x_j|) over whole blocks of eight, then the rest as density_lanes does it.
 // Fluid neighbours are read from the packed (x, y, z, m) array xm (their masses too, where the boundary's
 // volumes are gathered); boundary neighbours from xs (xm unused).
@@ -435,21 +459,11 @@ __attribute__((target("avx2"), always_inline)) inline void density_lanes(real (&
     acc = _mm256_add_ps(acc, _mm256_mul_ps(weight, kernel));
   }
   _mm256_storeu_ps(part, acc);
-  neighbor::density_lanes<Boundary>(part, xs, w, scale, nb + t, count - t, xi, yi, zi, inv_h, sigma);
+  neighbor::density_lanes<Boundary>(part, xm, xs, xs_count, w, scale, nb + t, count - t, xi, yi, zi, inv_h, sigma);
 }
 
 __attribute__((target("avx2"))) void density(const density_view& v, real* out, bool subtract, std::size_t b, std::size_t e) {
-  for (std::size_t i = b; i != e; ++i) {
-    const real xi = v.x[3 * i], yi = v.x[3 * i + 1], zi = v.x[3 * i + 2];
-    const real r0 = v.table[v.material[i]].rest_density;
-    real fluid[lanes] = {}, wall[lanes] = {};
-    density_lanes<false>(fluid, v.xm, v.x, v.fluid_count, v.m, real(1), v.ff_indices + v.ff_offsets[i],
-                         v.ff_offsets[i + 1] - v.ff_offsets[i], xi, yi, zi, v.inv_h, v.sigma);
-    density_lanes<true>(wall, nullptr, v.xb, v.boundary_count, v.vb, r0, v.fb_indices + v.fb_offsets[i],
-                        v.fb_offsets[i + 1] - v.fb_offsets[i], xi, yi, zi, v.inv_h, v.sigma);
-    const real d = v.m[i] * v.w0 + lane_total(fluid) + lane_total(wall);
-    out[i] = subtract ? d - r0 : d;
-  }
+  PAINTSPH_DENSITY_BODY(avx2::density_lanes)
 }
 
 // px -= coefficient grad W over whole blocks of eight (gradient_term's operations), then the rest as
@@ -461,19 +475,15 @@ __attribute__((target("avx2"), always_inline)) inline void gradient_lanes(real (
                                                                           real zi, real inv_h, real sigma, real h2) {
   const __m256 vx = _mm256_set1_ps(xi), vy = _mm256_set1_ps(yi), vz = _mm256_set1_ps(zi);
   const __m256 vinv_h = _mm256_set1_ps(inv_h), vdw = _mm256_set1_ps(sigma * inv_h), vh2 = _mm256_set1_ps(h2);
-  const __m256 zero = _mm256_setzero_ps(), one = _mm256_set1_ps(1), half = _mm256_set1_ps(0.5F);
-  const __m256 c24 = _mm256_set1_ps(24), c6 = _mm256_set1_ps(6);
+  const __m256 one = _mm256_set1_ps(1);
   const __m256 pi = _mm256_set1_ps(c.pi), r0 = _mm256_set1_ps(c.r0), inv_r02 = _mm256_set1_ps(c.inv_r02);
   __m256 ax = _mm256_loadu_ps(px), ay = _mm256_loadu_ps(py), az = _mm256_loadu_ps(pz);
   std::size_t t = 0;
   for (; t + lanes <= count; t += lanes) {
     const block b = separations(xs, xs_count, nb + t, vx, vy, vz);
     const __m256 r2 = squared_norm(b);
-    const __m256 inside = _mm256_and_ps(_mm256_cmp_ps(r2, zero, _CMP_GT_OQ), _mm256_cmp_ps(r2, vh2, _CMP_LT_OQ));
-    const __m256 r = _mm256_sqrt_ps(r2);
-    const __m256 q = _mm256_mul_ps(r, vinv_h);
-    const __m256 a = positive(_mm256_sub_ps(one, q)), s = positive(_mm256_sub_ps(half, q));
-    const __m256 dw = _mm256_mul_ps(vdw, _mm256_sub_ps(_mm256_mul_ps(_mm256_mul_ps(c24, s), s), _mm256_mul_ps(_mm256_mul_ps(c6, a), a)));
+    const slope k_r = spline_slope(r2, vh2, vinv_h, vdw);
+    const __m256 inside = k_r.inside, r = k_r.r, dw = k_r.dw;
     const __m256 f = _mm256_and_ps(inside, _mm256_div_ps(dw, _mm256_blendv_ps(one, r, inside)));
     const __m256 wa = _mm256_i32gather_ps(c.a, b.j, 4);
     __m256 k;
@@ -491,43 +501,11 @@ __attribute__((target("avx2"), always_inline)) inline void gradient_lanes(real (
   _mm256_storeu_ps(px, ax);
   _mm256_storeu_ps(py, ay);
   _mm256_storeu_ps(pz, az);
-  neighbor::gradient_lanes<Term>(px, py, pz, xs, c, nb + t, count - t, xi, yi, zi, inv_h, sigma, h2);
+  neighbor::gradient_lanes<Term>(px, py, pz, xs, xs_count, c, nb + t, count - t, xi, yi, zi, inv_h, sigma, h2);
 }
 
 __attribute__((target("avx2"))) void pressure(const pressure_view& v, real* out, bool add, std::size_t b, std::size_t e) {
-  const density_view& d = v.d;
-  for (std::size_t i = b; i != e; ++i) {
-    const real xi = d.x[3 * i], yi = d.x[3 * i + 1], zi = d.x[3 * i + 2];
-    const real pi = v.p[i] / (v.rho[i] * v.rho[i]);
-    const real r0 = d.table[d.material[i]].rest_density;
-    real fx[lanes] = {}, fy[lanes] = {}, fz[lanes] = {};
-    real wx[lanes] = {}, wy[lanes] = {}, wz[lanes] = {};
-    const pressure_coefficients fc{d.m, v.p_rho2, pi, real(0), real(0)};
-    gradient_lanes<pressure_term::fluid>(fx, fy, fz, d.x, d.fluid_count, fc, d.ff_indices + d.ff_offsets[i],
-                                         d.ff_offsets[i + 1] - d.ff_offsets[i], xi, yi, zi, d.inv_h, d.sigma, v.h2);
-    const std::uint32_t* nb = d.fb_indices + d.fb_offsets[i];
-    const std::size_t nb_count = d.fb_offsets[i + 1] - d.fb_offsets[i];
-    if (v.pw != nullptr) {
-      const pressure_coefficients wc{d.vb, v.pw, pi, r0, real(1) / (r0 * r0)};
-      gradient_lanes<pressure_term::extrapolated_wall>(wx, wy, wz, d.xb, d.boundary_count, wc, nb, nb_count, xi, yi, zi, d.inv_h, d.sigma,
-                                                       v.h2);
-    } else {
-      const pressure_coefficients wc{d.vb, nullptr, pi, real(2) * r0, real(0)};
-      gradient_lanes<pressure_term::mirrored_wall>(wx, wy, wz, d.xb, d.boundary_count, wc, nb, nb_count, xi, yi, zi, d.inv_h, d.sigma,
-                                                   v.h2);
-    }
-    const real ax = lane_total(fx) + lane_total(wx), ay = lane_total(fy) + lane_total(wy), az = lane_total(fz) + lane_total(wz);
-    real* o = out + 3 * i;
-    if (add) {
-      o[0] += ax;
-      o[1] += ay;
-      o[2] += az;
-    } else {
-      o[0] = ax;
-      o[1] = ay;
-      o[2] = az;
-    }
-  }
+  PAINTSPH_PRESSURE_BODY(avx2::gradient_lanes)
 }
 
 // The central viscous terms over whole blocks of eight (viscous_pair's operations), then the rest as
@@ -540,8 +518,8 @@ __attribute__((target("avx2"), always_inline)) inline void viscous_lanes(real (&
   const __m256 vx = _mm256_set1_ps(pi.x), vy = _mm256_set1_ps(pi.y), vz = _mm256_set1_ps(pi.z);
   const __m256 ux = _mm256_set1_ps(pi.ux), uy = _mm256_set1_ps(pi.uy), uz = _mm256_set1_ps(pi.uz);
   const __m256 vinv_h = _mm256_set1_ps(v.d.inv_h), vdw = _mm256_set1_ps(v.d.sigma * v.d.inv_h), vh2 = _mm256_set1_ps(v.h2);
-  const __m256 zero = _mm256_setzero_ps(), one = _mm256_set1_ps(1), half = _mm256_set1_ps(0.5F), two = _mm256_set1_ps(2);
-  const __m256 c24 = _mm256_set1_ps(24), c6 = _mm256_set1_ps(6), eta2 = _mm256_set1_ps(v.eta2), nf = _mm256_set1_ps(v.neg_factor);
+  const __m256 one = _mm256_set1_ps(1), half = _mm256_set1_ps(0.5F), two = _mm256_set1_ps(2);
+  const __m256 eta2 = _mm256_set1_ps(v.eta2), nf = _mm256_set1_ps(v.neg_factor);
   const __m256 rho_i = _mm256_set1_ps(pi.rho), nu_i = _mm256_set1_ps(pi.nu), nu0 = _mm256_set1_ps(v.nu0), wall = _mm256_set1_ps(pi.wall);
   __m256 ax = _mm256_loadu_ps(px), ay = _mm256_loadu_ps(py), az = _mm256_loadu_ps(pz);
   std::size_t t = 0;
@@ -549,11 +527,8 @@ __attribute__((target("avx2"), always_inline)) inline void viscous_lanes(real (&
     const block b = separations(xs, xs_count, nb + t, vx, vy, vz);
     const triple u = load8(us, xs_count, nb + t);
     const __m256 r2 = squared_norm(b);
-    const __m256 inside = _mm256_and_ps(_mm256_cmp_ps(r2, zero, _CMP_GT_OQ), _mm256_cmp_ps(r2, vh2, _CMP_LT_OQ));
-    const __m256 r = _mm256_sqrt_ps(r2);
-    const __m256 q = _mm256_mul_ps(r, vinv_h);
-    const __m256 a = positive(_mm256_sub_ps(one, q)), s = positive(_mm256_sub_ps(half, q));
-    const __m256 dw = _mm256_mul_ps(vdw, _mm256_sub_ps(_mm256_mul_ps(_mm256_mul_ps(c24, s), s), _mm256_mul_ps(_mm256_mul_ps(c6, a), a)));
+    const slope k_r = spline_slope(r2, vh2, vinv_h, vdw);
+    const __m256 inside = k_r.inside, r = k_r.r, dw = k_r.dw;
     const __m256 dot =
         _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(b.dx, _mm256_sub_ps(ux, u.x)), _mm256_mul_ps(b.dy, _mm256_sub_ps(uy, u.y))),
                       _mm256_mul_ps(b.dz, _mm256_sub_ps(uz, u.z)));
@@ -671,47 +646,27 @@ std::atomic<pair_sum_isa>& isa_choice() noexcept {
   return choice;
 }
 
-density_fn density_variant() noexcept {
 #if PAINTSPH_PAIR_SUMS_X86
+// The variant of one sum that isa_choice() names.
+template <class Fn>
+Fn chosen(Fn baseline, Fn avx2, Fn avx512) noexcept {
   switch (isa_choice().load(std::memory_order_relaxed)) {
     case pair_sum_isa::avx512:
-      return density_avx512;
+      return avx512;
     case pair_sum_isa::avx2:
-      return density_avx2;
+      return avx2;
     default:
-      break;
+      return baseline;
   }
-#endif
-  return density_baseline;
 }
-
-pressure_fn pressure_variant() noexcept {
-#if PAINTSPH_PAIR_SUMS_X86
-  switch (isa_choice().load(std::memory_order_relaxed)) {
-    case pair_sum_isa::avx512:
-      return pressure_avx512;
-    case pair_sum_isa::avx2:
-      return pressure_avx2;
-    default:
-      break;
-  }
+density_fn density_variant() noexcept { return chosen<density_fn>(density_baseline, density_avx2, density_avx512); }
+pressure_fn pressure_variant() noexcept { return chosen<pressure_fn>(pressure_baseline, pressure_avx2, pressure_avx512); }
+viscosity_fn viscosity_variant() noexcept { return chosen<viscosity_fn>(viscosity_baseline, viscosity_avx2, viscosity_avx512); }
+#else
+density_fn density_variant() noexcept { return density_baseline; }
+pressure_fn pressure_variant() noexcept { return pressure_baseline; }
+viscosity_fn viscosity_variant() noexcept { return viscosity_baseline; }
 #endif
-  return pressure_baseline;
-}
-
-viscosity_fn viscosity_variant() noexcept {
-#if PAINTSPH_PAIR_SUMS_X86
-  switch (isa_choice().load(std::memory_order_relaxed)) {
-    case pair_sum_isa::avx512:
-      return viscosity_avx512;
-    case pair_sum_isa::avx2:
-      return viscosity_avx2;
-    default:
-      break;
-  }
-#endif
-  return viscosity_baseline;
-}
 
 // The fluid's (x, y, z, m) in one array, for the AVX2 intrinsics (`wanted`), else null. Kept per calling thread.
 const real* packed_positions_masses(bool wanted, const density_inputs& in) {
@@ -763,6 +718,8 @@ void run_density(const kernels::cubic_spline& w, const density_inputs& in, std::
   parallel_for_ranges(n, parallel_block, [&](std::size_t b, std::size_t e) { f(v, o, subtract, b, e); });
 }
 
+#undef PAINTSPH_DENSITY_BODY
+#undef PAINTSPH_PRESSURE_BODY
 #undef PAINTSPH_VISCOSITY_BODY
 
 }  // namespace
