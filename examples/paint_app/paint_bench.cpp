@@ -138,8 +138,12 @@ int main(int argc, char** argv) try {
       static_cast<double>(threads > 0 ? static_cast<unsigned>(threads) : std::max(1u, std::thread::hardware_concurrency()));
   fmt::print(
       "  processor time {:.1f} ms per frame: {:.1f} frames/s if each of the {} threads had a core to itself; {} frames flagged (pressure "
-      "not converged, non-finite or dt at minimum); compression at most {:.2f}% as a sub-step's mean, {:.2f}% at a particle\n",
-      1e3 * cpu / fr, fr / cpu * workers, workers, flagged, 100 * worst_mean, 100 * worst_max);
+      "not converged, non-finite or dt at minimum)\n",
+      1e3 * cpu / fr, fr / cpu * workers, workers, flagged);
+  // PCISPH's compression (ink's Clavet relaxation has no such bound: its density is not held to rho0).
+  if (paint != paint_app::paint_kind::ink)
+    fmt::print("  compression (rho - rho0) / rho0 at most {:.2f}% as a sub-step's mean, {:.2f}% at a particle\n", 100 * worst_mean,
+               100 * worst_max);
   if (heavy > 0)
     fmt::print("  the {} frames that started with at least half the particles laid ({}): {:.1f} frames/s\n", heavy, (n0 + 1) / 2,
                static_cast<double>(heavy) / heavy_seconds);
