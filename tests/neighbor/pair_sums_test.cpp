@@ -100,10 +100,11 @@ struct generic_spline : ps::kernels::cubic_spline {
   using cubic_spline::cubic_spline;
 };
 
-// explicit_laplacian's acceleration (walls no-slip) of the scene's fluid, whose velocities are random, with
-// the kernel type K (cubic_spline: the compiled loop; generic_spline: the generic one); viscosities nu0 and nu1.
+// explicit_laplacian's acceleration of the scene's fluid, whose velocities are random, with the kernel type K
+// (cubic_spline: the compiled loop; generic_spline: the generic one), viscosities nu0 and nu1 and the given wall
+// friction (1: no-slip walls, 0: no wall term).
 template <class K>
-std::vector<vec3> pair_sums_viscosity(const pair_sums_scene& s, real nu0, real nu1) {
+std::vector<vec3> pair_sums_viscosity(const pair_sums_scene& s, real nu0, real nu1, real wall_friction = 1) {
   auto& fluid = const_cast<ps::particle_set&>(s.fluid);
   auto& boundary = const_cast<ps::boundary_set&>(s.boundary);
   std::mt19937 rng(11);
@@ -119,7 +120,9 @@ std::vector<vec3> pair_sums_viscosity(const pair_sums_scene& s, real nu0, real n
   ps::step_report report;
   ps::step_context<K> ctx{fluid, boundary, s.ff,       s.fb,      table,   {},           kernel,
                           accel, remove,   real(1e-4), s.spacing, real(0), vec3::Zero(), report};
-  ps::viscosity::explicit_laplacian{}.apply(ctx);
+  ps::viscosity::explicit_laplacian policy;
+  policy.settings.wall_friction = wall_friction;
+  policy.apply(ctx);
   return accel;
 }
 
@@ -195,30 +198,7 @@ TEST_CASE("compiled central viscosity equals the generic loop and conserves mome
     for (std::size_t i = 0; i < a.size(); ++i) REQUIRE((a[i] - generic[i]).norm() <= real(50) * pair_sums_tolerance * scale);
     // Without the walls every pair force is equal and opposite: sum m_i a_i = 0 up to rounding.
     const auto m = s.fluid.masses();
-    auto& boundary = const_cast<ps::boundary_set&>(s.boundary);
-    ps::viscosity::explicit_laplacian no_walls;
-    no_walls.settings.wall_friction = 0;
-    std::vector<ps::fluid_material> table = s.table;
-    table[0].kinematic_viscosity = nu0;
-    table[1].kinematic_viscosity = nu1;
-    std::vector<vec3> accel(s.fluid.size(), vec3::Zero());
-    std::vector<std::uint8_t> remove(s.fluid.size(), 0);
-    ps::step_report report;
-    ps::step_context<ps::kernels::cubic_spline> ctx{const_cast<ps::particle_set&>(s.fluid),
-                                                    boundary,
-                                                    s.ff,
-                                                    s.fb,
-                                                    table,
-                                                    {},
-                                                    s.kernel,
-                                                    accel,
-                                                    remove,
-                                                    real(1e-4),
-                                                    s.spacing,
-                                                    real(0),
-                                                    vec3::Zero(),
-                                                    report};
-    no_walls.apply(ctx);
+    const auto accel = pair_sums_viscosity<ps::kernels::cubic_spline>(s, nu0, nu1, 0);
     Eigen::Vector3d momentum = Eigen::Vector3d::Zero(), magnitude = Eigen::Vector3d::Zero();
     for (std::size_t i = 0; i < accel.size(); ++i) {
       momentum += (m[i] * accel[i]).cast<double>();
