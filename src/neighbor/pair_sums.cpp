@@ -278,7 +278,7 @@ template <viscous_term Term>
   const real r = std::sqrt(r2);
   const real q = r * inv_h;
   const real t = clamp_positive(real(1) - q), s = clamp_positive(real(0.5) - q);
-  const real dw = dw_scale * (real(24) * s * s - real(6) * t * t);
+  const real dw = dw_scale * (real(24) * s * s - real(6) * t * t);  // gradient_term's (a shared helper slowed the pressure tail 5%)
   const real dot = dx * (pi.ux - us[j3]) + dy * (pi.uy - us[j3 + 1]) + dz * (pi.uz - us[j3 + 2]);
   real num, den;
   if constexpr (Term == viscous_term::wall) {
@@ -360,34 +360,29 @@ __attribute__((target("avx2"), always_inline)) inline __m128 position(const real
   return j + 1 < count ? _mm_loadu_ps(p) : _mm_setr_ps(p[0], p[1], p[2], real(0));
 }
 
-struct triple {
-  __m256 x, y, z;
-};
-
-// The vec3s xs[nb[u]] of eight neighbours, neighbour u in lane u: four pairs of 16-byte loads transposed.
-__attribute__((target("avx2"), always_inline)) inline triple load8(const real* xs, int count, const std::uint32_t* nb) {
-  const auto at = [&](int u) { return position(xs, static_cast<int>(nb[u]), count); };
-  const __m256 r0 = _mm256_set_m128(at(4), at(0)), r1 = _mm256_set_m128(at(5), at(1));
-  const __m256 r2 = _mm256_set_m128(at(6), at(2)), r3 = _mm256_set_m128(at(7), at(3));
-  const __m256 t0 = _mm256_unpacklo_ps(r0, r1), t1 = _mm256_unpacklo_ps(r2, r3);  // x0 x1 y0 y1 | x4 x5 y4 y5, ...
-  const __m256 t2 = _mm256_unpackhi_ps(r0, r1), t3 = _mm256_unpackhi_ps(r2, r3);  // z0 z1 - - | z4 z5 - -, ...
-  return triple{_mm256_shuffle_ps(t0, t1, _MM_SHUFFLE(1, 0, 1, 0)), _mm256_shuffle_ps(t0, t1, _MM_SHUFFLE(3, 2, 3, 2)),
-                _mm256_shuffle_ps(t2, t3, _MM_SHUFFLE(1, 0, 1, 0))};
-}
-
 struct quad {
   __m256 x, y, z, w;
 };
 
-// The (x, y, z, w) rows xm[4 nb[u] ..] of eight neighbours, neighbour u in lane u (16 bytes each, no guard).
-__attribute__((target("avx2"), always_inline)) inline quad load8x4(const real* xm, const std::uint32_t* nb) {
-  const auto at = [&](int u) { return _mm_loadu_ps(xm + 4 * static_cast<std::size_t>(nb[u])); };
-  const __m256 r0 = _mm256_set_m128(at(4), at(0)), r1 = _mm256_set_m128(at(5), at(1));
-  const __m256 r2 = _mm256_set_m128(at(6), at(2)), r3 = _mm256_set_m128(at(7), at(3));
-  const __m256 t0 = _mm256_unpacklo_ps(r0, r1), t1 = _mm256_unpacklo_ps(r2, r3);
-  const __m256 t2 = _mm256_unpackhi_ps(r0, r1), t3 = _mm256_unpackhi_ps(r2, r3);
+// Eight 4-float rows row(0) .. row(7) transposed: lane u of x, y, z, w holds row(u)'s four values.
+template <class Row>
+__attribute__((target("avx2"), always_inline)) inline quad transpose8(const Row& row) {
+  const __m256 r0 = _mm256_set_m128(row(4), row(0)), r1 = _mm256_set_m128(row(5), row(1));
+  const __m256 r2 = _mm256_set_m128(row(6), row(2)), r3 = _mm256_set_m128(row(7), row(3));
+  const __m256 t0 = _mm256_unpacklo_ps(r0, r1), t1 = _mm256_unpacklo_ps(r2, r3);  // x0 x1 y0 y1 | x4 x5 y4 y5, ...
+  const __m256 t2 = _mm256_unpackhi_ps(r0, r1), t3 = _mm256_unpackhi_ps(r2, r3);  // z0 z1 w0 w1 | z4 z5 w4 w5, ...
   return quad{_mm256_shuffle_ps(t0, t1, _MM_SHUFFLE(1, 0, 1, 0)), _mm256_shuffle_ps(t0, t1, _MM_SHUFFLE(3, 2, 3, 2)),
               _mm256_shuffle_ps(t2, t3, _MM_SHUFFLE(1, 0, 1, 0)), _mm256_shuffle_ps(t2, t3, _MM_SHUFFLE(3, 2, 3, 2))};
+}
+
+// The vec3s xs[nb[u]] of eight neighbours, neighbour u in lane u of x, y and z (w is not used).
+__attribute__((target("avx2"), always_inline)) inline quad load8(const real* xs, int count, const std::uint32_t* nb) {
+  return transpose8([&](int u) { return position(xs, static_cast<int>(nb[u]), count); });
+}
+
+// The (x, y, z, w) rows xm[4 nb[u] ..] of eight neighbours, neighbour u in lane u (16 bytes each, no guard).
+__attribute__((target("avx2"), always_inline)) inline quad load8x4(const real* xm, const std::uint32_t* nb) {
+  return transpose8([&](int u) { return _mm_loadu_ps(xm + 4 * static_cast<std::size_t>(nb[u])); });
 }
 
 struct block {
@@ -398,7 +393,7 @@ struct block {
 // The separations of neighbours nb[0 .. 8) from (xi, yi, zi), neighbour u in lane u.
 __attribute__((target("avx2"), always_inline)) inline block separations(const real* xs, int count, const std::uint32_t* nb, __m256 xi,
                                                                         __m256 yi, __m256 zi) {
-  const triple x = load8(xs, count, nb);
+  const quad x = load8(xs, count, nb);
   return block{_mm256_sub_ps(xi, x.x), _mm256_sub_ps(yi, x.y), _mm256_sub_ps(zi, x.z),
                _mm256_loadu_si256(reinterpret_cast<const __m256i*>(nb))};
 }
@@ -525,7 +520,7 @@ __attribute__((target("avx2"), always_inline)) inline void viscous_lanes(real (&
   std::size_t t = 0;
   for (; t + lanes <= count; t += lanes) {
     const block b = separations(xs, xs_count, nb + t, vx, vy, vz);
-    const triple u = load8(us, xs_count, nb + t);
+    const quad u = load8(us, xs_count, nb + t);
     const __m256 r2 = squared_norm(b);
     const slope k_r = spline_slope(r2, vh2, vinv_h, vdw);
     const __m256 inside = k_r.inside, r = k_r.r, dw = k_r.dw;
@@ -740,9 +735,9 @@ void pressure_acceleration(const kernels::cubic_spline& w, const pressure_inputs
   const auto rho = in.densities;
   parallel_for_each(n, [&](std::size_t j) { p_rho2[j] = p[j] / (rho[j] * rho[j]); });
   const real h = w.support();
-  const pressure_fn f = pressure_variant();
   const pressure_view v{
       view_of(w, in.particles), p.data(), rho.data(), p_rho2, in.wall_pressures.empty() ? nullptr : in.wall_pressures.data(), h * h};
+  const pressure_fn f = pressure_variant();
   real* o = out.data()->data();
   parallel_for_ranges(n, parallel_block, [&](std::size_t b, std::size_t e) { f(v, o, add, b, e); });
 }

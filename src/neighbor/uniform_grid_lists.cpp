@@ -85,9 +85,7 @@ struct compress_table {
   }
 };
 constexpr compress_table compress_lut{};
-#endif
 
-#if PAINTSPH_GRID_AVX2 || PAINTSPH_GRID_AVX2_VARIANT
 // filter() with 8 lanes and a permute compaction. Its distance test is the SSE2 one's, operation for operation
 // (no fused multiply-add), so both keep the same candidates.
 #if PAINTSPH_GRID_AVX2_VARIANT
